@@ -1,0 +1,227 @@
+"""The ``mosaic`` command line: a thin shell over the library.
+
+Each command parses its arguments, calls one library function, renders the
+result and turns a ``MosaicError`` into a message and an exit code:
+0 ok, 1 invalid or unsolved, 2 usage error. Drake is imported inside the
+commands that need it, so ``--help`` stays fast.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from enum import StrEnum
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+from rich.console import Console
+
+from mosaic_spec.errors import MosaicError
+
+__all__ = ["app", "main"]
+
+app = typer.Typer(
+    name="mosaic",
+    help="Skill-centric manipulation planning (MOSAIC) from YAML task specs, on Drake physics.",
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    add_completion=False,
+)
+skills_app = typer.Typer(help="Inspect and benchmark skills.", no_args_is_help=True)
+app.add_typer(skills_app, name="skills")
+
+_out = Console(highlight=False, soft_wrap=True)
+_err = Console(stderr=True, highlight=False, soft_wrap=True)
+
+
+class OutputFormat(StrEnum):
+    """How results are printed."""
+
+    text = "text"
+    json = "json"
+
+
+SetOption = Annotated[
+    list[str] | None,
+    typer.Option("--set", help="Template variable for *.yaml.j2 task families, as key=value."),
+]
+AllowOutside = Annotated[
+    bool,
+    typer.Option("--allow-outside", help="Allow files outside the task library's root."),
+]
+FormatOption = Annotated[
+    OutputFormat, typer.Option("--format", help="text for people, json for CI.")
+]
+
+
+def _fail(error: MosaicError, code: int = 1) -> typer.Exit:
+    for line in str(error).splitlines():
+        _err.print(line, markup=False)
+    return typer.Exit(code)
+
+
+def _variables(items: list[str] | None) -> dict[str, str]:
+    from mosaic_spec.spec.loader import parse_set_options
+
+    return parse_set_options(items or [])
+
+
+def _load(task: Path, items: list[str] | None, allow_outside: bool) -> Any:
+    from mosaic_spec.spec.loader import load_task
+
+    try:
+        return load_task(task, variables=_variables(items), allow_outside=allow_outside)
+    except MosaicError as exc:
+        raise _fail(exc) from None
+
+
+@app.command()
+def validate(
+    paths: Annotated[list[Path], typer.Argument(help="Task or library files, or folders.")],
+    set_: SetOption = None,
+    allow_outside: AllowOutside = False,
+    output: FormatOption = OutputFormat.text,
+    no_scene: Annotated[
+        bool, typer.Option("--no-scene", help="Only the schema checks; skip Drake.")
+    ] = False,
+) -> None:
+    """Check task and skill-library files: schema first, then the compiled scene."""
+    from mosaic_spec.validation import collect_task_files, validate_file
+
+    missing = [p for p in paths if not p.exists()]
+    if missing:
+        _err.print(f"no such file or folder: {', '.join(map(str, missing))}", markup=False)
+        raise typer.Exit(2)
+    try:
+        variables = _variables(set_)
+    except MosaicError as exc:
+        raise _fail(exc, 2) from None
+    files = collect_task_files(paths)
+    if not files:
+        _err.print("no *.yaml, *.yml or *.yaml.j2 files found", markup=False)
+        raise typer.Exit(2)
+    reports = [validate_file(f, variables=variables, allow_outside=allow_outside,
+                             scene_checks=not no_scene) for f in files]
+    if output is OutputFormat.json:
+        _out.print_json(json.dumps({"ok": all(r.ok for r in reports),
+                                    "files": [r.to_json() for r in reports]}))
+    else:
+        for report in reports:
+            if report.ok:
+                _out.print(f"ok       {report.path} ({report.kind})", markup=False)
+            for issue in report.issues:
+                _err.print(str(issue), markup=False)
+        bad = sum(not r.ok for r in reports)
+        summary = f"{len(reports) - bad} valid, {bad} invalid"
+        (_err if bad else _out).print(summary, markup=False)
+    raise typer.Exit(0 if all(r.ok for r in reports) else 1)
+
+
+@app.command()
+def schema(
+    out: Annotated[Path, typer.Option("--out", help="Folder to write the schemas into.")] = Path(
+        "schemas"),
+    check: Annotated[bool, typer.Option("--check", help="Fail if the files are stale.")] = False,
+) -> None:
+    """Write the JSON Schemas of tasks, skill libraries and plans."""
+    from mosaic_spec.spec.schema import render_schemas, write_schemas
+
+    if check:
+        stale = [name for name, text in render_schemas().items()
+                 if not (out / name).exists() or (out / name).read_text() != text]
+        if stale:
+            _err.print(f"stale schemas in {out}: {', '.join(stale)}; run `mosaic schema "
+                       f"--out {out}`", markup=False)
+            raise typer.Exit(1)
+        _out.print(f"schemas in {out} are up to date", markup=False)
+        return
+    for path in write_schemas(out):
+        _out.print(f"wrote {path}", markup=False)
+
+
+@app.command()
+def show(
+    task: Annotated[Path, typer.Argument(help="A task file.")],
+    set_: SetOption = None,
+    allow_outside: AllowOutside = False,
+    timing: Annotated[
+        bool, typer.Option("--timing", help="Print how long loading and compiling take.")
+    ] = False,
+) -> None:
+    """Print the compiled scene: bodies, joints, objects, regions and the goal."""
+    t_start = time.perf_counter()
+    loaded = _load(task, set_, allow_outside)
+    t_loaded = time.perf_counter()
+    from mosaic_spec.scene.compiler import compile_scene
+    from mosaic_spec.scene.describe import describe_scene
+
+    t_import = time.perf_counter()
+    try:
+        scene = compile_scene(loaded)
+    except MosaicError as exc:
+        raise _fail(exc) from None
+    t_compiled = time.perf_counter()
+    _out.print(describe_scene(scene), markup=False)
+    if timing:
+        _out.print(
+            f"timing: load {t_loaded - t_start:.3f} s, import pydrake "
+            f"{t_import - t_loaded:.3f} s, compile {t_compiled - t_import:.3f} s, "
+            f"total {t_compiled - t_start:.3f} s", markup=False)
+
+
+@app.command()
+def render(
+    task: Annotated[Path, typer.Argument(help="A task file.")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="HTML file to write.")] = Path(
+        "scene.html"),
+    set_: SetOption = None,
+    allow_outside: AllowOutside = False,
+) -> None:
+    """Write a standalone Meshcat HTML page of the start scene."""
+    loaded = _load(task, set_, allow_outside)
+    from mosaic_spec.viz.meshcat import render_start_html
+
+    try:
+        html = render_start_html(loaded)
+    except MosaicError as exc:
+        raise _fail(exc) from None
+    output.write_text(html, encoding="utf-8")
+    _out.print(f"wrote {output}", markup=False)
+
+
+@skills_app.command("list")
+def skills_list(output: FormatOption = OutputFormat.text) -> None:
+    """List the registered skill types, their roles and where they come from."""
+    from mosaic_spec.registry import SKILLS
+
+    rows = []
+    for name in SKILLS.names():
+        cls: Any = SKILLS.get(name)
+        rows.append({"type": name, "roles": list(cls.supported_roles),
+                     "origin": SKILLS.origin(name),
+                     "summary": (cls.__doc__ or "").strip().splitlines()[0]})
+    if output is OutputFormat.json:
+        _out.print_json(json.dumps(rows))
+        return
+    from rich.table import Table
+
+    table = Table("type", "roles", "from", "summary")
+    for row in rows:
+        table.add_row(row["type"], ", ".join(row["roles"]), row["origin"], row["summary"])
+    _out.print(table)
+
+
+def main() -> None:
+    """Console-script entry point."""
+    try:
+        app()
+    except MosaicError as exc:  # a library error that a command did not translate
+        for line in str(exc).splitlines():
+            _err.print(line, markup=False)
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()

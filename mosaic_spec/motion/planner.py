@@ -1,0 +1,363 @@
+"""IK with random restarts, KinematicTrajectoryOptimization, and dense collision checks.
+
+Every query is about a world: the object poses come from a ``WorldState`` and
+are welded into a small planning plant (rebuilt when they change, ~20 ms),
+so that the plant's positions are exactly the robot's joints. A held object
+is welded to the tool frame and carried along.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections import OrderedDict
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.math import BsplineBasis, RigidTransform, RotationMatrix
+from pydrake.multibody.inverse_kinematics import (
+    InverseKinematics,
+    MinimumDistanceLowerBoundConstraint,
+)
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.planning import KinematicTrajectoryOptimization
+from pydrake.solvers import SnoptSolver, SolverOptions
+from pydrake.systems.framework import Context, Diagram
+from pydrake.trajectories import BsplineTrajectory
+
+from mosaic_spec.geometry import FloatArray
+from mosaic_spec.reasons import Reason
+from mosaic_spec.scene.compiler import HeldObject, PlantParts, build_planning_plant
+from mosaic_spec.spec.loader import LoadedTask
+from mosaic_spec.spec.world import TaskGeometry
+from mosaic_spec.state import WorldState
+from mosaic_spec.trajectory import JointTrajectory
+
+__all__ = ["IkResult", "MotionPlanner", "MotionResult", "MotionSettings"]
+
+_log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class MotionSettings:
+    """Tolerances and budgets of motion queries.
+
+    Attributes:
+        min_distance_m: Clearance the optimiser keeps from obstacles (1 cm).
+        check_distance_m: Clearance the dense check demands; below the optimiser's
+            bound so that its own solutions pass, above zero so that grazing fails.
+        collision_samples: Points along the path with a distance constraint. drake-notes:
+            25 samples left 6 of 10 "solved" paths in collision, 50 left 1 of 10.
+        check_samples: Points of the dense check after solving (300 as in drake-notes).
+        control_points: B-spline control points (10 measured at 0.15 s median).
+        solve_time_limit_s: SNOPT's time limit per solve; an infeasible pair took 6-21 s.
+        ik_restarts: Random restarts of IK after the seeded attempt.
+    """
+
+    min_distance_m: float = 0.01
+    check_distance_m: float = 0.003
+    collision_samples: int = 50
+    check_samples: int = 300
+    control_points: int = 10
+    solve_time_limit_s: float = 2.0
+    ik_restarts: int = 8
+
+
+@dataclass
+class IkResult:
+    """An IK answer: arm joints or a reason."""
+
+    q_arm: FloatArray | None
+    reason: Reason | None = None
+    message: str = ""
+    solve_time_s: float = 0.0
+
+    @property
+    def ok(self) -> bool:
+        """Whether a configuration was found."""
+        return self.q_arm is not None
+
+
+@dataclass
+class MotionResult:
+    """A planned arm motion (arm joints only) or a reason."""
+
+    trajectory: JointTrajectory | None
+    reason: Reason | None = None
+    message: str = ""
+    solve_time_s: float = 0.0
+
+    @property
+    def ok(self) -> bool:
+        """Whether a collision-free motion was found."""
+        return self.trajectory is not None
+
+
+@dataclass
+class _PlanningWorld:
+    diagram: Diagram
+    parts: PlantParts
+    context: Context
+
+    @property
+    def plant(self) -> MultibodyPlant:
+        return self.parts.plant
+
+    @property
+    def plant_context(self) -> Context:
+        return self.parts.plant.GetMyMutableContextFromRoot(self.context)
+
+
+class MotionPlanner:
+    """IK and collision-free joint trajectories in the world of a given state.
+
+    Args:
+        loaded: The task.
+        geometry: Its resolved geometry.
+        settings: Tolerances and budgets.
+    """
+
+    def __init__(self, loaded: LoadedTask, geometry: TaskGeometry,
+                 settings: MotionSettings = MotionSettings()) -> None:
+        self.loaded = loaded
+        self.geometry = geometry
+        self.settings = settings
+        self._cache: OrderedDict[tuple[object, ...], _PlanningWorld] = OrderedDict()
+
+    # -- planning worlds ------------------------------------------------------------------
+
+    def _world(self, state: WorldState, held: HeldObject | None) -> _PlanningWorld:
+        poses = {n: X for n, X in state.X_WO.items() if held is None or n != held.name}
+        key = (tuple((n, tuple(np.round(X, 4))) for n, X in sorted(poses.items())),
+               None if held is None else (held.name, tuple(np.round(held.X_TO, 4))))
+        world = self._cache.get(key)
+        if world is None:
+            diagram, parts = build_planning_plant(self.loaded, self.geometry, poses, held=held)
+            world = _PlanningWorld(diagram, parts, diagram.CreateDefaultContext())
+            self._cache[key] = world
+            if len(self._cache) > 16:
+                self._cache.popitem(last=False)
+        self._cache.move_to_end(key)
+        return world
+
+    def _q_full(self, world: _PlanningWorld, q_arm: FloatArray, q_gripper: FloatArray
+                ) -> FloatArray:
+        robot = world.parts.robot
+        plant, inst = world.plant, world.parts.robot_instance
+        q = np.zeros(plant.num_positions())
+        for name, value in zip((*robot.arm_joints, *robot.gripper_joints),
+                               np.concatenate([q_arm, q_gripper]), strict=True):
+            q[plant.GetJointByName(name, inst).position_start()] = value
+        return q
+
+    def _arm_indices(self, world: _PlanningWorld) -> np.ndarray:
+        plant, inst = world.plant, world.parts.robot_instance
+        return np.array([plant.GetJointByName(n, inst).position_start()
+                         for n in world.parts.robot.arm_joints])
+
+    # -- queries --------------------------------------------------------------------------
+
+    def tool_pose(self, state: WorldState, q_arm: FloatArray | None = None) -> RigidTransform:
+        """World pose of the tool (tcp) frame at ``q_arm`` (``state``'s arm by default)."""
+        world = self._world(state, None)
+        q = self._q_full(world, state.q_arm if q_arm is None else q_arm, state.q_gripper)
+        world.plant.SetPositions(world.plant_context, q)
+        frame = world.plant.GetFrameByName(world.parts.robot.tcp_frame,
+                                           world.parts.robot_instance)
+        return frame.CalcPoseInWorld(world.plant_context)
+
+    def clearance(self, state: WorldState, q_arm: FloatArray, held: HeldObject | None = None,
+                  max_distance: float = 0.05) -> tuple[float, str]:
+        """The smallest signed distance between the robot (or held object) and anything else,
+        and which pair it is, at one configuration."""
+        world = self._world(state, held)
+        world.plant.SetPositions(world.plant_context,
+                                 self._q_full(world, q_arm, state.q_gripper))
+        sg = world.parts.scene_graph
+        query = sg.get_query_output_port().Eval(sg.GetMyContextFromRoot(world.context))
+        best, pair = max_distance, ""
+        owner = world.parts.geometry_owner
+        for d in query.ComputeSignedDistancePairwiseClosestPoints(max_distance):
+            if d.distance < best:
+                best = d.distance
+                pair = f"{owner.get(d.id_A, '?')} / {owner.get(d.id_B, '?')}"
+        return float(best), pair
+
+    def check_path(self, state: WorldState, traj: JointTrajectory,
+                   held: HeldObject | None = None, samples: int | None = None
+                   ) -> tuple[bool, str]:
+        """Dense collision check of an arm path: the solver only checks at its samples."""
+        n = samples or self.settings.check_samples
+        times = np.linspace(traj.t[0], traj.t[-1], n)
+        arm = np.column_stack([np.interp(times, traj.t, traj.q[:, j])
+                               for j in range(traj.n_arm)])
+        for t, q in zip(times, arm, strict=True):
+            d, pair = self.clearance(state, q, held, max_distance=0.02)
+            if d < self.settings.check_distance_m:
+                return False, (f"{pair} come within {d * 1000:.1f} mm at t = {t:.2f} s "
+                               f"(at least {self.settings.check_distance_m * 1000:.0f} mm needed)")
+        return True, ""
+
+    def ik(self, state: WorldState, X_WT: RigidTransform, rng: np.random.Generator, *,
+           held: HeldObject | None = None, q_seed: FloatArray | None = None,
+           position_tol_m: float = 1e-3, angle_tol_rad: float = 0.02,
+           min_distance_m: float | None = None,
+           free_axis_T: FloatArray | None = None) -> IkResult:
+        """Arm joints that put the tool frame at ``X_WT``, collision-free.
+
+        Args:
+            state: The world (object poses, gripper opening).
+            X_WT: Target pose of the tool frame.
+            rng: Source of restart seeds.
+            held: An object carried in the gripper.
+            q_seed: First seed (the state's arm when omitted).
+            position_tol_m: Allowed position error.
+            angle_tol_rad: Allowed orientation error.
+            min_distance_m: Clearance; the settings' default when omitted, 0 to ignore.
+            free_axis_T: If given, only this tool axis must align with the same axis of
+                ``X_WT`` (rotation about it is free).
+        """
+        t0 = time.perf_counter()
+        world = self._world(state, held)
+        plant = world.plant
+        frame = plant.GetFrameByName(world.parts.robot.tcp_frame, world.parts.robot_instance)
+        bound = self.settings.min_distance_m if min_distance_m is None else min_distance_m
+        ik = InverseKinematics(plant, world.plant_context)
+        p = X_WT.translation()
+        ik.AddPositionConstraint(frame, np.zeros(3), plant.world_frame(),
+                                 p - position_tol_m, p + position_tol_m)
+        if free_axis_T is None:
+            ik.AddOrientationConstraint(plant.world_frame(), X_WT.rotation(), frame,
+                                        RotationMatrix(), angle_tol_rad)
+        else:
+            axis = np.asarray(free_axis_T, dtype=float)
+            ik.AddAngleBetweenVectorsConstraint(plant.world_frame(), X_WT.rotation() @ axis,
+                                                frame, axis, 0.0, angle_tol_rad)
+        if bound > 0:
+            ik.AddMinimumDistanceLowerBoundConstraint(bound, 0.01)
+        q_var = ik.q()
+        prog = ik.get_mutable_prog()
+        arm_idx = self._arm_indices(world)
+        q_nominal = self._q_full(world, state.q_arm, state.q_gripper)
+        # The gripper keeps its opening; only the arm moves.
+        fixed = np.setdiff1d(np.arange(plant.num_positions()), arm_idx)
+        for i in fixed:
+            prog.AddBoundingBoxConstraint(q_nominal[i], q_nominal[i], q_var[i])
+        prog.AddQuadraticErrorCost(np.eye(len(arm_idx)) * 0.01, q_nominal[arm_idx],
+                                   q_var[arm_idx])
+        lo, hi = plant.GetPositionLowerLimits()[arm_idx], plant.GetPositionUpperLimits()[arm_idx]
+        seeds = [state.q_arm if q_seed is None else q_seed]
+        seeds += [np.clip(seeds[0] + rng.normal(0, 0.6, len(arm_idx)), lo, hi)
+                  for _ in range(self.settings.ik_restarts // 2)]
+        seeds += [rng.uniform(np.maximum(lo, -np.pi), np.minimum(hi, np.pi))
+                  for _ in range(self.settings.ik_restarts - self.settings.ik_restarts // 2)]
+        solver = SnoptSolver()
+        for seed in seeds:
+            guess = q_nominal.copy()
+            guess[arm_idx] = seed
+            result = solver.Solve(prog, guess)
+            if result.is_success():
+                q = result.GetSolution(q_var)[arm_idx]
+                return IkResult(q, solve_time_s=time.perf_counter() - t0)
+        return IkResult(None, Reason.IK_FAILED,
+                        f"no collision-free IK for the tool at {np.round(p, 3).tolist()} "
+                        f"after {len(seeds)} seeds", time.perf_counter() - t0)
+
+    def plan(self, state: WorldState, q_goal: FloatArray, *, held: HeldObject | None = None,
+             q_start: FloatArray | None = None, max_duration_s: float = 6.0,
+             via: list[FloatArray] | None = None) -> MotionResult:
+        """A collision-free arm trajectory from the state's arm (or ``q_start``) to ``q_goal``.
+
+        Solves KinematicTrajectoryOptimization with duration and path-length costs,
+        position and velocity limits and minimum-distance constraints at
+        ``collision_samples`` points, warm-started from the straight line (or through
+        ``via``), then checks the result densely. A second attempt lifts the guess
+        away from the table when the first fails.
+
+        Returns:
+            An arm-only trajectory (gripper columns are appended by the skill).
+        """
+        t0 = time.perf_counter()
+        q0 = np.asarray(state.q_arm if q_start is None else q_start, dtype=float)
+        q1 = np.asarray(q_goal, dtype=float)
+        if np.max(np.abs(q1 - q0)) < 1e-4:
+            traj = JointTrajectory(np.array([0.0, 0.2]), np.vstack([q0, q1]), len(q0))
+            return MotionResult(traj, solve_time_s=time.perf_counter() - t0)
+        world = self._world(state, held)
+        guesses = [via or []]
+        if not via:
+            lifted = 0.5 * (q0 + q1)
+            lifted[1] -= 0.4  # raise the shoulder: the usual way around a table edge
+            lifted[2] += 0.3
+            guesses.append([lifted])
+        message = ""
+        for waypoints in guesses:
+            traj, message = self._solve_kto(world, state, q0, q1, waypoints, max_duration_s)
+            if traj is None:
+                continue
+            ok, why = self.check_path(state, traj, held)
+            if ok:
+                return MotionResult(traj, solve_time_s=time.perf_counter() - t0)
+            message = f"the optimised path fails the dense check: {why}"
+        return MotionResult(None, Reason.TRAJOPT_FAILED, message, time.perf_counter() - t0)
+
+    def _solve_kto(self, world: _PlanningWorld, state: WorldState, q0: FloatArray,
+                   q1: FloatArray, via: list[FloatArray], max_duration_s: float
+                   ) -> tuple[JointTrajectory | None, str]:
+        plant = world.plant
+        arm_idx = self._arm_indices(world)
+        n = plant.num_positions()
+        settings = self.settings
+        q_full0 = self._q_full(world, q0, state.q_gripper)
+        q_full1 = self._q_full(world, q1, state.q_gripper)
+        kto = KinematicTrajectoryOptimization(n, settings.control_points, 4, 2.0)
+        prog = kto.get_mutable_prog()
+        kto.AddDurationCost(1.0)
+        kto.AddPathLengthCost(1.0)
+        lo, hi = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
+        fixed = np.setdiff1d(np.arange(n), arm_idx)
+        lo, hi = lo.copy(), hi.copy()
+        lo[fixed] = hi[fixed] = q_full0[fixed]
+        kto.AddPositionBounds(lo, hi)
+        v_hi = plant.GetVelocityUpperLimits().copy()
+        # Keep well inside the limits: PD tracking lags on fast moves.
+        v_hi = 0.5 * np.where(np.isfinite(v_hi), v_hi, 1.0)
+        kto.AddVelocityBounds(-v_hi, v_hi)
+        kto.AddDurationConstraint(0.3, max_duration_s)
+        kto.AddPathPositionConstraint(q_full0, q_full0, 0.0)
+        kto.AddPathPositionConstraint(q_full1, q_full1, 1.0)
+        zeros = np.zeros(n)
+        kto.AddPathVelocityConstraint(zeros, zeros, 0.0)
+        kto.AddPathVelocityConstraint(zeros, zeros, 1.0)
+        constraint = MinimumDistanceLowerBoundConstraint(
+            plant, settings.min_distance_m, world.plant_context, None, 0.01)
+        for s in np.linspace(0.0, 1.0, settings.collision_samples)[1:-1]:
+            kto.AddPathPositionConstraint(constraint, float(s))
+        knots = [q_full0, *[self._q_full(world, v, state.q_gripper) for v in via], q_full1]
+        kto.SetInitialGuess(_guess_spline(kto, np.array(knots), 2.0))
+        options = SolverOptions()
+        solver = SnoptSolver()
+        options.SetOption(solver.solver_id(), "Time limit", settings.solve_time_limit_s)
+        options.SetOption(solver.solver_id(), "Major iterations limit", 500)
+        result = solver.Solve(prog, None, options)
+        if not result.is_success():
+            return None, (f"KinematicTrajectoryOptimization failed "
+                          f"({result.get_solution_result().name})")
+        spline = kto.ReconstructTrajectory(result)
+        T = spline.end_time()
+        times = np.linspace(0.0, T, max(8, int(T / 0.05)))
+        q_arm = np.array([spline.value(t).ravel()[arm_idx] for t in times])
+        return JointTrajectory(times, q_arm, len(arm_idx)), ""
+
+
+def _guess_spline(kto: KinematicTrajectoryOptimization, knots: FloatArray,
+                  duration: float) -> BsplineTrajectory:
+    """A B-spline through ``knots`` (rows), piecewise-linearly resampled to the control points."""
+    n_cp = kto.num_control_points()
+    s_knots = np.linspace(0.0, 1.0, len(knots))
+    s_cp = np.linspace(0.0, 1.0, n_cp)
+    control = np.column_stack([np.interp(s_cp, s_knots, knots[:, j])
+                               for j in range(knots.shape[1])]).T
+    basis = BsplineBasis(kto.basis().order(),
+                         [duration * k for k in kto.basis().knots()])
+    return BsplineTrajectory(basis, control)

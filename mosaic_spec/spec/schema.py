@@ -1,0 +1,82 @@
+"""JSON Schema export of the task language.
+
+``mosaic schema --out schemas/`` writes these files; a test fails when the
+committed copies differ from what the models generate.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel
+
+from mosaic_spec.spec.models import SkillLibrary, Task
+
+__all__ = ["SCHEMAS", "render_schemas", "write_schemas"]
+
+_BASE_URL = "https://mosaic-spec.dev/schemas"
+
+
+def _schema_of(model: type[BaseModel], file_name: str, title: str) -> Callable[[], dict[str, Any]]:
+    def build() -> dict[str, Any]:
+        schema = model.model_json_schema(by_alias=True)
+        # `extends` is resolved by the loader before validation, so the models do not
+        # have it; editors must still accept it.
+        schema.setdefault("properties", {})["extends"] = {
+            "type": "string",
+            "description": "A base document (path relative to this file) that this one "
+            "deep-merges over: mappings merge, lists and scalars replace.",
+        }
+        return {
+            "$schema": "https://json-schema.org/draft/2020-12/schema",
+            "$id": f"{_BASE_URL}/{file_name}",
+            "title": title,
+            **schema,
+        }
+
+    return build
+
+
+def _plan_schema() -> dict[str, Any]:
+    # Imported lazily: the plan model lives with the planners.
+    from mosaic_spec.plan import PlanFile
+
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": f"{_BASE_URL}/plan.schema.json",
+        "title": "mosaic-spec plan",
+        **PlanFile.model_json_schema(),
+    }
+
+
+SCHEMAS: dict[str, Callable[[], dict[str, Any]]] = {
+    "task.schema.json": _schema_of(Task, "task.schema.json", "mosaic-spec task"),
+    "skill_library.schema.json": _schema_of(
+        SkillLibrary, "skill_library.schema.json", "mosaic-spec skill library"
+    ),
+}
+"""Schema file name -> function building its content."""
+
+
+def render_schemas() -> dict[str, str]:
+    """Every schema as the exact text that is committed (sorted keys, 2-space indent)."""
+    out = {name: build() for name, build in SCHEMAS.items()}
+    try:
+        out["plan.schema.json"] = _plan_schema()
+    except ImportError:
+        pass
+    return {name: json.dumps(s, indent=2, sort_keys=True) + "\n" for name, s in out.items()}
+
+
+def write_schemas(out_dir: Path) -> list[Path]:
+    """Write every schema into a directory; returns the paths written."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for name, text in render_schemas().items():
+        path = out_dir / name
+        path.write_text(text, encoding="utf-8")
+        written.append(path)
+    return written

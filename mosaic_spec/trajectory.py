@@ -1,0 +1,113 @@
+"""``JointTrajectory``: a timed sequence of robot command vectors, plain numpy.
+
+The command vector is ``[arm joints..., gripper joints...]`` (radians, metres).
+Skills return one; rollouts interpolate it (shape-preserving cubic, which does
+not overshoot during holds) and track it with the plant's joint PD control.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from mosaic_spec.geometry import FloatArray
+
+__all__ = ["JointTrajectory", "concatenate"]
+
+
+@dataclass(frozen=True, eq=False)
+class JointTrajectory:
+    """Knots of a commanded joint trajectory.
+
+    Attributes:
+        t: Knot times in seconds from the trajectory's start, strictly increasing, shape (N,).
+        q: Command vectors at the knots, shape (N, n_cmd).
+        n_arm: How many leading entries of a command vector are arm joints.
+    """
+
+    t: FloatArray
+    q: FloatArray
+    n_arm: int
+
+    def __post_init__(self) -> None:
+        t = np.array(self.t, dtype=float)
+        q = np.array(self.q, dtype=float)
+        if t.ndim != 1 or q.ndim != 2 or q.shape[0] != t.shape[0] or t.shape[0] < 2:
+            raise ValueError(f"need N>=2 knots with t (N,) and q (N, n); got {t.shape}, {q.shape}")
+        if np.any(np.diff(t) <= 0):
+            raise ValueError("knot times must increase strictly")
+        t.setflags(write=False)
+        q.setflags(write=False)
+        object.__setattr__(self, "t", t)
+        object.__setattr__(self, "q", q)
+
+    @property
+    def duration(self) -> float:
+        """Length in seconds."""
+        return float(self.t[-1] - self.t[0])
+
+    @property
+    def start(self) -> FloatArray:
+        """First command vector."""
+        return self.q[0]
+
+    @property
+    def end(self) -> FloatArray:
+        """Last command vector."""
+        return self.q[-1]
+
+    def arm(self) -> FloatArray:
+        """Arm part of every knot, shape (N, n_arm)."""
+        return self.q[:, : self.n_arm]
+
+    def shifted(self, dt: float) -> JointTrajectory:
+        """The same knots, ``dt`` seconds later."""
+        return JointTrajectory(self.t + dt, self.q, self.n_arm)
+
+    @classmethod
+    def through(cls, waypoints: Sequence[FloatArray], durations: Sequence[float],
+                n_arm: int) -> JointTrajectory:
+        """Knots at the given waypoints, each reached ``durations[i]`` after the one before."""
+        if len(durations) != len(waypoints) - 1:
+            raise ValueError("need one duration per segment")
+        t = np.concatenate([[0.0], np.cumsum(durations)])
+        return cls(t, np.vstack(waypoints), n_arm)
+
+    def to_json(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        return {"t": self.t.round(6).tolist(), "q": self.q.round(6).tolist(), "n_arm": self.n_arm}
+
+    @classmethod
+    def from_json(cls, data: Mapping[str, Any]) -> JointTrajectory:
+        """Inverse of :meth:`to_json`."""
+        return cls(np.asarray(data["t"]), np.asarray(data["q"]), int(data["n_arm"]))
+
+
+def concatenate(parts: Iterable[JointTrajectory], pause_s: float = 0.0) -> JointTrajectory:
+    """Join trajectories end to start; knots that repeat the previous end are merged.
+
+    Args:
+        parts: Trajectories, each starting where the previous one ended.
+        pause_s: Hold added between consecutive parts, seconds.
+    """
+    times: list[FloatArray] = []
+    knots: list[FloatArray] = []
+    offset = 0.0
+    n_arm = None
+    for part in parts:
+        n_arm = part.n_arm if n_arm is None else n_arm
+        t = part.t - part.t[0] + offset
+        q = part.q
+        if times:
+            t = t + pause_s
+            if pause_s == 0.0:
+                t, q = t[1:], q[1:]
+        times.append(t)
+        knots.append(q)
+        offset = float(t[-1]) if len(t) else offset
+    if n_arm is None:
+        raise ValueError("nothing to concatenate")
+    return JointTrajectory(np.concatenate(times), np.vstack(knots), n_arm)

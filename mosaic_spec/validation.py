@@ -1,0 +1,195 @@
+"""``mosaic validate``: every check of a task, from its YAML to its compiled Drake scene.
+
+Schema errors come first; a task that fails them is not compiled. The checks
+that need Drake (penetration, joint limits, objects at rest) follow, and then
+the references to skills and planners.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from pydantic import ValidationError
+
+from mosaic_spec.errors import Issue, Location, MosaicError, SpecError
+from mosaic_spec.spec.loader import LoadedTask, load_library, load_task
+from mosaic_spec.spec.world import TaskGeometry, compile_condition
+
+__all__ = ["ValidationReport", "collect_task_files", "validate_file", "validate_paths"]
+
+
+@dataclass
+class ValidationReport:
+    """The outcome of validating one file.
+
+    Attributes:
+        path: The file.
+        kind: "task" or "library".
+        issues: Every problem found, located where possible.
+        timings: Seconds spent per stage ("load", "compile", "checks").
+    """
+
+    path: Path
+    kind: str
+    issues: list[Issue] = field(default_factory=list)
+    timings: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        """Whether nothing is wrong."""
+        return not self.issues
+
+    def to_json(self) -> dict[str, Any]:
+        """JSON-ready dict."""
+        return {"path": str(self.path), "kind": self.kind, "ok": self.ok,
+                "issues": [i.to_json() for i in self.issues],
+                "timings_s": {k: round(v, 4) for k, v in self.timings.items()}}
+
+
+def collect_task_files(paths: Iterable[Path]) -> list[Path]:
+    """The files named, and every ``*.yaml``, ``*.yml`` and ``*.yaml.j2`` under folders named."""
+    files: list[Path] = []
+    for path in paths:
+        if path.is_dir():
+            found = [p for p in sorted(path.rglob("*"))
+                     if p.is_file() and p.name.endswith((".yaml", ".yml", ".yaml.j2"))]
+            files.extend(found)
+        else:
+            files.append(path)
+    return files
+
+
+def _is_library(path: Path) -> bool:
+    if path.name.endswith(".j2"):
+        return False
+    try:
+        head = path.read_text(encoding="utf-8", errors="replace")
+    except OSError:
+        return False
+    return any(line.startswith("library:") for line in head.splitlines())
+
+
+def _located(loaded: LoadedTask, issues: Iterable[Issue]) -> list[Issue]:
+    out = []
+    for issue in issues:
+        loc = issue.location or loaded.locate(issue.key_path) or Location(str(loaded.source))
+        out.append(Issue(issue.code, issue.message, loc, issue.key_path))
+    return out
+
+
+def validate_skills(loaded: LoadedTask) -> list[Issue]:
+    """Every skill resolves to a registered type that supports its roles and params."""
+    from mosaic_spec.registry import SKILLS
+
+    issues = []
+    library = loaded.task.library()
+    for name, spec in library.skills.items():
+        base = ("skills", "skills", name)
+        try:
+            cls: Any = SKILLS.get(spec.type)
+        except MosaicError:
+            issues.append(Issue("unknown_skill_type", SKILLS.unknown_message(spec.type),
+                                key_path=(*base, "type")))
+            continue
+        for i, role in enumerate(spec.roles):
+            if role not in cls.supported_roles:
+                issues.append(Issue("unsupported_role",
+                                    f"skill '{name}' ({spec.type}) cannot be a {role}; it "
+                                    f"supports: {', '.join(cls.supported_roles)}",
+                                    key_path=(*base, "roles", i)))
+        try:
+            cls.Params.model_validate(spec.params)
+        except ValidationError as exc:
+            for err in exc.errors():
+                loc = tuple(err["loc"])
+                issues.append(Issue("invalid_params",
+                                    f"skills.{name}.params{'.' if loc else ''}"
+                                    f"{'.'.join(str(p) for p in loc)}: {err['msg']}",
+                                    key_path=(*base, "params", *loc)))
+    return issues
+
+
+def validate_planner(loaded: LoadedTask) -> list[Issue]:
+    """The planner algorithm is registered and its options are valid."""
+    from mosaic_spec.registry import PLANNERS
+
+    planner = loaded.task.planner
+    try:
+        cls: Any = PLANNERS.get(planner.algorithm)
+    except MosaicError:
+        return [Issue("unknown_planner", PLANNERS.unknown_message(planner.algorithm),
+                      key_path=("planner", "algorithm"))]
+    try:
+        cls.Options.model_validate(planner.options)
+    except ValidationError as exc:
+        return [Issue("invalid_options", f"planner.options: {e['msg']}",
+                      key_path=("planner", "options", *e["loc"])) for e in exc.errors()]
+    return []
+
+
+def validate_task(loaded: LoadedTask, *, scene_checks: bool = True,
+                  timings: dict[str, float] | None = None) -> list[Issue]:
+    """Every check of a loaded task after its schema; issues are located."""
+    timings = timings if timings is not None else {}
+    try:
+        geometry = TaskGeometry.from_task(loaded.task)
+        compile_condition(loaded.task.goal, geometry)
+    except SpecError as exc:
+        return _located(loaded, exc.issues)
+    issues = validate_skills(loaded) + validate_planner(loaded)
+    if scene_checks:
+        t0 = time.perf_counter()
+        from mosaic_spec.scene.checks import (
+            check_home_configuration,
+            check_objects_at_rest,
+            check_start_penetration,
+        )
+        from mosaic_spec.scene.compiler import compile_scene
+        from mosaic_spec.sim.rollout import Simulation
+
+        scene = compile_scene(loaded, geometry)
+        timings["compile"] = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        start = scene.start_state()
+        issues += check_home_configuration(scene)
+        penetration = check_start_penetration(scene, start)
+        issues += penetration
+        if not penetration:
+            sim = Simulation(scene)
+            issues += check_objects_at_rest(scene, start,
+                                            lambda s, d: sim.hold(s, d).end)
+        timings["checks"] = time.perf_counter() - t0
+    return _located(loaded, issues)
+
+
+def validate_file(path: Path, *, variables: Mapping[str, str] | None = None,
+                  allow_outside: bool = False, scene_checks: bool = True) -> ValidationReport:
+    """Validate one task or skill-library file; never raises for a bad spec."""
+    kind = "library" if _is_library(path) else "task"
+    report = ValidationReport(path, kind)
+    t0 = time.perf_counter()
+    try:
+        if kind == "library":
+            load_library(path, allow_outside=allow_outside)
+            report.timings["load"] = time.perf_counter() - t0
+            return report
+        loaded = load_task(path, variables=variables, allow_outside=allow_outside)
+    except SpecError as exc:
+        report.issues = list(exc.issues) or [Issue("invalid", str(exc), Location(str(path)))]
+        return report
+    report.timings["load"] = time.perf_counter() - t0
+    try:
+        report.issues = validate_task(loaded, scene_checks=scene_checks, timings=report.timings)
+    except MosaicError as exc:
+        issues = list(exc.issues) or [Issue("scene_error", str(exc), Location(str(path)))]
+        report.issues = _located(loaded, issues)
+    return report
+
+
+def validate_paths(paths: Iterable[Path], **options: Any) -> list[ValidationReport]:
+    """Validate every task and library file named or found under the folders named."""
+    return [validate_file(p, **options) for p in collect_task_files(paths)]

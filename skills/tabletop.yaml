@@ -1,0 +1,21 @@
+# yaml-language-server: $schema=../schemas/skill_library.schema.json
+library: tabletop
+description: >
+  The paper's four-skill library for putting a plate into a bin: Push (generator and
+  connector), Pick (generator), Transport (connector) and Rearrange (connector).
+skills:
+  pick:
+    type: edge_pick
+    roles: [generator]
+    params:
+      object: plate
+      fixture: table
+      overhang_m: [0.05, 0.08]
+  transport:
+    type: transport
+    roles: [connector]
+    params:
+      object: plate
+  rearrange:
+    type: rearrange
+    roles: [connector]
