@@ -33,7 +33,7 @@ from mosaic_spec.spec.world import TaskGeometry
 from mosaic_spec.state import WorldState
 from mosaic_spec.trajectory import JointTrajectory
 
-__all__ = ["IkResult", "MotionPlanner", "MotionResult", "MotionSettings"]
+__all__ = ["IkResult", "MotionPlanner", "MotionResult", "MotionSettings", "straight_line_poses"]
 
 _log = logging.getLogger(__name__)
 
@@ -202,7 +202,7 @@ class MotionPlanner:
            held: HeldObject | None = None, q_seed: FloatArray | None = None,
            position_tol_m: float = 1e-3, angle_tol_rad: float = 0.02,
            min_distance_m: float | None = None,
-           free_axis_T: FloatArray | None = None) -> IkResult:
+           free_axis_T: FloatArray | None = None, restarts: int | None = None) -> IkResult:
         """Arm joints that put the tool frame at ``X_WT``, collision-free.
 
         Args:
@@ -216,6 +216,7 @@ class MotionPlanner:
             min_distance_m: Clearance; the settings' default when omitted, 0 to ignore.
             free_axis_T: If given, only this tool axis must align with the same axis of
                 ``X_WT`` (rotation about it is free).
+            restarts: Random restarts after the seeded attempt (the settings' by default).
         """
         t0 = time.perf_counter()
         world = self._world(state, held)
@@ -238,7 +239,8 @@ class MotionPlanner:
         q_var = ik.q()
         prog = ik.get_mutable_prog()
         arm_idx = self._arm_indices(world)
-        q_nominal = self._q_full(world, state.q_arm, state.q_gripper)
+        q_nominal = self._q_full(world, state.q_arm if q_seed is None else q_seed,
+                                 state.q_gripper)
         # The gripper keeps its opening; only the arm moves.
         fixed = np.setdiff1d(np.arange(plant.num_positions()), arm_idx)
         for i in fixed:
@@ -246,11 +248,12 @@ class MotionPlanner:
         prog.AddQuadraticErrorCost(np.eye(len(arm_idx)) * 0.01, q_nominal[arm_idx],
                                    q_var[arm_idx])
         lo, hi = plant.GetPositionLowerLimits()[arm_idx], plant.GetPositionUpperLimits()[arm_idx]
+        n_restarts = self.settings.ik_restarts if restarts is None else restarts
         seeds = [state.q_arm if q_seed is None else q_seed]
         seeds += [np.clip(seeds[0] + rng.normal(0, 0.6, len(arm_idx)), lo, hi)
-                  for _ in range(self.settings.ik_restarts // 2)]
+                  for _ in range(n_restarts // 2)]
         seeds += [rng.uniform(np.maximum(lo, -np.pi), np.minimum(hi, np.pi))
-                  for _ in range(self.settings.ik_restarts - self.settings.ik_restarts // 2)]
+                  for _ in range(n_restarts - n_restarts // 2)]
         solver = SnoptSolver()
         for seed in seeds:
             guess = q_nominal.copy()
@@ -262,6 +265,41 @@ class MotionPlanner:
         return IkResult(None, Reason.IK_FAILED,
                         f"no collision-free IK for the tool at {np.round(p, 3).tolist()} "
                         f"after {len(seeds)} seeds", time.perf_counter() - t0)
+
+    def cartesian(self, state: WorldState, q_start: FloatArray, X_WT_end: RigidTransform, *,
+                  held: HeldObject | None = None, steps: int = 8, speed_m_s: float = 0.05,
+                  min_distance_m: float = 0.0) -> MotionResult:
+        """A straight tool-frame line from the tool pose at ``q_start`` to ``X_WT_end``.
+
+        IK is solved point by point, each warm-started from the previous one (about
+        50 ms for 30 points in drake-notes); joints may not jump between points.
+        """
+        t0 = time.perf_counter()
+        X_start = self.tool_pose(state, q_start)
+        poses = straight_line_poses(X_start, X_WT_end, steps)
+        rng = np.random.default_rng(0)  # deterministic: restarts are not used along a line
+        q_prev = np.asarray(q_start, dtype=float)
+        knots = [q_prev]
+        for X in poses:
+            answer = self.ik(state, X, rng, held=held, q_seed=q_prev, min_distance_m=min_distance_m,
+                             restarts=0)
+            if answer.q_arm is None:
+                return MotionResult(None, Reason.IK_FAILED,
+                                    f"the straight tool path breaks off at "
+                                    f"{np.round(X.translation(), 3).tolist()}: {answer.message}",
+                                    time.perf_counter() - t0)
+            if np.max(np.abs(answer.q_arm - q_prev)) > 0.5:
+                return MotionResult(None, Reason.IK_FAILED,
+                                    "the straight tool path needs a joint to flip "
+                                    f"({np.max(np.abs(answer.q_arm - q_prev)):.2f} rad in one step)",
+                                    time.perf_counter() - t0)
+            knots.append(answer.q_arm)
+            q_prev = answer.q_arm
+        length = float(np.linalg.norm(X_WT_end.translation() - X_start.translation()))
+        duration = max(0.3, length / speed_m_s)
+        times = np.linspace(0.0, duration, len(knots))
+        return MotionResult(JointTrajectory(times, np.array(knots), len(q_prev)),
+                            solve_time_s=time.perf_counter() - t0)
 
     def plan(self, state: WorldState, q_goal: FloatArray, *, held: HeldObject | None = None,
              q_start: FloatArray | None = None, max_duration_s: float = 6.0,
@@ -361,3 +399,15 @@ def _guess_spline(kto: KinematicTrajectoryOptimization, knots: FloatArray,
     basis = BsplineBasis(kto.basis().order(),
                          [duration * k for k in kto.basis().knots()])
     return BsplineTrajectory(basis, control)
+
+
+def straight_line_poses(X_start: RigidTransform, X_end: RigidTransform,
+                        steps: int) -> list[RigidTransform]:
+    """Tool poses along the straight line from ``X_start`` to ``X_end`` (orientation slerped)."""
+    q0 = X_start.rotation().ToQuaternion()
+    q1 = X_end.rotation().ToQuaternion()
+    poses = []
+    for s in np.linspace(0.0, 1.0, steps + 1)[1:]:
+        p = (1 - s) * X_start.translation() + s * X_end.translation()
+        poses.append(RigidTransform(RotationMatrix(q0.slerp(s, q1)), p))
+    return poses

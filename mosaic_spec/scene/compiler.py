@@ -121,7 +121,8 @@ class PlantParts:
     geometry_owner: dict[GeometryId, str] = field(default_factory=dict)
 
 
-def _shape_of(body: Body, source: LoadedTask | None) -> list[tuple[RigidTransform, Shape]]:
+def _shape_of(body: Body, source: LoadedTask | None,
+              key_path: tuple[str, ...] = ()) -> list[tuple[RigidTransform, Shape]]:
     """The Drake shapes of a spec body, each with its pose in the body frame."""
     if body.box is not None:
         return [(RigidTransform(), Box(*body.box))]
@@ -144,7 +145,7 @@ def _shape_of(body: Body, source: LoadedTask | None) -> list[tuple[RigidTransfor
     assert body.mesh is not None
     if source is None:
         raise SceneError(f"mesh {body.mesh.file!r} needs the task's source to resolve")
-    path = source.resolve(body.mesh.file)
+    path = source.resolve(body.mesh.file, key_path=(*key_path, "mesh", "file"))
     return [(RigidTransform(), Convex(str(path), body.mesh.scale))]
 
 
@@ -184,8 +185,8 @@ def _proximity(friction: float, physics: PhysicsConfig) -> ProximityProperties:
 
 def _register(plant: MultibodyPlant, rb: RigidBody, X_BF: RigidTransform, name: str, body: Body,
               physics: PhysicsConfig, source: LoadedTask | None,
-              owner: dict[GeometryId, str]) -> None:
-    for k, (X_FG, shape) in enumerate(_shape_of(body, source)):
+              owner: dict[GeometryId, str], key_path: tuple[str, ...]) -> None:
+    for k, (X_FG, shape) in enumerate(_shape_of(body, source, key_path)):
         X_BG = X_BF @ X_FG
         geom_name = f"{name}::{k}"
         gid = plant.RegisterCollisionGeometry(rb, X_BG, shape, geom_name,
@@ -239,13 +240,14 @@ def _populate(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGeometr
     # dozens of bodies would only add joints for Drake to skip.
     for name, fixture in task.scene.fixtures.items():
         _register(plant, plant.world_body(), pose_to_rigid_transform(geometry.X_WF[name]),
-                  name, fixture, physics, loaded, owner)
+                  name, fixture, physics, loaded, owner, ("scene", "fixtures", name))
 
     object_bodies: dict[str, RigidBody] = {}
     for name, obj in task.scene.objects.items():
         instance = plant.AddModelInstance(f"object_{name}")
         rb = plant.AddRigidBody(name, instance, _spatial_inertia(obj))
-        _register(plant, rb, RigidTransform(), name, obj, physics, loaded, owner)
+        _register(plant, rb, RigidTransform(), name, obj, physics, loaded, owner,
+                  ("scene", "objects", name))
         object_bodies[name] = rb
         if held is not None and held.name == name:
             plant.WeldFrames(plant.GetFrameByName(robot.tcp_frame, robot_instance),

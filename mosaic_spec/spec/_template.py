@@ -34,6 +34,13 @@ _TEMPLATE_FILENAME = "<template>"
 _UNDEFINED_RE = re.compile(r"'([A-Za-z_][A-Za-z0-9_]*)' is undefined")
 
 
+class _Undefined(StrictUndefined):
+    """StrictUndefined that also fails as an index, so ``range(n)`` names a missing ``n``."""
+
+    __slots__ = ()
+    __index__ = StrictUndefined._fail_with_undefined_error
+
+
 class _Environment(ImmutableSandboxedEnvironment):
     """The sandbox, also capping ``*`` and ``**`` so that ``'a' * 10**12`` cannot exhaust memory."""
 
@@ -119,7 +126,7 @@ def render_template(source: str, file: str, variables: Mapping[str, str]) -> tup
         SpecError: ``template_syntax``, ``template_unsafe`` or ``template_error``.
     """
     environment = _Environment(
-        undefined=StrictUndefined,
+        undefined=_Undefined,
         autoescape=False,
         keep_trailing_newline=True,
         trim_blocks=True,
@@ -149,7 +156,8 @@ def render_template(source: str, file: str, variables: Mapping[str, str]) -> tup
             ]
         )
 
-    unused = sorted(set(variables) - meta.find_undeclared_variables(tree))
+    named = meta.find_undeclared_variables(tree)
+    unused = sorted(set(variables) - named)
     if unused:
         _log.warning("%s does not use the --set variable(s) %s", file, ", ".join(unused))
 
@@ -193,10 +201,10 @@ def render_template(source: str, file: str, variables: Mapping[str, str]) -> tup
     except Exception as error:
         # A template is the task author's code: whatever it raises is a mistake in the task.
         line = _template_line(error)
-        raise SpecError.single(
-            "template_error",
-            f"the template failed: {type(error).__name__}: {error}",
-            Location(file, line, 1),
-        ) from error
+        message = f"the template failed: {type(error).__name__}: {error}; fix the expression there"
+        missing = sorted(named - set(variables) - set(environment.globals))
+        if missing:
+            message += f" (it names {', '.join(missing)}, which no --set gives)"
+        raise SpecError.single("template_error", message, Location(file, line, 1)) from error
     text = "".join(parts)
     return text, _lines_may_differ(source, text)

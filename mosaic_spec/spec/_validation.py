@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import difflib
 import inspect
+import re
 import types
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -46,6 +47,8 @@ _SHAPE_ERRORS = frozenset(
     }
 )
 
+_SENTENCE_END = re.compile(r"\.\s+(?=[A-Z])")
+
 _BOUNDS = {
     "greater_than": ("gt", "greater than"),
     "greater_than_equal": ("ge", "at least"),
@@ -72,7 +75,7 @@ class _Walk:
     """Type the last segment of ``path`` was looked up in (a model for a key)."""
     final: Any = None
     """Type the value at ``path`` should have; None when unknown."""
-    field: FieldInfo | None = None
+    field_info: FieldInfo | None = None
     """Model field at ``path``, when ``path`` ends at one."""
     choices: list[_Choice] = field(default_factory=list)
 
@@ -166,16 +169,16 @@ def _walk(root: type[BaseModel], loc: Sequence[str | int]) -> _Walk:
                 result.choices.append(_Choice(tuple(path), str(segment), current))
             current = member
             continue
-        result.field = None
+        result.field_info = None
         result.container = core
         if segment == "[key]":
             continue
         path.append(segment)
         origin = get_origin(core)
         args = get_args(core)
-        if _is_model(core):
+        if core is not None and _is_model(core):
             info = _model_field(core, segment)
-            result.field = info
+            result.field_info = info
             current = info.annotation if info is not None else None
         elif origin is dict:
             current = args[1] if len(args) == 2 else None
@@ -197,12 +200,10 @@ def _walk(root: type[BaseModel], loc: Sequence[str | int]) -> _Walk:
 
 def _value_at(data: Any, path: KeyPath) -> Any:
     for part in path:
-        if isinstance(data, dict) and part in data:
-            data = data[part]
-        elif isinstance(data, list) and isinstance(part, int) and 0 <= part < len(data):
-            data = data[part]
-        else:
+        in_list = isinstance(data, list) and isinstance(part, int) and 0 <= part < len(data)
+        if not (in_list or (isinstance(data, dict) and part in data)):
             return _MISSING
+        data = data[part]
     return data
 
 
@@ -224,6 +225,8 @@ def describe_value(value: Any) -> str:
         keys = ", ".join(str(k) for k in list(value)[:5]) + (", ..." if len(value) > 5 else "")
         return f"a mapping with keys {keys}"
     if isinstance(value, list):
+        if not value:
+            return "an empty list"
         return f"a list of {len(value)} item{'s' if len(value) != 1 else ''}"
     return type(value).__name__
 
@@ -272,9 +275,11 @@ def describe_type(annotation: Any) -> str:
 
 
 def _describe_field(info: FieldInfo | None) -> str:
+    """The first sentence of a field's docstring, in parentheses, or nothing."""
     if info is None or not info.description:
         return ""
-    return " (" + " ".join(info.description.split()).rstrip(".") + ")"
+    text = " ".join(info.description.split())
+    return " (" + _SENTENCE_END.split(text, maxsplit=1)[0].rstrip(".") + ")"
 
 
 def _is_shallow(problem: _Problem, prefix: KeyPath) -> bool:
@@ -360,7 +365,7 @@ class _Translator:
             return Issue(
                 "invalid_value",
                 f"{self.where(path)}: must be {words} {context.get(name)}, got "
-                f"{describe_value(value)}{_describe_field(walk.field)}",
+                f"{describe_value(value)}{_describe_field(walk.field_info)}",
                 self.locate_value(path),
                 path,
             )
@@ -368,12 +373,12 @@ class _Translator:
             return Issue(
                 "invalid_value",
                 f"{self.where(path)}: {describe_value(value)} does not match the pattern "
-                f"{context.get('pattern')}{_describe_field(walk.field)}",
+                f"{context.get('pattern')}{_describe_field(walk.field_info)}",
                 self.locate_value(path),
                 path,
             )
         if kind.endswith("_type") or kind in _SHAPE_ERRORS:
-            return self._wrong_type(path, walk.final, value, kind)
+            return self._wrong_type(path, walk.final, value, kind, walk.field_info)
         message = error["msg"]
         return Issue(
             "invalid_value",
@@ -382,9 +387,18 @@ class _Translator:
             path,
         )
 
-    def _wrong_type(self, path: KeyPath, final: Any, value: Any, kind: str = "") -> Issue:
+    def _wrong_type(
+        self,
+        path: KeyPath,
+        final: Any,
+        value: Any,
+        kind: str = "",
+        field_info: FieldInfo | None = None,
+    ) -> Issue:
         expected = "a whole number" if kind == "int_from_float" else describe_type(final)
         message = f"{self.where(path)}: expected {expected}, got {describe_value(value)}"
+        if field_info is not None:
+            message += _describe_field(field_info)
         core, _ = _unwrap(final) if final is not None else (None, None)
         if get_origin(core) is Literal and isinstance(value, str):
             words = [a for a in get_args(core) if isinstance(a, str)]
@@ -425,7 +439,7 @@ class _Translator:
         return Issue(
             "missing_field",
             f"missing required key '{path[-1]}' in {self.where(parent)}"
-            f"{_describe_field(walk.field)}",
+            f"{_describe_field(walk.field_info)}",
             self.locate_key(parent),
             path,
         )
@@ -480,7 +494,7 @@ class _Translator:
         return Issue(
             "invalid_value",
             f"{self.where(path)}: needs {words} {bound} {noun}, got "
-            f"{describe_value(value)}{_describe_field(walk.field)}",
+            f"{describe_value(value)}{_describe_field(walk.field_info)}",
             self.locate_value(path),
             path,
         )

@@ -62,6 +62,8 @@ _SYNTAX_HINTS = {
     "found undefined alias": "define the anchor (&name) before the alias (*name) uses it",
     "expected a single document in the stream": "a task file holds one document; remove '---'",
     "found unexpected end of stream": "a quote or bracket is not closed",
+    "expected ',' or ']', but got '<stream end>'": "close the list with ']'",
+    "expected ',' or '}', but got '<stream end>'": "close the mapping with '}'",
 }
 
 
@@ -169,7 +171,8 @@ class _Builder:
                 if node.tag != _SEQ:
                     self._forbidden(node, path)
                     return None
-                return [self.build(item, (*path, i), depth + 1) for i, item in enumerate(node.value)]
+                items = enumerate(node.value)
+                return [self.build(item, (*path, i), depth + 1) for i, item in items]
             if isinstance(node, MappingNode):
                 if node.tag != _MAP:
                     self._forbidden(node, path)
@@ -263,7 +266,8 @@ class _Builder:
         first_line: dict[str, int] = {}
         merges: list[Node] = []
         for key_node, value_node in node.value:
-            if isinstance(key_node, ScalarNode) and key_node.tag == _PLAIN and key_node.value == "<<":
+            plain = isinstance(key_node, ScalarNode) and key_node.tag == _PLAIN
+            if plain and key_node.value == "<<":
                 merges.append(value_node)
                 continue
             key = self._key(key_node, path)

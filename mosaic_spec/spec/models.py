@@ -224,7 +224,7 @@ class RobotSpec(_Spec):
     home_deg: tuple[float, ...] = (0.0, -90.0, 90.0, -90.0, -90.0, 0.0)
     """Arm joint positions at home, in degrees, one per arm joint."""
     gripper_open_m: Annotated[float, Field(ge=0)] = 0.04
-    """Opening of each jaw at home, in metres from the centre (the shipped gripper opens to 0.05)."""
+    """Opening of each jaw at home, metres from the centre (the shipped gripper opens to 0.05)."""
 
     @model_validator(mode="after")
     def _one_source(self) -> RobotSpec:
@@ -314,7 +314,7 @@ class SkillLibrary(_Spec):
     """Name of the library."""
     description: str = ""
     """What the library is for."""
-    skills: dict[str, SkillSpec]
+    skills: dict[str, SkillSpec] = Field(min_length=1)
     """Skills by the name plans refer to them by."""
 
 

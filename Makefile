@@ -1,0 +1,39 @@
+# Two entry points do all the set-up on a fresh machine:
+#   make solve   install, then plan scenario (a)
+#   make test    install, then run the test suite (what CI runs)
+PY      ?= python3.11
+VENV    ?= .venv
+BIN     := $(VENV)/bin
+STAMP   := $(VENV)/.installed
+
+.PHONY: setup solve validate test lint bench clean
+
+$(STAMP): pyproject.toml
+	@command -v $(PY) >/dev/null || { echo "need $(PY) on PATH"; exit 1; }
+	$(PY) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	# The CPU wheel of torch 2.13.0 first; a plain `torch` would pull a multi-GB CUDA build.
+	$(BIN)/pip install --quiet torch==2.13.0
+	$(BIN)/pip install --quiet -e '.[dev,ray]'
+	touch $(STAMP)
+
+setup: $(STAMP)
+
+solve: $(STAMP)
+	$(BIN)/mosaic solve tasks/plate_transport.yaml --out out/plate_transport.plan.json
+
+validate: $(STAMP)
+	$(BIN)/mosaic validate tasks/ skills/
+
+test: $(STAMP)
+	$(BIN)/python -m pytest -q
+
+lint: $(STAMP)
+	$(BIN)/ruff check mosaic_spec tests
+	$(BIN)/mypy mosaic_spec
+
+bench: $(STAMP)
+	$(BIN)/python -m pytest -q -m bench
+
+clean:
+	rm -rf $(VENV) out .pytest_cache .mypy_cache .ruff_cache

@@ -1,0 +1,162 @@
+"""Transport (connector): carry a held object to a target and release it there.
+
+Physically: from a state in which the gripper holds the object, a
+KinematicTrajectoryOptimization motion carries it (the object is welded to the
+tool frame in the planning plant, so its collisions count) to a release pose
+above the target, the jaws open, the object drops the last few centimetres,
+and the arm retreats.
+
+Roles: connector. Targets: a condition (the release point is sampled inside
+the condition's region, ``params.region``) or a world state (released just
+above the object's pose in it).
+
+Reasons it returns:
+    not_applicable: nothing (or something else) is held in the start state.
+    ik_failed: no collision-free release or retreat configuration.
+    trajopt_failed: no collision-free carrying motion.
+    collision: the simulated arm or the carried object hit something.
+    target_missed: after the release the target does not hold (e.g. the plate bounced out).
+"""
+
+from __future__ import annotations
+
+import time
+from typing import ClassVar
+
+import numpy as np
+from pydantic import Field
+from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+
+from mosaic_spec.reasons import Reason
+from mosaic_spec.registry import SKILLS
+from mosaic_spec.scene.compiler import HeldObject, pose_to_rigid_transform, rigid_transform_to_pose
+from mosaic_spec.sim.rollout import ContactRules
+from mosaic_spec.skills._private import CommandBuilder
+from mosaic_spec.skills.base import Connector, Role, SkillParams, SkillResult, Target, Theta
+from mosaic_spec.spec.world import CompiledCondition
+from mosaic_spec.state import WorldState, state_distance
+
+__all__ = ["Transport", "TransportParams"]
+
+
+class TransportParams(SkillParams):
+    """Parameters of ``transport``."""
+
+    object: str = "plate"
+    """The object carried."""
+    region: str = "bin_interior"
+    """Region in which release points are sampled when the target is a condition."""
+    release_height_m: tuple[float, float] = (0.06, 0.1)
+    """Range of the object's height above the region's floor at release, metres."""
+    region_margin_m: float = Field(0.08, ge=0)
+    """Release points keep this far from the region's sides, metres."""
+    retreat_m: float = Field(0.12, gt=0)
+    """Distance the tool backs off along its approach axis after the release, metres."""
+    match_tolerance_m: float = Field(0.03, gt=0)
+    """For a world-state target: how close the object must land, metres."""
+
+
+@SKILLS.register("transport")
+class Transport(Connector):
+    """Carry a held object along a collision-free motion and release it at a target."""
+
+    Params: ClassVar[type[SkillParams]] = TransportParams
+    supported_roles: ClassVar[tuple[Role, ...]] = ("connector",)
+
+    @property
+    def p(self) -> TransportParams:
+        """Typed parameters."""
+        assert isinstance(self.params, TransportParams)
+        return self.params
+
+    def sample_theta(self, rng: np.random.Generator) -> Theta:
+        """Release point within the region (fractions), height, and yaw of the object."""
+        return {"u": float(rng.uniform()), "v": float(rng.uniform()),
+                "height_m": float(rng.uniform(*self.p.release_height_m)),
+                "yaw": float(rng.uniform(-0.5, 0.5))}
+
+    def precheck(self, start: WorldState, target: Target) -> tuple[Reason, str] | None:
+        """Transport needs the object in the gripper."""
+        if start.grasped != self.p.object:
+            held = start.grasped or "nothing"
+            return (Reason.NOT_APPLICABLE,
+                    f"transport carries '{self.p.object}', but the gripper holds {held}")
+        return None
+
+    def _release_pose(self, start: WorldState, target: Target, theta: Theta) -> np.ndarray:
+        p = self.p
+        X_WO = pose_to_rigid_transform(start.X_WO[p.object])
+        if isinstance(target, WorldState):
+            goal = target.X_WO[p.object].copy()
+            goal[2] += 0.02
+            return goal
+        box = self.context.scene.geometry.regions[p.region]
+        lo = box.lo[:2] + p.region_margin_m
+        hi = np.maximum(lo, box.hi[:2] - p.region_margin_m)
+        xy = lo + np.array([theta["u"], theta["v"]]) * (hi - lo)
+        z = box.lo[2] + theta["height_m"]
+        R = RotationMatrix(RollPitchYaw(0, 0, theta["yaw"])) @ X_WO.rotation()
+        return rigid_transform_to_pose(RigidTransform(R, [xy[0], xy[1], z]))
+
+    def connect(self, start: WorldState, target: Target, theta: Theta,
+                rng: np.random.Generator) -> SkillResult:
+        """Carry the held object to the target and let go."""
+        t0 = time.perf_counter()
+        refused = self.precheck(start, target)
+        if refused is not None:
+            return SkillResult.failure(self.name, refused[0], refused[1], start, theta)
+        p, motion = self.p, self.context.motion
+        X_WT = motion.tool_pose(start)
+        X_TO = X_WT.inverse() @ pose_to_rigid_transform(start.X_WO[p.object])
+        held = HeldObject(p.object, rigid_transform_to_pose(X_TO))
+        X_WO_release = self._release_pose(start, target, theta)
+        X_WT_release = pose_to_rigid_transform(X_WO_release) @ X_TO.inverse()
+        release = motion.ik(start, X_WT_release, rng, held=held)
+        if release.q_arm is None:
+            return SkillResult.failure(self.name, Reason.IK_FAILED, f"release: {release.message}",
+                                       start, theta, time.perf_counter() - t0)
+        carry = motion.plan(start, release.q_arm, held=held)
+        if carry.trajectory is None:
+            return SkillResult.failure(self.name, Reason.TRAJOPT_FAILED,
+                                       f"carrying: {carry.message}", start, theta,
+                                       time.perf_counter() - t0)
+        dropped = start.with_objects(**{p.object: X_WO_release}).replace(grasped=None)
+        back = X_WT_release.rotation().matrix()[:, 2] * -p.retreat_m
+        X_WT_retreat = RigidTransform(X_WT_release.rotation(),
+                                      X_WT_release.translation() + back + [0, 0, 0.05])
+        retreat = motion.cartesian(dropped, release.q_arm, X_WT_retreat, speed_m_s=0.15)
+        if retreat.trajectory is None:
+            return SkillResult.failure(self.name, Reason.IK_FAILED, f"retreat: {retreat.message}",
+                                       start, theta, time.perf_counter() - t0)
+        opening = float(self.context.scene.robot.gripper_open_max_m) * 0.8
+        command = (CommandBuilder(start.q_arm, start.q_gripper)
+                   .move(carry.trajectory)
+                   .hold(0.2)
+                   .grip(opening, 0.3)
+                   .hold(0.5)
+                   .move(retreat.trajectory)
+                   .hold(0.2)
+                   .build())
+        solve_time = time.perf_counter() - t0
+        rollout = self.context.sim.run(start, command,
+                                       rules=ContactRules(robot_may_touch=(p.object,)))
+        if not rollout.ok:
+            assert rollout.reason is not None
+            return SkillResult.failure(self.name, rollout.reason, rollout.message, start, theta,
+                                       solve_time, rollout, command)
+        end = rollout.end
+        if isinstance(target, CompiledCondition):
+            if not target.holds(end):
+                return SkillResult.failure(
+                    self.name, Reason.TARGET_MISSED,
+                    f"after the release the target '{target.text}' does not hold (distance "
+                    f"{target.distance(end):.3f})", start, theta, solve_time, rollout, command)
+        else:
+            miss = float(np.linalg.norm(end.position(p.object) - target.position(p.object)))
+            if miss > p.match_tolerance_m or end.grasped != target.grasped:
+                return SkillResult.failure(
+                    self.name, Reason.TARGET_MISSED,
+                    f"'{p.object}' landed {miss * 100:.1f} cm from the target "
+                    f"(distance {state_distance(end, target):.3f})", start, theta, solve_time,
+                    rollout, command)
+        return SkillResult.success(self.name, start, command, rollout, theta, solve_time)

@@ -1,0 +1,3 @@
+# expect: not_a_mapping 2:1
+- name: a_list
+- scene: {}
