@@ -9,7 +9,7 @@ description: >
 scene:
   robot:
     model: ur10e_gripper
-    base: {xyz: [0.0, 0.0, 0.75]}            # on the pedestal, level with the table top
+    base: {xyz: [0.0, 0.0, 0.75], rpy_deg: [0, 0, 180]}  # on the pedestal, facing the table
     home_deg: [0, -90, 90, -90, -90, 0]
   fixtures:
     pedestal:

@@ -157,6 +157,16 @@ class MotionPlanner:
 
     # -- queries --------------------------------------------------------------------------
 
+    def base_position(self) -> FloatArray:
+        """World position of the robot's base, metres."""
+        world = next(iter(self._cache.values()), None)
+        if world is None:
+            world = self._world(WorldState(np.zeros(0), np.zeros(0),
+                                           dict(self.geometry.X_WO_start)), None)
+        frame = world.plant.GetFrameByName(world.parts.robot.base_link,
+                                           world.parts.robot_instance)
+        return np.asarray(frame.CalcPoseInWorld(world.plant_context).translation())
+
     def tool_pose(self, state: WorldState, q_arm: FloatArray | None = None) -> RigidTransform:
         """World pose of the tool (tcp) frame at ``q_arm`` (``state``'s arm by default)."""
         world = self._world(state, None)
@@ -255,12 +265,16 @@ class MotionPlanner:
         seeds += [rng.uniform(np.maximum(lo, -np.pi), np.minimum(hi, np.pi))
                   for _ in range(n_restarts - n_restarts // 2)]
         solver = SnoptSolver()
+        options = SolverOptions()
+        # An infeasible IK can run for a second; a feasible one converges in ~3 ms.
+        options.SetOption(solver.solver_id(), "Major iterations limit", 150)
+        options.SetOption(solver.solver_id(), "Time limit", 0.25)
         for seed in seeds:
             guess = q_nominal.copy()
             guess[arm_idx] = seed
-            result = solver.Solve(prog, guess)
+            result = solver.Solve(prog, guess, options)
             if result.is_success():
-                q = result.GetSolution(q_var)[arm_idx]
+                q = _nearest_equivalent(result.GetSolution(q_var)[arm_idx], seeds[0], lo, hi)
                 return IkResult(q, solve_time_s=time.perf_counter() - t0)
         return IkResult(None, Reason.IK_FAILED,
                         f"no collision-free IK for the tool at {np.round(p, 3).tolist()} "
@@ -386,6 +400,23 @@ class MotionPlanner:
         times = np.linspace(0.0, T, max(8, int(T / 0.05)))
         q_arm = np.array([spline.value(t).ravel()[arm_idx] for t in times])
         return JointTrajectory(times, q_arm, len(arm_idx)), ""
+
+
+def _nearest_equivalent(q: FloatArray, ref: FloatArray, lo: FloatArray, hi: FloatArray
+                        ) -> FloatArray:
+    """Each revolute angle shifted by whole turns to lie closest to ``ref``, within limits.
+
+    UR joints turn +-2 pi, so IK may return a wrist 2 pi away from where it is;
+    the optimiser then has to unwind a full turn, and mostly fails (measured: a
+    transport failed at 2 s, and solved in 0.29 s once unwrapped).
+    """
+    out = np.array(q, dtype=float)
+    for i in range(len(out)):
+        turns = np.round((ref[i] - out[i]) / (2 * np.pi))
+        candidate = out[i] + 2 * np.pi * turns
+        if lo[i] <= candidate <= hi[i]:
+            out[i] = candidate
+    return out
 
 
 def _guess_spline(kto: KinematicTrajectoryOptimization, knots: FloatArray,

@@ -16,6 +16,7 @@ from functools import cached_property
 import numpy as np
 import yaml
 from pydrake.geometry import (
+    AddContactMaterial,
     Box,
     Capsule,
     CollisionFilterDeclaration,
@@ -36,13 +37,13 @@ from pydrake.geometry import (
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.parsing import LoadModelDirectivesFromString, Parser, ProcessModelDirectives
 from pydrake.multibody.plant import (
-    AddContactMaterial,
     AddMultibodyPlant,
     CoulombFriction,
     MultibodyPlant,
     MultibodyPlantConfig,
 )
 from pydrake.multibody.tree import (
+    JointActuatorIndex,
     ModelInstanceIndex,
     PdControllerGains,
     RigidBody,
@@ -149,6 +150,31 @@ def _shape_of(body: Body, source: LoadedTask | None,
     return [(RigidTransform(), Convex(str(path), body.mesh.scale))]
 
 
+def _support_spheres(body: Body) -> list[tuple[RigidTransform, Shape]]:
+    """Small spheres flush with the rims of a free body's flat faces.
+
+    Point contact between two flat faces yields a single contact point, so a
+    plate resting on the table balances on one point and slides off an edge it
+    overhangs (measured: 3 cm in 0.2 s at 6 cm overhang). Spheres at the rims
+    of the faces give it a stable ring of contacts (0.3 mm in 0.2 s). They are
+    flush, not proud: 0.5 mm proud made the resting plate pop and slide 1.7 cm.
+    """
+    proud = 0.0
+    if body.cylinder is not None:
+        r, h = body.cylinder.radius, body.cylinder.length
+        ring = [(0.9 * r * np.cos(a), 0.9 * r * np.sin(a))
+                for a in np.linspace(0, 2 * np.pi, 8, endpoint=False)]
+    elif body.box is not None:
+        sx, sy, h = body.box
+        ring = [(0.45 * sx * i, 0.45 * sy * j) for i in (-1, 1) for j in (-1, 1)]
+    else:
+        return []
+    radius = min(0.004, h / 4)
+    z = h / 2 - radius + proud
+    return [(RigidTransform([x, y, side * z]), Sphere(radius))
+            for x, y in ring for side in (-1, 1)]
+
+
 def _spatial_inertia(obj: ObjectSpec) -> SpatialInertia:
     m = obj.mass
     if obj.inertia is not None:
@@ -220,7 +246,8 @@ def _populate(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGeometr
     sg_config.default_proximity_properties.hunt_crossley_dissipation = (
         physics.hunt_crossley_dissipation
     )
-    plant, scene_graph = AddMultibodyPlant(plant_config, sg_config, builder)
+    plant, scene_graph = AddMultibodyPlant(plant_config=plant_config,
+                                           scene_graph_config=sg_config, builder=builder)
     parser = Parser(plant)
 
     robot_spec = task.scene.robot
@@ -248,6 +275,10 @@ def _populate(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGeometr
         rb = plant.AddRigidBody(name, instance, _spatial_inertia(obj))
         _register(plant, rb, RigidTransform(), name, obj, physics, loaded, owner,
                   ("scene", "objects", name))
+        for k, (X_BG, sphere) in enumerate(_support_spheres(obj)):
+            gid = plant.RegisterCollisionGeometry(rb, X_BG, sphere, f"{name}::support{k}",
+                                                  _proximity(obj.friction, physics))
+            owner[gid] = name
         object_bodies[name] = rb
         if held is not None and held.name == name:
             plant.WeldFrames(plant.GetFrameByName(robot.tcp_frame, robot_instance),
@@ -292,8 +323,11 @@ def _set_pd_gains(plant: MultibodyPlant, robot: RobotModel, instance: ModelInsta
     gains = dict(zip(robot.arm_joints, zip(robot.arm_kp, robot.arm_kd, strict=True), strict=True))
     for joint_name in robot.gripper_joints:
         gains[joint_name] = (robot.gripper_kp, robot.gripper_kd)
-    for index in plant.GetJointActuatorIndices(instance):
-        actuator = plant.get_joint_actuator(index)
+    # GetJointActuatorIndices(instance) is empty before Finalize, so walk them all.
+    for i in range(plant.num_actuators()):
+        actuator = plant.get_joint_actuator(JointActuatorIndex(i))
+        if actuator.model_instance() != instance:
+            continue
         kp, kd = gains[actuator.joint().name()]
         actuator.set_controller_gains(PdControllerGains(p=kp, d=kd))
 

@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Collection
+from collections.abc import Callable, Collection
 from dataclasses import dataclass, field
+from typing import cast
 
 import numpy as np
 from pydrake.multibody.plant import ContactResults
@@ -25,7 +26,7 @@ from mosaic_spec.scene.compiler import CompiledScene
 from mosaic_spec.state import WorldState
 from mosaic_spec.trajectory import JointTrajectory
 
-__all__ = ["ContactRules", "Rollout", "Simulation", "command_polynomial"]
+__all__ = ["ContactRules", "Rollout", "Simulation", "StepFn", "command_polynomial"]
 
 _log = logging.getLogger(__name__)
 
@@ -61,6 +62,9 @@ class Rollout:
         states: World states at the sample times.
         sim_time_s: Simulated seconds.
         wall_time_s: Wall-clock seconds spent simulating.
+        max_contact_force: Peak normal force per contact pair, N.
+        command: What was commanded, when the command was assembled during the rollout
+            (closed loop); None for :meth:`Simulation.run`, whose command is its input.
     """
 
     ok: bool
@@ -71,6 +75,7 @@ class Rollout:
     sim_time_s: float
     wall_time_s: float
     max_contact_force: dict[tuple[str, str], float] = field(default_factory=dict)
+    command: JointTrajectory | None = None
 
     @property
     def end(self) -> WorldState:
@@ -93,6 +98,28 @@ def command_polynomial(traj: JointTrajectory) -> PiecewisePolynomial:
         return PiecewisePolynomial.FirstOrderHold(traj.t, traj.q.T)
     return PiecewisePolynomial.CubicShapePreserving(traj.t, traj.q.T,
                                                     zero_end_point_derivatives=True)
+
+
+StepFn = Callable[[float, WorldState], JointTrajectory | None]
+"""A closed-loop controller: ``(t, state) -> next command segment``, or None to stop."""
+
+
+@dataclass
+class _Log:
+    """States recorded during one rollout and the peak force per contact pair."""
+
+    start: WorldState
+    times: list[float] = field(default_factory=lambda: [0.0])
+    states: list[WorldState] = field(default_factory=list)
+    peak: dict[tuple[str, str], float] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self.states.append(self.start)
+
+    def rollout(self, failure: tuple[Reason, str] | None, wall_time_s: float) -> Rollout:
+        reason, message = (None, "") if failure is None else failure
+        return Rollout(failure is None, reason, message, np.asarray(self.times), self.states,
+                       self.times[-1], wall_time_s, self.peak)
 
 
 class Simulation:
@@ -147,6 +174,32 @@ class Simulation:
         scene.desired_state_source.UpdateTrajectory(reordered)
         scene.feedforward_source.UpdateTrajectory(self._feedforward(poly, knots.duration))
         return poly
+
+    def _set_segment(self, traj: JointTrajectory, t0: float) -> None:
+        """Command ``traj`` (times relative to its first knot) from absolute time ``t0`` on.
+
+        First-order hold between knots, plus a final knot that holds the end still, so
+        that the desired velocity is zero once the segment runs out (a first-order hold
+        keeps its last slope beyond its end).
+        """
+        scene = self.scene
+        times = np.append(traj.t - traj.t[0] + t0, t0 + traj.duration + 1e-3)
+        knots = np.vstack([traj.q, traj.q[-1]])
+        order = scene.actuator_order
+        scene.desired_state_source.UpdateTrajectory(
+            PiecewisePolynomial.FirstOrderHold(times, knots[:, order].T))
+        plant, ctx = scene.plant, self._scratch
+        q_full = plant.GetPositions(ctx)
+        B_T = np.asarray(plant.MakeActuationMatrix()).T
+        torques = []
+        for q in knots:
+            q_full[scene.robot_position_indices] = q
+            plant.SetPositions(ctx, q_full)
+            torques.append(-(B_T @ np.asarray(plant.CalcGravityGeneralizedForces(ctx))))
+        scene.feedforward_source.UpdateTrajectory(
+            PiecewisePolynomial.FirstOrderHold(times, np.array(torques).T))
+        # The sources' outputs are cached against time: mark them stale at t0.
+        self._simulator.get_mutable_context().SetTime(t0)
 
     # -- monitors -------------------------------------------------------------------------
 
@@ -224,41 +277,112 @@ class Simulation:
         context.SetTime(0.0)
         scene.write_state(context, start)
         sim.Initialize()
-        plant_ctx = scene.plant_context(context)
-        port = scene.plant.get_contact_results_output_port()
         t_end = traj.duration + settle_s
-        times: list[float] = [0.0]
-        states: list[WorldState] = [start]
-        peak: dict[tuple[str, str], float] = {}
+        log = _Log(start)
         failure: tuple[Reason, str] | None = None
         t = 0.0
-        while t < t_end - 1e-9:
+        while t < t_end - 1e-9 and failure is None:
             t = min(t_end, t + self.sample_period_s)
-            try:
-                sim.AdvanceTo(t)
-            except RuntimeError as exc:
-                failure = (Reason.SIM_DIVERGED, f"Drake stopped at t = {t:.2f} s: {exc}")
+            failure = self._step_to(t, rules, log, wall_start, wall_time_limit_s, t_end)
+        return log.rollout(failure, time.perf_counter() - wall_start)
+
+    def run_closed_loop(self, start: WorldState, first_command: JointTrajectory,
+                        step_fn: StepFn, *, rules: ContactRules = ContactRules(),
+                        max_time_s: float = 60.0, settle_s: float = 0.2,
+                        wall_time_limit_s: float = 120.0) -> Rollout:
+        """Simulate a command that a controller extends segment by segment, without a reset.
+
+        The context is set from ``start`` once; after that the simulation only moves
+        forward. Each segment (``first_command`` and every one ``step_fn`` returns) has
+        knot times relative to the moment it takes over: its first knot, at 0, should be
+        the last command sent, so that the desired state stays continuous. Segments are
+        interpolated linearly between knots (first-order hold), so that a constant
+        velocity carries across segment boundaries; give dense knots for smooth moves.
+        When a segment ends, ``step_fn(t, state)`` receives the simulated time and the
+        world then, and returns the next segment, or None to stop, after which the last
+        command is held for ``settle_s``. The monitors are those of :meth:`run`.
+
+        Args:
+            start: The world at t = 0; the robot starts at rest at its joints.
+            first_command: The first segment.
+            step_fn: The controller, called at the end of every segment.
+            rules: Which contacts are tolerated.
+            max_time_s: Simulated-time budget; beyond it the rollout fails with
+                ``Reason.TIMEOUT`` (controllers should stop themselves well before).
+            settle_s: Time holding the last command after ``step_fn`` returned None.
+            wall_time_limit_s: Stop with ``Reason.TIMEOUT`` beyond this wall time.
+
+        Returns:
+            The rollout, with ``command`` set to every segment joined at the times they
+            took over (first-order-hold knots, absolute times).
+        """
+        scene, sim = self.scene, self._simulator
+        wall_start = time.perf_counter()
+        context = sim.get_mutable_context()
+        context.SetTime(0.0)
+        scene.write_state(context, start)
+        self._set_segment(first_command, 0.0)
+        sim.Initialize()
+        log = _Log(start)
+        knots_t: list[float] = []
+        knots_q: list[FloatArray] = []
+        segment: JointTrajectory | None = first_command
+        t = 0.0
+        failure: tuple[Reason, str] | None = None
+        stopping = False
+        while segment is not None and failure is None:
+            t0 = t
+            rel = segment.t - segment.t[0]
+            keep = slice(1, None) if knots_t else slice(None)
+            knots_t.extend((rel + t0)[keep].tolist())
+            knots_q.extend(segment.q[keep])
+            t_end = t0 + segment.duration
+            if t_end > max_time_s + 1e-9 and not stopping:
+                failure = (Reason.TIMEOUT, f"the controller ran past the simulated budget of "
+                                           f"{max_time_s:.1f} s")
                 break
-            q = scene.plant.GetPositions(plant_ctx)
-            if not np.all(np.isfinite(q)):
-                failure = (Reason.SIM_DIVERGED, f"non-finite positions at t = {t:.2f} s")
+            while t < t_end - 1e-9 and failure is None:
+                t = min(t_end, t + self.sample_period_s)
+                failure = self._step_to(t, rules, log, wall_start, wall_time_limit_s, t_end)
+            if failure is not None or stopping:
                 break
-            results = port.Eval(plant_ctx)
-            state = scene.read_state(context, grasped=self.held_object(results))
-            times.append(t)
-            states.append(state)
-            failure = self._check(rules, self._contacts(results), state, start, peak)
-            if failure is not None:
-                break
-            if time.perf_counter() - wall_start > wall_time_limit_s:
-                failure = (Reason.TIMEOUT,
-                           f"simulating took over {wall_time_limit_s:.0f} s of wall time "
-                           f"(reached t = {t:.2f} of {t_end:.2f} s)")
-                break
-        wall = time.perf_counter() - wall_start
-        ok = failure is None
-        return Rollout(ok, None if ok else failure[0], "" if ok else failure[1],
-                       np.asarray(times), states, times[-1], wall, peak)
+            segment = step_fn(t, log.states[-1])
+            if segment is None:
+                stopping = True
+                q_last = knots_q[-1]
+                segment = JointTrajectory(np.array([0.0, max(settle_s, 1e-3)]),
+                                          np.vstack([q_last, q_last]), first_command.n_arm)
+            self._set_segment(segment, t)
+        rollout = log.rollout(failure, time.perf_counter() - wall_start)
+        if len(knots_t) >= 2:
+            rollout.command = JointTrajectory(np.array(knots_t), np.array(knots_q),
+                                              first_command.n_arm)
+        return rollout
+
+    def _step_to(self, t: float, rules: ContactRules, log: _Log, wall_start: float,
+                 wall_time_limit_s: float, t_end: float) -> tuple[Reason, str] | None:
+        """Advance to ``t``, record the state and run every monitor; the failure, if any."""
+        scene, sim = self.scene, self._simulator
+        context = sim.get_mutable_context()
+        plant_ctx = scene.plant_context(context)
+        try:
+            sim.AdvanceTo(t)
+        except RuntimeError as exc:
+            return Reason.SIM_DIVERGED, f"Drake stopped at t = {t:.2f} s: {exc}"
+        q = scene.plant.GetPositions(plant_ctx)
+        if not np.all(np.isfinite(q)):
+            return Reason.SIM_DIVERGED, f"non-finite positions at t = {t:.2f} s"
+        results = cast(ContactResults,
+                       scene.plant.get_contact_results_output_port().Eval(plant_ctx))
+        state = scene.read_state(context, grasped=self.held_object(results))
+        log.times.append(t)
+        log.states.append(state)
+        failure = self._check(rules, self._contacts(results), state, log.start, log.peak)
+        if failure is None and time.perf_counter() - wall_start > wall_time_limit_s:
+            failure = (Reason.TIMEOUT,
+                       f"simulating took over {wall_time_limit_s:.0f} s of wall time "
+                       f"(reached t = {t:.2f} of {t_end:.2f} s)")
+        return failure
 
     def hold(self, start: WorldState, duration_s: float,
              rules: ContactRules = ContactRules(force_threshold_n=float("inf"))) -> Rollout:

@@ -46,8 +46,9 @@ class TransportParams(SkillParams):
     """The object carried."""
     region: str = "bin_interior"
     """Region in which release points are sampled when the target is a condition."""
-    release_height_m: tuple[float, float] = (0.06, 0.1)
-    """Range of the object's height above the region's floor at release, metres."""
+    release_above_top_m: tuple[float, float] = (0.1, 0.18)
+    """Range of the object's height above the region's top at release, metres: the jaws
+    cannot reach down into a bin past its wall, so the object drops in from above the rim."""
     region_margin_m: float = Field(0.08, ge=0)
     """Release points keep this far from the region's sides, metres."""
     retreat_m: float = Field(0.12, gt=0)
@@ -70,10 +71,11 @@ class Transport(Connector):
         return self.params
 
     def sample_theta(self, rng: np.random.Generator) -> Theta:
-        """Release point within the region (fractions), height, and yaw of the object."""
+        """Release point within the region (fractions), height, and a yaw offset of the tool
+        from pointing straight away from the robot."""
         return {"u": float(rng.uniform()), "v": float(rng.uniform()),
-                "height_m": float(rng.uniform(*self.p.release_height_m)),
-                "yaw": float(rng.uniform(-0.5, 0.5))}
+                "height_m": float(rng.uniform(*self.p.release_above_top_m)),
+                "yaw": float(rng.uniform(-0.6, 0.6))}
 
     def precheck(self, start: WorldState, target: Target) -> tuple[Reason, str] | None:
         """Transport needs the object in the gripper."""
@@ -83,7 +85,10 @@ class Transport(Connector):
                     f"transport carries '{self.p.object}', but the gripper holds {held}")
         return None
 
-    def _release_pose(self, start: WorldState, target: Target, theta: Theta) -> np.ndarray:
+    def _release_pose(self, start: WorldState, target: Target, theta: Theta,
+                      X_WT: RigidTransform) -> np.ndarray:
+        """Object pose at release: level as held, turned about the vertical so that the tool
+        points away from the robot's base (plus ``theta['yaw']``)."""
         p = self.p
         X_WO = pose_to_rigid_transform(start.X_WO[p.object])
         if isinstance(target, WorldState):
@@ -94,8 +99,12 @@ class Transport(Connector):
         lo = box.lo[:2] + p.region_margin_m
         hi = np.maximum(lo, box.hi[:2] - p.region_margin_m)
         xy = lo + np.array([theta["u"], theta["v"]]) * (hi - lo)
-        z = box.lo[2] + theta["height_m"]
-        R = RotationMatrix(RollPitchYaw(0, 0, theta["yaw"])) @ X_WO.rotation()
+        z = box.hi[2] + theta["height_m"]
+        base_xy = self.context.motion.base_position()[:2]
+        outward = np.arctan2(*(xy - base_xy)[::-1])
+        approach = X_WT.rotation().matrix()[:, 2]
+        current = np.arctan2(approach[1], approach[0])
+        R = RotationMatrix(RollPitchYaw(0, 0, outward - current + theta["yaw"])) @ X_WO.rotation()
         return rigid_transform_to_pose(RigidTransform(R, [xy[0], xy[1], z]))
 
     def connect(self, start: WorldState, target: Target, theta: Theta,
@@ -109,7 +118,7 @@ class Transport(Connector):
         X_WT = motion.tool_pose(start)
         X_TO = X_WT.inverse() @ pose_to_rigid_transform(start.X_WO[p.object])
         held = HeldObject(p.object, rigid_transform_to_pose(X_TO))
-        X_WO_release = self._release_pose(start, target, theta)
+        X_WO_release = self._release_pose(start, target, theta, X_WT)
         X_WT_release = pose_to_rigid_transform(X_WO_release) @ X_TO.inverse()
         release = motion.ik(start, X_WT_release, rng, held=held)
         if release.q_arm is None:
