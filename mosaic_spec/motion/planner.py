@@ -50,7 +50,8 @@ class MotionSettings:
             25 samples left 6 of 10 "solved" paths in collision, 50 left 1 of 10.
         check_samples: Points of the dense check after solving (300 as in drake-notes).
         control_points: B-spline control points (10 measured at 0.15 s median).
-        solve_time_limit_s: SNOPT's time limit per solve; an infeasible pair took 6-21 s.
+        major_iterations: SNOPT's major iteration limit per solve, which bounds its wall time
+            (an infeasible pair took 6-21 s in drake-notes; SNOPT here ignores a time limit).
         ik_restarts: Random restarts of IK after the seeded attempt.
     """
 
@@ -59,7 +60,7 @@ class MotionSettings:
     collision_samples: int = 50
     check_samples: int = 300
     control_points: int = 10
-    solve_time_limit_s: float = 2.0
+    major_iterations: int = 60
     ik_restarts: int = 8
 
 
@@ -211,8 +212,7 @@ class MotionPlanner:
     def ik(self, state: WorldState, X_WT: RigidTransform, rng: np.random.Generator, *,
            held: HeldObject | None = None, q_seed: FloatArray | None = None,
            position_tol_m: float = 1e-3, angle_tol_rad: float = 0.02,
-           min_distance_m: float | None = None,
-           free_axis_T: FloatArray | None = None, restarts: int | None = None) -> IkResult:
+           min_distance_m: float | None = None, restarts: int | None = None) -> IkResult:
         """Arm joints that put the tool frame at ``X_WT``, collision-free.
 
         Args:
@@ -220,13 +220,31 @@ class MotionPlanner:
             X_WT: Target pose of the tool frame.
             rng: Source of restart seeds.
             held: An object carried in the gripper.
-            q_seed: First seed (the state's arm when omitted).
+            q_seed: First seed, and the configuration the answer stays close to (the
+                state's arm when omitted).
             position_tol_m: Allowed position error.
             angle_tol_rad: Allowed orientation error.
             min_distance_m: Clearance; the settings' default when omitted, 0 to ignore.
-            free_axis_T: If given, only this tool axis must align with the same axis of
-                ``X_WT`` (rotation about it is free).
             restarts: Random restarts after the seeded attempt (the settings' by default).
+        """
+        p = X_WT.translation()
+        return self.ik_region(state, rng, p_TQ=np.zeros(3), lo_W=p - position_tol_m,
+                              hi_W=p + position_tol_m, R_WT=X_WT.rotation(),
+                              angle_tol_rad=angle_tol_rad, held=held, q_seed=q_seed,
+                              min_distance_m=min_distance_m, restarts=restarts)
+
+    def ik_region(self, state: WorldState, rng: np.random.Generator, *, p_TQ: FloatArray,
+                  lo_W: FloatArray, hi_W: FloatArray, R_WT: RotationMatrix | None = None,
+                  angle_tol_rad: float = 0.02,
+                  axis_T: FloatArray | None = None, axis_W: FloatArray | None = None,
+                  held: HeldObject | None = None, q_seed: FloatArray | None = None,
+                  min_distance_m: float | None = None, restarts: int | None = None
+                  ) -> IkResult:
+        """Arm joints that put a point Q of the tool frame inside a world box, collision-free.
+
+        The orientation is either fixed (``R_WT``, within ``angle_tol_rad``) or only one
+        tool axis is aligned with a world direction (``axis_T`` with ``axis_W``), which
+        leaves the rotation about it to the solver.
         """
         t0 = time.perf_counter()
         world = self._world(state, held)
@@ -234,16 +252,15 @@ class MotionPlanner:
         frame = plant.GetFrameByName(world.parts.robot.tcp_frame, world.parts.robot_instance)
         bound = self.settings.min_distance_m if min_distance_m is None else min_distance_m
         ik = InverseKinematics(plant, world.plant_context)
-        p = X_WT.translation()
-        ik.AddPositionConstraint(frame, np.zeros(3), plant.world_frame(),
-                                 p - position_tol_m, p + position_tol_m)
-        if free_axis_T is None:
-            ik.AddOrientationConstraint(plant.world_frame(), X_WT.rotation(), frame,
-                                        RotationMatrix(), angle_tol_rad)
-        else:
-            axis = np.asarray(free_axis_T, dtype=float)
-            ik.AddAngleBetweenVectorsConstraint(plant.world_frame(), X_WT.rotation() @ axis,
-                                                frame, axis, 0.0, angle_tol_rad)
+        ik.AddPositionConstraint(frame, np.asarray(p_TQ, dtype=float), plant.world_frame(),
+                                 np.asarray(lo_W, dtype=float), np.asarray(hi_W, dtype=float))
+        if R_WT is not None:
+            ik.AddOrientationConstraint(plant.world_frame(), R_WT, frame, RotationMatrix(),
+                                        angle_tol_rad)
+        elif axis_T is not None and axis_W is not None:
+            ik.AddAngleBetweenVectorsConstraint(plant.world_frame(), np.asarray(axis_W, float),
+                                                frame, np.asarray(axis_T, float), 0.0,
+                                                angle_tol_rad)
         if bound > 0:
             ik.AddMinimumDistanceLowerBoundConstraint(bound, 0.01)
         q_var = ik.q()
@@ -259,7 +276,7 @@ class MotionPlanner:
                                    q_var[arm_idx])
         lo, hi = plant.GetPositionLowerLimits()[arm_idx], plant.GetPositionUpperLimits()[arm_idx]
         n_restarts = self.settings.ik_restarts if restarts is None else restarts
-        seeds = [state.q_arm if q_seed is None else q_seed]
+        seeds = [q_nominal[arm_idx]]
         seeds += [np.clip(seeds[0] + rng.normal(0, 0.6, len(arm_idx)), lo, hi)
                   for _ in range(n_restarts // 2)]
         seeds += [rng.uniform(np.maximum(lo, -np.pi), np.minimum(hi, np.pi))
@@ -276,9 +293,10 @@ class MotionPlanner:
             if result.is_success():
                 q = _nearest_equivalent(result.GetSolution(q_var)[arm_idx], seeds[0], lo, hi)
                 return IkResult(q, solve_time_s=time.perf_counter() - t0)
+        centre = np.round(0.5 * (np.asarray(lo_W) + np.asarray(hi_W)), 3).tolist()
         return IkResult(None, Reason.IK_FAILED,
-                        f"no collision-free IK for the tool at {np.round(p, 3).tolist()} "
-                        f"after {len(seeds)} seeds", time.perf_counter() - t0)
+                        f"no collision-free IK for the tool at {centre} after {len(seeds)} "
+                        "seeds", time.perf_counter() - t0)
 
     def cartesian(self, state: WorldState, q_start: FloatArray, X_WT_end: RigidTransform, *,
                   held: HeldObject | None = None, steps: int = 8, speed_m_s: float = 0.05,
@@ -336,14 +354,14 @@ class MotionPlanner:
             traj = JointTrajectory(np.array([0.0, 0.2]), np.vstack([q0, q1]), len(q0))
             return MotionResult(traj, solve_time_s=time.perf_counter() - t0)
         world = self._world(state, held)
-        guesses = [via or []]
-        if not via:
-            lifted = 0.5 * (q0 + q1)
-            lifted[1] -= 0.4  # raise the shoulder: the usual way around a table edge
-            lifted[2] += 0.3
-            guesses.append([lifted])
+        guesses: list[list[FloatArray] | None] = [via or [], None]
         message = ""
         for waypoints in guesses:
+            if waypoints is None:
+                lifted = self._lifted_via(state, q0, q1, held)
+                if lifted is None:
+                    break
+                waypoints = [lifted]
             traj, message = self._solve_kto(world, state, q0, q1, waypoints, max_duration_s)
             if traj is None:
                 continue
@@ -352,6 +370,18 @@ class MotionPlanner:
                 return MotionResult(traj, solve_time_s=time.perf_counter() - t0)
             message = f"the optimised path fails the dense check: {why}"
         return MotionResult(None, Reason.TRAJOPT_FAILED, message, time.perf_counter() - t0)
+
+    def _lifted_via(self, state: WorldState, q0: FloatArray, q1: FloatArray,
+                    held: HeldObject | None) -> FloatArray | None:
+        """A configuration with the tool half-way and 20 cm higher, in between orientations:
+        a warm start for when the straight joint-space guess sweeps through the table."""
+        X0, X1 = self.tool_pose(state, q0), self.tool_pose(state, q1)
+        (X_mid,) = straight_line_poses(X0, X1, 2)[:1]
+        p = X_mid.translation() + np.array([0.0, 0.0, 0.2])
+        answer = self.ik(state, RigidTransform(X_mid.rotation(), p), np.random.default_rng(0),
+                         held=held, q_seed=0.5 * (q0 + q1), position_tol_m=0.05,
+                         angle_tol_rad=0.4, restarts=2)
+        return answer.q_arm
 
     def _solve_kto(self, world: _PlanningWorld, state: WorldState, q0: FloatArray,
                    q1: FloatArray, via: list[FloatArray], max_duration_s: float
@@ -389,8 +419,10 @@ class MotionPlanner:
         kto.SetInitialGuess(_guess_spline(kto, np.array(knots), 2.0))
         options = SolverOptions()
         solver = SnoptSolver()
-        options.SetOption(solver.solver_id(), "Time limit", settings.solve_time_limit_s)
-        options.SetOption(solver.solver_id(), "Major iterations limit", 500)
+        # This SNOPT ignores "Time limit" (measured: 7 s against a 2 s limit), so the wall
+        # time is bounded through the iteration count, at ~35 ms per major iteration.
+        options.SetOption(solver.solver_id(), "Major iterations limit",
+                          settings.major_iterations)
         result = solver.Solve(prog, None, options)
         if not result.is_success():
             return None, (f"KinematicTrajectoryOptimization failed "

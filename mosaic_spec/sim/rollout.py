@@ -134,7 +134,6 @@ class Simulation:
         self.scene = scene
         self.sample_period_s = sample_period_s
         self._simulator = Simulator(scene.diagram)
-        self._simulator.set_publish_every_time_step(False)
         self._scratch = scene.plant.CreateDefaultContext()
         plant = scene.plant
         inst = scene.parts.robot_instance

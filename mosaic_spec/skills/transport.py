@@ -25,8 +25,9 @@ from typing import ClassVar
 
 import numpy as np
 from pydantic import Field
-from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
+from pydrake.math import RigidTransform
 
+from mosaic_spec.motion.planner import IkResult
 from mosaic_spec.reasons import Reason
 from mosaic_spec.registry import SKILLS
 from mosaic_spec.scene.compiler import HeldObject, pose_to_rigid_transform, rigid_transform_to_pose
@@ -49,10 +50,10 @@ class TransportParams(SkillParams):
     release_above_top_m: tuple[float, float] = (0.1, 0.18)
     """Range of the object's height above the region's top at release, metres: the jaws
     cannot reach down into a bin past its wall, so the object drops in from above the rim."""
-    region_margin_m: float = Field(0.08, ge=0)
-    """Release points keep this far from the region's sides, metres."""
+    region_margin_m: float = Field(0.1, ge=0)
+    """The object's centre at release keeps this far from the region's sides, metres."""
     retreat_m: float = Field(0.12, gt=0)
-    """Distance the tool backs off along its approach axis after the release, metres."""
+    """Height the tool rises after the release, metres."""
     match_tolerance_m: float = Field(0.03, gt=0)
     """For a world-state target: how close the object must land, metres."""
 
@@ -71,11 +72,8 @@ class Transport(Connector):
         return self.params
 
     def sample_theta(self, rng: np.random.Generator) -> Theta:
-        """Release point within the region (fractions), height, and a yaw offset of the tool
-        from pointing straight away from the robot."""
-        return {"u": float(rng.uniform()), "v": float(rng.uniform()),
-                "height_m": float(rng.uniform(*self.p.release_above_top_m)),
-                "yaw": float(rng.uniform(-0.6, 0.6))}
+        """Height of the release above the region's top, metres."""
+        return {"height_m": float(rng.uniform(*self.p.release_above_top_m))}
 
     def precheck(self, start: WorldState, target: Target) -> tuple[Reason, str] | None:
         """Transport needs the object in the gripper."""
@@ -85,27 +83,27 @@ class Transport(Connector):
                     f"transport carries '{self.p.object}', but the gripper holds {held}")
         return None
 
-    def _release_pose(self, start: WorldState, target: Target, theta: Theta,
-                      X_WT: RigidTransform) -> np.ndarray:
-        """Object pose at release: level as held, turned about the vertical so that the tool
-        points away from the robot's base (plus ``theta['yaw']``)."""
-        p = self.p
-        X_WO = pose_to_rigid_transform(start.X_WO[p.object])
+    def _release(self, start: WorldState, target: Target, theta: Theta, held: HeldObject,
+                 rng: np.random.Generator, restarts_only: bool = False) -> IkResult:
+        """Arm joints at the release: the object level, its centre in the release box (for a
+        condition) or at the target's pose (for a state); the rotation about the vertical is
+        left to IK, which stays close to the carrying configuration."""
+        p, motion = self.p, self.context.motion
+        X_TO = pose_to_rigid_transform(held.X_TO)
         if isinstance(target, WorldState):
-            goal = target.X_WO[p.object].copy()
-            goal[2] += 0.02
-            return goal
+            X_WO = pose_to_rigid_transform(target.X_WO[p.object])
+            X_WO = RigidTransform(X_WO.rotation(), X_WO.translation() + [0, 0, 0.02])
+            return motion.ik(start, X_WO @ X_TO.inverse(), rng, held=held)
         box = self.context.scene.geometry.regions[p.region]
-        lo = box.lo[:2] + p.region_margin_m
-        hi = np.maximum(lo, box.hi[:2] - p.region_margin_m)
-        xy = lo + np.array([theta["u"], theta["v"]]) * (hi - lo)
-        z = box.hi[2] + theta["height_m"]
-        base_xy = self.context.motion.base_position()[:2]
-        outward = np.arctan2(*(xy - base_xy)[::-1])
-        approach = X_WT.rotation().matrix()[:, 2]
-        current = np.arctan2(approach[1], approach[0])
-        R = RotationMatrix(RollPitchYaw(0, 0, outward - current + theta["yaw"])) @ X_WO.rotation()
-        return rigid_transform_to_pose(RigidTransform(R, [xy[0], xy[1], z]))
+        lo = np.append(box.lo[:2] + p.region_margin_m, box.hi[2] + theta["height_m"])
+        hi = np.append(np.maximum(lo[:2], box.hi[:2] - p.region_margin_m),
+                       box.hi[2] + theta["height_m"] + 0.02)
+        seed = None
+        if restarts_only:
+            seed = start.q_arm + rng.normal(0.0, 0.8, len(start.q_arm))
+        return motion.ik_region(start, rng, p_TQ=X_TO.translation(), lo_W=lo, hi_W=hi,
+                                axis_T=X_TO.rotation().matrix()[:, 2], axis_W=[0, 0, 1.0],
+                                angle_tol_rad=0.05, held=held, q_seed=seed)
 
     def connect(self, start: WorldState, target: Target, theta: Theta,
                 rng: np.random.Generator) -> SkillResult:
@@ -118,21 +116,26 @@ class Transport(Connector):
         X_WT = motion.tool_pose(start)
         X_TO = X_WT.inverse() @ pose_to_rigid_transform(start.X_WO[p.object])
         held = HeldObject(p.object, rigid_transform_to_pose(X_TO))
-        X_WO_release = self._release_pose(start, target, theta, X_WT)
-        X_WT_release = pose_to_rigid_transform(X_WO_release) @ X_TO.inverse()
-        release = motion.ik(start, X_WT_release, rng, held=held)
+        release = self._release(start, target, theta, held, rng)
         if release.q_arm is None:
             return SkillResult.failure(self.name, Reason.IK_FAILED, f"release: {release.message}",
                                        start, theta, time.perf_counter() - t0)
         carry = motion.plan(start, release.q_arm, held=held)
         if carry.trajectory is None:
+            # A second release configuration, from a random seed, often has an easy path.
+            second = self._release(start, target, theta, held, rng, restarts_only=True)
+            if second.q_arm is not None:
+                release = second
+                carry = motion.plan(start, release.q_arm, held=held)
+        if carry.trajectory is None:
             return SkillResult.failure(self.name, Reason.TRAJOPT_FAILED,
                                        f"carrying: {carry.message}", start, theta,
                                        time.perf_counter() - t0)
+        X_WT_release = motion.tool_pose(start, release.q_arm)
+        X_WO_release = rigid_transform_to_pose(X_WT_release @ X_TO)
         dropped = start.with_objects(**{p.object: X_WO_release}).replace(grasped=None)
-        back = X_WT_release.rotation().matrix()[:, 2] * -p.retreat_m
         X_WT_retreat = RigidTransform(X_WT_release.rotation(),
-                                      X_WT_release.translation() + back + [0, 0, 0.05])
+                                      X_WT_release.translation() + [0, 0, p.retreat_m])
         retreat = motion.cartesian(dropped, release.q_arm, X_WT_retreat, speed_m_s=0.15)
         if retreat.trajectory is None:
             return SkillResult.failure(self.name, Reason.IK_FAILED, f"retreat: {retreat.message}",

@@ -13,12 +13,20 @@ linearised for small angles over a horizon of ``N`` ticks of ``dt``::
     theta[k+1] = theta[k] + dt * omega[k]
     y[k+1]     = y[k] + v * dt * theta[k]
     minimise   sum w_y y^2 + w_theta theta^2 + w_omega omega^2 + w_jerk (omega[k] - omega[k-1])^2
-    subject to |omega[k]| <= omega_max,  theta[0] = measured angle,  y[0] = 0
+    subject to |omega[k]| <= kappa_max * v,  theta[0] = measured angle,  y[0] = 0
+
+The turn rate is bounded per metre pushed (``kappa_max``), not per second: turning
+fast while the plate barely moves only drags it sideways.
 
 The line is re-drawn from the plate's current position every tick (receding
-horizon), so only the first ``omega`` is used. When the contact angle is beyond
-``reapproach_angle_deg`` or the pusher has lost the plate, the expert names the
-contact point behind the plate instead; the executor reaches it by lifting over.
+horizon), so only the first ``omega`` is used. It aims at a point ``aim_past_m``
+beyond the target along the current push direction: close to the target the
+direction to the target itself swings wildly with millimetres of offset, and
+steering after it knocked the plate sideways. When the contact angle is beyond
+``reapproach_angle_deg``, the target lies behind the push, or the pusher has lost
+the plate, the expert names the contact point behind the plate instead; the
+executor reaches it by lifting over. The expert keeps no memory: its action is a
+function of the latest observation, which is what the policy can imitate.
 """
 
 from __future__ import annotations
@@ -46,11 +54,15 @@ class ExpertConfig:
         min_speed_m_s: Slowest push; the plate stops within 1-2 mm of the pusher stopping.
         max_speed_m_s: Fastest push.
         max_step_m: Longest named move per tick, as the executor clips.
+        closing_speed_m_s: Fastest approach to the rim on top of the push speed; a
+            1.5 cm/tick approach knocked the plate 1.6 cm in one tick.
+        aim_past_m: How far past the target, along the push, the expert aims.
         push_depth_m: How far the named point lies inside the contact, for contact force.
         approach_gap_m: Gap to the rim at a (re-)approach point.
         reapproach_angle_deg: Contact angle beyond which the expert re-approaches.
         lost_contact_m: Gap to the rim beyond which the expert re-approaches.
-        max_turn_rate_rad_s: Fastest slide round the rim (0.135 m * 1.2 rad/s = 16 cm/s).
+        max_turn_per_m: Sharpest steering, rad per metre pushed (at 0.1 m/s: 1.2 rad/s, a
+            slide round the rim of 16 cm/s).
         w_lateral: Weight of lateral offset, per m^2.
         w_angle: Weight of contact angle, per rad^2.
         w_turn: Weight of turn rate, per (rad/s)^2.
@@ -64,11 +76,13 @@ class ExpertConfig:
     min_speed_m_s: float = 0.015
     max_speed_m_s: float = 0.1
     max_step_m: float = 0.015
+    closing_speed_m_s: float = 0.03
+    aim_past_m: float = 0.05
     push_depth_m: float = 0.004
     approach_gap_m: float = 0.015
     reapproach_angle_deg: float = 40.0
     lost_contact_m: float = 0.03
-    max_turn_rate_rad_s: float = 1.2
+    max_turn_per_m: float = 12.0
     w_lateral: float = 1.0e4
     w_angle: float = 10.0
     w_turn: float = 0.5
@@ -83,16 +97,18 @@ class ContactAngleMpc:
     """
 
     def __init__(self, config: ExpertConfig) -> None:
+        self.config = config
         n, dt = config.horizon, config.dt_s
         self.theta0 = cp.Parameter(name="theta0")
         self.v_dt = cp.Parameter(nonneg=True, name="v_dt")
+        self.omega_max = cp.Parameter(nonneg=True, name="omega_max")
         self.omega = cp.Variable(n, name="omega")
         theta = cp.Variable(n + 1, name="theta")
         y = cp.Variable(n + 1, name="y")
         constraints = [theta[0] == self.theta0, y[0] == 0,
                        theta[1:] == theta[:-1] + dt * self.omega,
                        y[1:] == y[:-1] + self.v_dt * theta[:-1],
-                       cp.abs(self.omega) <= config.max_turn_rate_rad_s]
+                       cp.abs(self.omega) <= self.omega_max]
         cost = (config.w_lateral * cp.sum_squares(y[1:]) + config.w_angle * cp.sum_squares(theta[1:])
                 + config.w_turn * cp.sum_squares(self.omega)
                 + config.w_jerk * cp.sum_squares(cp.diff(self.omega)))
@@ -113,7 +129,8 @@ class ContactAngleMpc:
         """
         self.theta0.value = float(theta0)
         self.v_dt.value = float(speed_m_s * dt_s)
-        self.problem.solve(solver=cp.OSQP, warm_start=True, eps_abs=1e-6, eps_rel=1e-6)
+        self.omega_max.value = float(self.config.max_turn_per_m * speed_m_s)
+        self.problem.solve(solver=cp.CLARABEL)
         if self.omega.value is None:
             return np.zeros(self.omega.shape)
         return np.asarray(self.omega.value, dtype=float)
@@ -158,16 +175,25 @@ class ScriptedExpert:
         offset = plate - pusher
         gap = float(np.linalg.norm(offset)) - c.contact_distance_m
         n = offset / max(float(np.linalg.norm(offset)), 1e-9)
-        theta = _signed_angle(u, n)
-        if gap > c.lost_contact_m or abs(theta) > math.radians(c.reapproach_angle_deg):
+        aim = to_target + c.aim_past_m * n
+        theta = _signed_angle(aim / float(np.linalg.norm(aim)), n)
+        behind = float(np.dot(to_target, n)) < 0.0
+        if (gap > c.lost_contact_m or behind
+                or abs(theta) > math.radians(c.reapproach_angle_deg)):
             return (plate - (c.contact_distance_m + c.approach_gap_m) * u)[None, :]
+        aim_dir = _rotate(n, -theta)
         speed = float(np.clip(c.speed_gain_per_s * distance, c.min_speed_m_s, c.max_speed_m_s))
         omega = self.mpc.solve(theta, speed, c.dt_s)
-        n_next = _rotate(u, theta + c.dt_s * float(omega[0]))
+        n_next = _rotate(aim_dir, theta + c.dt_s * float(omega[0]))
         plate_next = plate + speed * c.dt_s * n
         point = plate_next - (c.contact_distance_m - c.push_depth_m) * n_next
         step = point - pusher
+        closing = float(np.dot(step, n))
+        limit = (speed + c.closing_speed_m_s) * c.dt_s
+        if closing > limit:
+            step -= (closing - limit) * n
         length = float(np.linalg.norm(step))
         if length > c.max_step_m:
-            point = pusher + step * (c.max_step_m / length)
+            step *= c.max_step_m / length
+        point = pusher + step
         return point[None, :]
