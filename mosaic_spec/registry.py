@@ -108,7 +108,7 @@ class Registry(Generic[T]):
 
 SKILLS: Registry[object] = Registry(
     "skill", "mosaic_spec.skills",
-    ("mosaic_spec.skills.pick", "mosaic_spec.skills.transport",
+    ("mosaic_spec.skills.pick", "mosaic_spec.skills.transport", "mosaic_spec.skills.rearrange",
      "mosaic_spec.skills.push"),
 )
 """Skill types, by the name a library's ``type:`` uses."""

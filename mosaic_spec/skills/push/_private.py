@@ -411,8 +411,10 @@ class _Loop:
             self.reapproaches += 1
             yaw = face_yaw(point, plate_xy, 0.0)
             z_up = ex.push_z + st.lift_m
-            distance = float(np.linalg.norm(step))
-            legs = [(np.array([*self.xy_last, z_up]), 0.3),
+            # Back off before lifting: lifting off a pressed rim tipped an overhanging plate.
+            back = self.xy_last + st.backoff_m * _unit(self.xy_last - plate_xy)
+            distance = float(np.linalg.norm(point - back))
+            legs = [(np.array([*back, ex.push_z]), 0.15), (np.array([*back, z_up]), 0.3),
                     (np.array([*point, z_up]), 0.2 + distance / st.transit_speed_m_s),
                     (np.array([*point, ex.push_z]), 0.4)]
             segment = ex._move(self.world, self.q_last, legs,
