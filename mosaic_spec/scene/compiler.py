@@ -34,7 +34,7 @@ from pydrake.geometry import (
     Shape,
     Sphere,
 )
-from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import LoadModelDirectivesFromString, Parser, ProcessModelDirectives
 from pydrake.multibody.plant import (
     AddMultibodyPlant,
@@ -158,12 +158,15 @@ def _support_spheres(body: Body) -> list[tuple[RigidTransform, Shape]]:
     overhangs (measured: 3 cm in 0.2 s at 6 cm overhang). Spheres at the rims
     of the faces give it a stable ring of contacts (0.3 mm in 0.2 s). They are
     flush, not proud: 0.5 mm proud made the resting plate pop and slide 1.7 cm.
+    A cylinder gets 24 per face: with 8, the centre of mass sits on the edge of the
+    support polygon once the plate overhangs 4.5 cm, and in 2 s holds it fell at 7, 8,
+    9 and 10 cm overhang depending on its yaw; with 24 it held at every yaw up to 9 cm.
     """
     proud = 0.0
     if body.cylinder is not None:
         r, h = body.cylinder.radius, body.cylinder.length
         ring = [(0.9 * r * np.cos(a), 0.9 * r * np.sin(a))
-                for a in np.linspace(0, 2 * np.pi, 8, endpoint=False)]
+                for a in np.linspace(0, 2 * np.pi, 24, endpoint=False)]
     elif body.box is not None:
         sx, sy, h = body.box
         ring = [(0.45 * sx * i, 0.45 * sy * j) for i in (-1, 1) for j in (-1, 1)]
@@ -364,6 +367,7 @@ class CompiledScene:
     parts: PlantParts
     desired_state_source: TrajectorySource
     feedforward_source: TrajectorySource
+    visualizer: MeshcatVisualizer | None = None
 
     @property
     def plant(self) -> MultibodyPlant:
@@ -496,12 +500,13 @@ def compile_scene(loaded: LoadedTask, geometry: TaskGeometry | None = None, *,
     feedforward.set_name("gravity_feedforward")
     builder.Connect(desired.get_output_port(), plant.get_desired_state_input_port(inst))
     builder.Connect(feedforward.get_output_port(), plant.get_actuation_input_port(inst))
+    visualizer = None
     if meshcat is not None:
-        MeshcatVisualizer.AddToBuilder(builder, parts.scene_graph, meshcat,
-                                       MeshcatVisualizerParams(role=Role.kIllustration))
+        visualizer = MeshcatVisualizer.AddToBuilder(
+            builder, parts.scene_graph, meshcat, MeshcatVisualizerParams(role=Role.kIllustration))
     diagram = builder.Build()
     diagram.set_name(f"mosaic_{loaded.task.name}")
-    return CompiledScene(loaded, geometry, diagram, parts, desired, feedforward)
+    return CompiledScene(loaded, geometry, diagram, parts, desired, feedforward, visualizer)
 
 
 def build_planning_plant(loaded: LoadedTask, geometry: TaskGeometry,

@@ -6,8 +6,9 @@ the sphere pads), and lifts. A thin plate lying fully on the table cannot be
 grasped this way, which is why scenario (a) needs a push first.
 
 Roles: generator. From ``state=None`` it proposes an island: the task's start
-with the object moved to overhang a sampled edge, and the pick from there.
-From a given state it picks the object where it lies.
+with the object moved to overhang a sampled edge, and the pick from there (or
+the start itself, if the object already overhangs an edge enough). From a
+given state it picks the object where it lies.
 
 Assumptions: the fixture is a level box; the object is flat (a plate); the
 gripper's tool frame has +z along the approach and +y along the jaw axis.
@@ -157,13 +158,18 @@ class EdgePick(Generator):
         t0 = time.perf_counter()
         p = self.p
         if state is None:
-            island = self.island(theta)
-            if isinstance(island, str):
-                return SkillResult.failure(self.name, Reason.NOT_APPLICABLE, island,
-                                           self.context.scene.start_state(), theta)
-            state = island
-            edge = p.edges[int(theta["edge"]) % len(p.edges)]
-            overhang = theta["overhang_m"]
+            start = self.context.scene.start_state()
+            edge, overhang = self._best_edge(start)
+            if overhang >= p.min_overhang_m:
+                state = start  # the start itself is an island: the plate is pickable there
+            else:
+                island = self.island(theta)
+                if isinstance(island, str):
+                    return SkillResult.failure(self.name, Reason.NOT_APPLICABLE, island,
+                                               start, theta)
+                state = island
+                edge = p.edges[int(theta["edge"]) % len(p.edges)]
+                overhang = theta["overhang_m"]
         else:
             edge, overhang = self._best_edge(state)
         if overhang < p.min_overhang_m:

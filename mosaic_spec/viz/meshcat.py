@@ -45,7 +45,8 @@ def animate_states_html(loaded: LoadedTask, times: Sequence[float],
     meshcat = _meshcat()
     scene = compile_scene(loaded, meshcat=meshcat)
     context = scene.create_context()
-    visualizer = scene.diagram.GetSubsystemByName("meshcat_visualizer(illustration)")
+    visualizer = scene.visualizer
+    assert visualizer is not None
     visualizer.StartRecording(set_transforms_while_recording=False)
     for t, state in zip(times, states, strict=True):
         context.SetTime(float(t))

@@ -1,0 +1,146 @@
+"""The plan file: a solved (or partial) plan as JSON, with its own JSON Schema.
+
+It holds the skill sequence with parameters, the commanded joint trajectories,
+the expected states, the verification outcome and the planner's statistics;
+a partial result (timeout, Ctrl-C) also carries the graph's summary.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from mosaic_spec.errors import PlanFileError
+
+__all__ = ["PlanFile", "PlanStepRecord", "TrajectoryRecord", "load_plan", "plan_file_from"]
+
+
+class _Record(BaseModel):
+    model_config = ConfigDict(extra="forbid", use_attribute_docstrings=True)
+
+
+class TrajectoryRecord(_Record):
+    """A commanded joint trajectory: knot times and command vectors [arm..., gripper...]."""
+
+    t: list[float]
+    """Knot times, seconds from the step's start."""
+    q: list[list[float]]
+    """Command vector at each knot (radians for arm joints, metres for jaws)."""
+    n_arm: int
+    """How many leading entries of a command vector are arm joints."""
+
+
+class StateRecord(_Record):
+    """A world state."""
+
+    q_arm: list[float]
+    """Arm joints, radians."""
+    q_gripper: list[float]
+    """Gripper joints, metres."""
+    X_WO: dict[str, list[float]]
+    """Object poses [x, y, z, qw, qx, qy, qz] in the world."""
+    grasped: str | None
+    """The held object, if any."""
+
+
+class PlanStepRecord(_Record):
+    """One skill trajectory of the plan."""
+
+    skill: str
+    """Skill name in the library."""
+    role: str
+    """generator or connector."""
+    theta: dict[str, float]
+    """Parameters used."""
+    cost: float
+    """Step cost (trajectory seconds plus penalties)."""
+    trajectory: TrajectoryRecord
+    """The commanded trajectory."""
+    start: StateRecord
+    """World at the step's start."""
+    expected_end: StateRecord
+    """World at its end, as the skill's own rollout simulated it."""
+
+
+class PlanFile(_Record):
+    """A mosaic-spec plan (the output of `mosaic solve`)."""
+
+    format: int = 1
+    """Version of this file format."""
+    task: str
+    """Path of the task file, relative to the plan file when possible."""
+    task_name: str
+    """The task's name."""
+    variables: dict[str, str] = {}
+    """Template variables the task was rendered with."""
+    planner: str
+    """Planner algorithm."""
+    seed: int
+    """Planner seed."""
+    solved: bool
+    """Whether a path was found and passed the end-to-end re-simulation."""
+    message: str
+    """Why the solve ended."""
+    interrupted: bool = False
+    """Whether the solve was interrupted (Ctrl-C)."""
+    cost: float | None = None
+    """Total cost of the plan, if solved."""
+    steps: list[PlanStepRecord] = []
+    """The skill sequence, first to last."""
+    verification: dict[str, Any] | None = None
+    """Outcome of the end-to-end replay: ok, message, goal distance."""
+    stats: dict[str, Any] = Field(default_factory=dict)
+    """Evaluations per skill, failure reasons, wall-time split."""
+    graph: dict[str, Any] | None = None
+    """Summary of the final mosaic graph (nodes, edges, failed pairs)."""
+
+
+def plan_file_from(result: Any, *, task_path: Path, task_name: str, planner: str, seed: int,
+                   variables: dict[str, str] | None = None,
+                   relative_to: Path | None = None) -> PlanFile:
+    """Build the file record of a ``PlanResult``."""
+    task = str(Path(task_path).resolve())
+    if relative_to is not None:
+        task = os.path.relpath(task, relative_to.resolve())
+    steps = []
+    for step in result.steps:
+        r = step.result
+        steps.append(PlanStepRecord(
+            skill=step.skill, role=step.role, theta=dict(r.theta), cost=float(r.cost),
+            trajectory=TrajectoryRecord(**r.trajectory.to_json()),
+            start=StateRecord(**r.start.to_json()), expected_end=StateRecord(**r.end.to_json())))
+    verification = None
+    if result.verification is not None:
+        v = result.verification
+        verification = {"ok": v.ok, "message": v.message,
+                        "goal_distance": round(float(v.goal_distance), 6)}
+    graph = result.graph.to_json() if result.graph is not None else None
+    return PlanFile(task=task, task_name=task_name, variables=dict(variables or {}),
+                    planner=planner, seed=seed, solved=result.solved, message=result.message,
+                    interrupted=result.interrupted,
+                    cost=float(result.cost) if result.solved else None, steps=steps,
+                    verification=verification, stats=result.stats.to_json(), graph=graph)
+
+
+def load_plan(path: Path) -> PlanFile:
+    """Read a plan file.
+
+    Raises:
+        PlanFileError: If it is missing, not JSON, or not a plan.
+    """
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise PlanFileError(f"{path}: cannot read the plan file: {exc.strerror}") from exc
+    except json.JSONDecodeError as exc:
+        raise PlanFileError(f"{path}:{exc.lineno}:{exc.colno}: not JSON: {exc.msg}") from exc
+    try:
+        return PlanFile.model_validate(data)
+    except ValidationError as exc:
+        first = exc.errors()[0]
+        where = ".".join(str(p) for p in first["loc"])
+        raise PlanFileError(f"{path}: not a mosaic-spec plan: {where}: {first['msg']}") from exc

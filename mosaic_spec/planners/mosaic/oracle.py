@@ -1,0 +1,158 @@
+"""The MOSAIC oracle: which skill to try next, and between which boundaries.
+
+* The graph's node-to-edge ratio chooses between growing a generator node
+  (low ratio) and a connector edge (high ratio).
+* Each skill of that kind is scored by the paper's
+  ``U(s_i) = alpha * s_i + (1 - alpha) * sqrt(ln(sum_j (t_j + 1) / (t_i + 1))) + n``,
+  with ``s_i`` its success rate, ``t_i`` its invocation count, ``n ~ N(0, noise_std^2)``.
+* Connector boundaries are paired at random (exploration) or by nearest
+  neighbour (exploitation); pairs that failed before are pushed away by a
+  penalty and dropped after ``max_pair_failures``.
+
+No task-specific tuning: everything here depends only on the graph and the
+skills' statistics.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+
+from mosaic_spec.planners.mosaic.graph import GOAL, START, MosaicGraph
+from mosaic_spec.spec.models import OracleConfig
+from mosaic_spec.state import WorldState, state_distance
+
+__all__ = ["Arm", "BoundaryPair", "Oracle", "ucb_score"]
+
+Kind = Literal["generator", "connector"]
+
+
+def ucb_score(success_rate: float, calls: int, total: int, alpha: float, noise: float) -> float:
+    """The paper's U(sigma_i) for one skill.
+
+    Args:
+        success_rate: s_i.
+        calls: t_i.
+        total: sum over skills j of (t_j + 1).
+        alpha: Weight of the success rate.
+        noise: The sampled n.
+    """
+    return alpha * success_rate + (1 - alpha) * math.sqrt(math.log(total / (calls + 1))) + noise
+
+
+@dataclass
+class Arm:
+    """A (skill, role) pair the oracle chooses among, with its statistics."""
+
+    skill: str
+    kind: Kind
+    calls: int = 0
+    successes: int = 0
+
+    @property
+    def success_rate(self) -> float:
+        """s_i (0 before the first call)."""
+        return self.successes / self.calls if self.calls else 0.0
+
+
+@dataclass(frozen=True)
+class BoundaryPair:
+    """A connector's boundaries: a node whose end it starts from, and a node or the goal."""
+
+    source: str
+    target: str
+
+
+@dataclass
+class Oracle:
+    """Chooses the next skill and boundaries.
+
+    Args:
+        config: The oracle's settings.
+        arms: The skills with their roles.
+        goal_distance: The goal condition's distance function.
+    """
+
+    config: OracleConfig
+    arms: list[Arm]
+    goal_distance: Callable[[WorldState], float]
+    _by_key: dict[tuple[str, Kind], Arm] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        self._by_key = {(a.skill, a.kind): a for a in self.arms}
+
+    def kinds(self) -> set[Kind]:
+        """Which kinds of skill exist."""
+        return {a.kind for a in self.arms}
+
+    def choose_kind(self, graph: MosaicGraph) -> Kind:
+        """Connector when nodes outnumber edges by more than the ratio, else generator."""
+        available = self.kinds()
+        if len(available) == 1:
+            return next(iter(available))
+        ratio = graph.node_count / max(1, graph.connector_edge_count)
+        return "connector" if ratio > self.config.node_edge_ratio else "generator"
+
+    def choose_skill(self, kind: Kind, rng: np.random.Generator,
+                     exclude: Sequence[str] = ()) -> Arm | None:
+        """The arm of ``kind`` with the highest U, or None if there is none."""
+        candidates = [a for a in self.arms if a.kind == kind and a.skill not in exclude]
+        if not candidates:
+            return None
+        total = sum(a.calls + 1 for a in self.arms)
+        scores = [ucb_score(a.success_rate, a.calls, total, self.config.alpha,
+                            float(rng.normal(0.0, self.config.noise_std)))
+                  for a in candidates]
+        return candidates[int(np.argmax(scores))]
+
+    def record(self, skill: str, kind: Kind, ok: bool) -> None:
+        """Count one call of a skill in a role."""
+        arm = self._by_key[(skill, kind)]
+        arm.calls += 1
+        arm.successes += int(ok)
+
+    def pair_distance(self, graph: MosaicGraph, pair: BoundaryPair) -> float:
+        """How far apart a pair's boundaries are, plus the failure penalty."""
+        source = graph.nodes[pair.source].end
+        if pair.target == GOAL:
+            d = self.goal_distance(source)
+        else:
+            d = state_distance(source, graph.nodes[pair.target].start)
+        return d + self.config.pair_failure_penalty * graph.pair_failures[
+            (pair.source, pair.target)]
+
+    def candidate_pairs(self, graph: MosaicGraph,
+                        admissible: Callable[[BoundaryPair], bool]) -> list[BoundaryPair]:
+        """Every pair a connector could try: any node's end to another node's start or the
+        goal, not yet failed too often, and that the connector's precheck admits."""
+        limit = self.config.max_pair_failures
+        targets = [n.key for n in graph.generator_nodes()] + [GOAL]
+        pairs = []
+        for source in graph.nodes:
+            if graph.g.has_edge(source, GOAL):
+                continue  # already at the goal
+            for target in targets:
+                if target == source or target == START:
+                    continue
+                pair = BoundaryPair(source, target)
+                if graph.pair_failures[(source, target)] >= limit:
+                    continue
+                if graph.g.has_edge(source, target):
+                    continue
+                if admissible(pair):
+                    pairs.append(pair)
+        return pairs
+
+    def choose_boundaries(self, graph: MosaicGraph, pairs: Sequence[BoundaryPair],
+                          rng: np.random.Generator) -> BoundaryPair | None:
+        """Nearest neighbour with probability ``nearest_neighbour_prob``, else random."""
+        if not pairs:
+            return None
+        if rng.uniform() < self.config.nearest_neighbour_prob:
+            distances = [self.pair_distance(graph, p) for p in pairs]
+            return pairs[int(np.argmin(distances))]
+        return pairs[int(rng.integers(len(pairs)))]

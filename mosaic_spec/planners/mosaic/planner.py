@@ -1,0 +1,280 @@
+"""MOSAIC (Algorithm 1): grow the mosaic graph under the oracle until a verified path exists.
+
+1. The graph holds the start state; every generator is called once (lines 1-7).
+2. Until a start-to-goal path exists (lines 8-22): the oracle picks a kind, a
+   skill and, for connectors, a boundary pair; the call is simulated; successes
+   become nodes or edges. A connector that reaches a node re-validates it from
+   the state actually reached, so that every edge is exact.
+3. The shortest path is re-simulated end to end; if that fails, its weak link
+   is removed and penalised and the search goes on.
+
+With ``workers > 1``, that many proposals are drawn and evaluated at once and
+folded into the graph in proposal order, so a seed gives the same graph
+whatever the timing.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Any, ClassVar
+
+import numpy as np
+from pydantic import Field
+
+from mosaic_spec.planners.base import (
+    Budget,
+    Planner,
+    PlannerOptions,
+    PlanResult,
+    PlanStep,
+    Progress,
+    ProgressCallback,
+    verify_steps,
+)
+from mosaic_spec.planners.evaluator import Evaluator, SkillCall
+from mosaic_spec.planners.mosaic.graph import GOAL, GraphEdge, GraphNode, MosaicGraph
+from mosaic_spec.planners.mosaic.oracle import Arm, BoundaryPair, Oracle
+from mosaic_spec.registry import PLANNERS
+from mosaic_spec.skills.base import SkillResult
+from mosaic_spec.spec.models import OracleConfig
+
+__all__ = ["Mosaic", "MosaicOptions"]
+
+
+class MosaicOptions(PlannerOptions):
+    """Options of the ``mosaic`` planner (the oracle's own settings are `planner.oracle`)."""
+
+    max_verifications: int = Field(5, ge=1)
+    """Give up re-simulating candidate paths after this many fail."""
+
+
+@dataclass
+class _Proposal:
+    call: SkillCall
+    kind: str
+    pair: BoundaryPair | None
+    # For a re-validation: the node re-run, and the connector result that reached it.
+    validates: GraphNode | None = None
+    edge_result: SkillResult | None = None
+
+
+@PLANNERS.register("mosaic")
+class Mosaic(Planner):
+    """The MOSAIC planner: oracle-guided growth of a multigraph of skill trajectories."""
+
+    Options: ClassVar[type[PlannerOptions]] = MosaicOptions
+
+    def solve(self, evaluator: Evaluator, budget: Budget, rng: np.random.Generator,
+              progress: ProgressCallback | None = None) -> PlanResult:
+        """Run Algorithm 1 until a verified path exists or the budget is spent."""
+        t_start = time.perf_counter()
+        deadline = budget.started()
+        world = evaluator.world()
+        config = self.oracle_config or OracleConfig()
+        arms = [Arm(name, kind) for name, skill in world.skills.items()
+                for kind in skill.roles]
+        oracle = Oracle(config, arms, world.goal.distance)
+        graph = MosaicGraph(world.start)
+        if world.goal.holds(world.start):
+            graph.add_goal_join("start")
+        state = _SolveState(world, evaluator, oracle, graph, rng)
+        interrupted = False
+        message = "time limit reached"
+        try:
+            state.seed_generators()
+            while True:
+                if time.perf_counter() > deadline:
+                    break
+                if (budget.max_evaluations is not None
+                        and evaluator.stats.evaluations >= budget.max_evaluations):
+                    message = "evaluation budget spent"
+                    break
+                if graph.has_path():
+                    verified = state.verify_best()
+                    if verified is not None:
+                        return self._result(evaluator, t_start, graph, verified, True,
+                                            "solved", False)
+                    if len(evaluator.stats.verification_failures) >= (
+                            self.options.max_verifications  # type: ignore[attr-defined]
+                    ):
+                        message = "too many candidate paths failed the end-to-end replay"
+                        break
+                    continue
+                state.step()
+                if progress is not None:
+                    progress(state.progress(t_start))
+        except KeyboardInterrupt:
+            interrupted, message = True, "interrupted"
+        return self._result(evaluator, t_start, graph, None, False, message, interrupted)
+
+    def _result(self, evaluator: Evaluator, t_start: float, graph: MosaicGraph,
+                verified: tuple[list[PlanStep], Any] | None, solved: bool, message: str,
+                interrupted: bool) -> PlanResult:
+        evaluator.stats.wall_time_s = time.perf_counter() - t_start
+        steps, verification = verified if verified is not None else ([], None)
+        return PlanResult(solved, steps, evaluator.stats, message, verification, graph,
+                          interrupted)
+
+
+class _SolveState:
+    """The mutable state of one solve, kept out of the planner object."""
+
+    def __init__(self, world: Any, evaluator: Evaluator, oracle: Oracle, graph: MosaicGraph,
+                 rng: np.random.Generator) -> None:
+        self.world = world
+        self.evaluator = evaluator
+        self.oracle = oracle
+        self.graph = graph
+        self.rng = rng
+
+    def _seed(self) -> int:
+        return int(self.rng.integers(2**31 - 1))
+
+    def _generator_call(self, name: str) -> _Proposal:
+        skill = self.world.skills[name]
+        theta = skill.sample_theta(self.rng)
+        return _Proposal(SkillCall(name, "generator", None, None, theta, self._seed()),
+                         "generator", None)
+
+    def seed_generators(self) -> None:
+        """Algorithm 1, lines 2-7: one call of every generator."""
+        proposals = [self._generator_call(a.skill) for a in self.oracle.arms
+                     if a.kind == "generator"]
+        self._run(proposals)
+
+    def _admissible(self, skill_name: str) -> Any:
+        skill = self.world.skills[skill_name]
+        graph, goal = self.graph, self.world.goal
+
+        def admissible(pair: BoundaryPair) -> bool:
+            source = graph.nodes[pair.source].end
+            target = goal if pair.target == GOAL else graph.nodes[pair.target].start
+            return skill.precheck(source, target) is None
+
+        return admissible
+
+    def _propose(self, taken: set[BoundaryPair]) -> _Proposal | None:
+        kind = self.oracle.choose_kind(self.graph)
+        if kind == "connector":
+            tried: list[str] = []
+            while True:
+                arm = self.oracle.choose_skill("connector", self.rng, exclude=tried)
+                if arm is None:
+                    break
+                pairs = [p for p in self.oracle.candidate_pairs(
+                    self.graph, self._admissible(arm.skill)) if p not in taken]
+                pair = self.oracle.choose_boundaries(self.graph, pairs, self.rng)
+                if pair is not None:
+                    taken.add(pair)
+                    source = self.graph.nodes[pair.source].end
+                    target = None if pair.target == GOAL else self.graph.nodes[pair.target].start
+                    theta = self.world.skills[arm.skill].sample_theta(self.rng)
+                    call = SkillCall(arm.skill, "connector", source, target, theta,
+                                     self._seed())
+                    return _Proposal(call, "connector", pair)
+                tried.append(arm.skill)
+        arm = self.oracle.choose_skill("generator", self.rng)
+        return None if arm is None else self._generator_call(arm.skill)
+
+    def step(self) -> None:
+        """Algorithm 1, lines 9-21, for as many proposals as there are workers."""
+        taken: set[BoundaryPair] = set()
+        proposals = []
+        for _ in range(self.evaluator.workers):
+            proposal = self._propose(taken)
+            if proposal is not None:
+                proposals.append(proposal)
+        if not proposals:
+            raise RuntimeError("the skill library has no generator and no admissible pair")
+        self._run(proposals)
+
+    def _run(self, proposals: list[_Proposal]) -> None:
+        results = self.evaluator.evaluate([p.call for p in proposals])
+        revalidate: list[_Proposal] = []
+        for proposal, result in zip(proposals, results, strict=True):
+            self._fold(proposal, result, revalidate)
+        if revalidate:
+            # Validation calls count as generator evaluations: they are physics rollouts.
+            results = self.evaluator.evaluate([p.call for p in revalidate])
+            for proposal, result in zip(revalidate, results, strict=True):
+                self._fold(proposal, result, [])
+
+    def _fold(self, proposal: _Proposal, result: SkillResult,
+              revalidate: list[_Proposal]) -> None:
+        graph, call = self.graph, proposal.call
+        if proposal.validates is not None:
+            assert proposal.pair is not None
+            self.oracle.record(call.skill, "generator", result.ok)
+            if result.ok:
+                key = graph.add_node(result, validates=proposal.validates.key)
+                self._join_goal(key)
+                assert proposal.edge_result is not None
+                graph.add_edge(proposal.pair.source, key, proposal.edge_result)
+            else:
+                graph.record_pair_failure(proposal.pair.source, proposal.pair.target)
+            return
+        self.oracle.record(call.skill, proposal.kind, result.ok)  # type: ignore[arg-type]
+        if proposal.kind == "generator":
+            if result.ok:
+                self._join_goal(graph.add_node(result))
+            return
+        assert proposal.pair is not None
+        if not result.ok:
+            graph.record_pair_failure(proposal.pair.source, proposal.pair.target)
+            return
+        if proposal.pair.target == GOAL:
+            graph.add_edge(proposal.pair.source, GOAL, result)
+            return
+        node = graph.nodes[proposal.pair.target]
+        assert node.skill is not None and node.result is not None and result.end is not None
+        revalidate.append(_Proposal(SkillCall(node.skill, "generator", result.end, None,
+                                              node.result.theta, self._seed()),
+                                    "generator", proposal.pair, validates=node,
+                                    edge_result=result))
+
+    def _join_goal(self, key: str) -> None:
+        if self.world.goal.holds(self.graph.nodes[key].end):
+            self.graph.add_goal_join(key)
+
+    def verify_best(self) -> tuple[list[PlanStep], Any] | None:
+        """Re-simulate the best path; on failure drop its weak link and return None."""
+        chain = self.graph.best_path()
+        assert chain is not None
+        steps: list[PlanStep] = []
+        links: list[GraphNode | GraphEdge] = []
+        for item in chain:
+            if isinstance(item, GraphEdge) and item.result is not None:
+                steps.append(PlanStep(item.skill or "", "connector", item.result))
+                links.append(item)
+            elif isinstance(item, GraphNode) and item.result is not None:
+                steps.append(PlanStep(item.skill or "", "generator", item.result))
+                links.append(item)
+        stats = self.evaluator.stats
+        stats.verifications += 1
+        verification = verify_steps(self.world, steps)
+        if verification.ok:
+            return steps, verification
+        stats.verification_failures.append(verification.message)
+        weak = links[verification.weak_link or 0] if links else None
+        edges = [e for e in chain if isinstance(e, GraphEdge)]
+        if isinstance(weak, GraphEdge):
+            self.graph.remove_edge(weak)
+            self.graph.record_pair_failure(weak.source, weak.target)
+        else:
+            # A weak node: drop the edge into it, so that the path through it is gone.
+            into = next((e for e in edges if weak is not None and e.target == weak.key),
+                        edges[0])
+            self.graph.remove_edge(into)
+            self.graph.record_pair_failure(into.source, into.target)
+        return None
+
+    def progress(self, t_start: float) -> Progress:
+        """A snapshot for the live display."""
+        chain = self.graph.best_path()
+        best = None if chain is None else [
+            item.skill for item in chain if item.skill is not None]
+        rates = {f"{a.skill}/{a.kind[:3]}": a.success_rate for a in self.oracle.arms}
+        return Progress(time.perf_counter() - t_start, self.graph.node_count,
+                        self.graph.connector_edge_count, self.evaluator.stats.evaluations,
+                        rates, best)

@@ -1,0 +1,289 @@
+"""The goal-conditioned diffusion push policy (after Chi et al. 2024), in torch.
+
+Contract (as diffusion_policy's low-dim policies): ``predict_action(obs)`` returns
+``{"action": chunk}``, ``reset()``, ``set_normalizer()``.
+
+* Observation: the last ``obs_horizon`` (2) observations of the table plane (see
+  ``_private.observation``: plate, target, pusher), world frame.
+* Action: a chunk of ``action_horizon`` (8) future pusher positions at 10 Hz, world
+  x-y; the executor runs the first ``action_exec`` (4) and asks again.
+* Frame: both are expressed in the *contact frame* before the network sees them:
+  origin at the plate centre, x from the pusher to the plate centre. Pushing on a
+  table is invariant to where and in which direction it happens, so the network
+  need not learn that from a few hundred demonstrations. The frame is well defined
+  because the pusher never reaches the plate centre.
+* Denoiser: an MLP of FiLM-conditioned residual blocks (condition: the normalised
+  features and a sinusoidal step embedding), predicting the noise.
+* Diffusion: DDPM training over ``train_steps`` (100) with the squared-cosine
+  schedule; deterministic DDIM sampling over ``sample_steps`` (10).
+
+The normaliser is a module whose buffers are saved with the weights, and a
+checkpoint carries the config that built it; ``load_policy`` uses
+``torch.load(weights_only=True)``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+from torch import Tensor, nn
+
+from mosaic_spec.geometry import FloatArray
+
+__all__ = ["DiffusionController", "DiffusionPolicy", "Normalizer", "PolicyConfig",
+           "contact_frame", "load_policy", "save_policy"]
+
+FEATURE_DIM = 11
+CHECKPOINT_FORMAT = 1
+
+
+@dataclass(frozen=True)
+class PolicyConfig:
+    """The shape of the policy network and its diffusion process.
+
+    Attributes:
+        obs_horizon: Observations per decision (2, as in the paper's low-dim policies).
+        action_horizon: Pusher positions per chunk (0.8 s at 10 Hz).
+        action_exec: Positions executed before the policy is asked again.
+        hidden: Width of the MLP.
+        blocks: FiLM residual blocks.
+        step_embedding: Width of the sinusoidal step embedding.
+        train_steps: DDPM noise levels during training.
+        sample_steps: DDIM steps at inference (about 10 keeps a chunk under 20 ms on CPU).
+    """
+
+    obs_horizon: int = 2
+    action_horizon: int = 8
+    action_exec: int = 4
+    hidden: int = 256
+    blocks: int = 4
+    step_embedding: int = 64
+    train_steps: int = 100
+    sample_steps: int = 10
+
+
+def contact_frame(obs: Tensor) -> tuple[Tensor, Tensor, Tensor]:
+    """Features in the contact frame, and the frame itself.
+
+    Args:
+        obs: Observation histories, shape (B, 2, 10), world frame, oldest first.
+
+    Returns:
+        ``(features (B, FEATURE_DIM), origin (B, 2), rotation (B, 2, 2))``; a world
+        point ``p`` is ``rotation @ (p - origin)`` in the frame.
+    """
+    now, before = obs[:, -1], obs[:, 0]
+    origin = now[:, 0:2]
+    axis = origin - now[:, 8:10]
+    axis = axis / axis.norm(dim=-1, keepdim=True).clamp_min(1e-6)
+    rotation = torch.stack([axis, torch.stack([-axis[:, 1], axis[:, 0]], -1)], 1)
+
+    def local(p: Tensor) -> Tensor:
+        return torch.einsum("bij,bj->bi", rotation, p - origin)
+
+    target = local(now[:, 4:6])
+    # Yaw of the target relative to the plate: cos(a - b), sin(a - b).
+    cos_rel = now[:, 6] * now[:, 2] + now[:, 7] * now[:, 3]
+    sin_rel = now[:, 7] * now[:, 2] - now[:, 6] * now[:, 3]
+    features = torch.cat([target, target.norm(dim=-1, keepdim=True), local(now[:, 8:10]),
+                          local(before[:, 0:2]), local(before[:, 8:10]),
+                          cos_rel[:, None], sin_rel[:, None]], -1)
+    return features, origin, rotation
+
+
+class Normalizer(nn.Module):
+    """Per-dimension z-scores of features and actions; the statistics are buffers."""
+
+    def __init__(self, feature_dim: int = FEATURE_DIM, action_dim: int = 2) -> None:
+        super().__init__()
+        self.register_buffer("feature_mean", torch.zeros(feature_dim))
+        self.register_buffer("feature_std", torch.ones(feature_dim))
+        self.register_buffer("action_mean", torch.zeros(action_dim))
+        self.register_buffer("action_std", torch.ones(action_dim))
+
+    def fit(self, features: Tensor, actions: Tensor) -> None:
+        """Set the statistics from training features (N, F) and actions (N, H, 2)."""
+        flat = actions.reshape(-1, actions.shape[-1])
+        self.feature_mean.copy_(features.mean(0))
+        self.feature_std.copy_(features.std(0).clamp_min(1e-4))
+        self.action_mean.copy_(flat.mean(0))
+        self.action_std.copy_(flat.std(0).clamp_min(1e-4))
+
+    def features(self, x: Tensor) -> Tensor:
+        return (x - self.feature_mean) / self.feature_std
+
+    def actions(self, a: Tensor) -> Tensor:
+        return (a - self.action_mean) / self.action_std
+
+    def unactions(self, a: Tensor) -> Tensor:
+        return a * self.action_std + self.action_mean
+
+    def to_json(self) -> dict[str, list[float]]:
+        """The statistics as lists, for the metadata file."""
+        return {name: [float(v) for v in buf] for name, buf in self.named_buffers()}
+
+
+class _FilmBlock(nn.Module):
+    def __init__(self, width: int, cond: int) -> None:
+        super().__init__()
+        self.norm = nn.LayerNorm(width)
+        self.film = nn.Linear(cond, 2 * width)
+        self.mlp = nn.Sequential(nn.Linear(width, width), nn.Mish(), nn.Linear(width, width))
+
+    def forward(self, h: Tensor, c: Tensor) -> Tensor:
+        scale, shift = self.film(c).chunk(2, dim=-1)
+        return h + self.mlp(self.norm(h) * (1 + scale) + shift)
+
+
+def _step_embedding(k: Tensor, dim: int) -> Tensor:
+    half = dim // 2
+    freqs = torch.exp(-math.log(10000.0) * torch.arange(half, dtype=torch.float32) / half)
+    angles = k.float()[:, None] * freqs[None, :]
+    return torch.cat([angles.sin(), angles.cos()], -1)
+
+
+def _cosine_alphas_cumprod(steps: int, s: float = 0.008) -> Tensor:
+    """Squared-cosine schedule (Nichol and Dhariwal), betas capped at 0.999."""
+    t = torch.linspace(0, steps, steps + 1, dtype=torch.float64) / steps
+    f = torch.cos((t + s) / (1 + s) * math.pi / 2) ** 2
+    betas = (1 - f[1:] / f[:-1]).clamp(max=0.999)
+    return torch.cumprod(1 - betas, 0).float()
+
+
+class DiffusionPolicy(nn.Module):
+    """Denoiser, normaliser and noise schedule of the push policy.
+
+    Args:
+        config: Network and diffusion settings.
+    """
+
+    def __init__(self, config: PolicyConfig = PolicyConfig()) -> None:
+        super().__init__()
+        self.config = config
+        self.normalizer = Normalizer()
+        action_dim = 2 * config.action_horizon
+        cond = FEATURE_DIM + config.step_embedding
+        self.cond = nn.Sequential(nn.Linear(cond, config.hidden), nn.Mish(),
+                                  nn.Linear(config.hidden, config.hidden))
+        self.inp = nn.Linear(action_dim, config.hidden)
+        self.body = nn.ModuleList(_FilmBlock(config.hidden, config.hidden)
+                                  for _ in range(config.blocks))
+        self.out = nn.Sequential(nn.LayerNorm(config.hidden), nn.Linear(config.hidden, action_dim))
+        self.register_buffer("alphas_cumprod", _cosine_alphas_cumprod(config.train_steps))
+
+    def set_normalizer(self, normalizer: Normalizer) -> None:
+        """Take over fitted statistics."""
+        self.normalizer.load_state_dict(normalizer.state_dict())
+
+    def reset(self) -> None:
+        """The policy keeps no state between calls."""
+
+    def denoise(self, noisy: Tensor, k: Tensor, features: Tensor) -> Tensor:
+        """Predicted noise of normalised action chunks (B, H, 2) at noise levels ``k`` (B,)."""
+        c = self.cond(torch.cat([features, _step_embedding(k, self.config.step_embedding)], -1))
+        h = self.inp(noisy.flatten(1))
+        for block in self.body:
+            h = block(h, c)
+        return self.out(h).view_as(noisy)
+
+    def encode(self, obs: Tensor, actions: Tensor | None = None
+               ) -> tuple[Tensor, Tensor | None, Tensor, Tensor]:
+        """Normalised features, and normalised actions in the contact frame (if given)."""
+        features, origin, rotation = contact_frame(obs)
+        local = None
+        if actions is not None:
+            local = torch.einsum("bij,bhj->bhi", rotation, actions - origin[:, None, :])
+            local = self.normalizer.actions(local)
+        return self.normalizer.features(features), local, origin, rotation
+
+    def loss(self, obs: Tensor, actions: Tensor, generator: torch.Generator) -> Tensor:
+        """DDPM noise-prediction loss of world-frame chunks (B, H, 2) given histories (B, 2, 10)."""
+        features, target, _, _ = self.encode(obs, actions)
+        assert target is not None
+        batch = obs.shape[0]
+        k = torch.randint(0, self.config.train_steps, (batch,), generator=generator)
+        noise = torch.randn(target.shape, generator=generator)
+        a_bar = self.alphas_cumprod[k][:, None, None]
+        noisy = a_bar.sqrt() * target + (1 - a_bar).sqrt() * noise
+        return nn.functional.mse_loss(self.denoise(noisy, k, features), noise)
+
+    @torch.no_grad()
+    def predict_action(self, obs: Tensor | FloatArray,
+                       generator: torch.Generator | None = None) -> dict[str, Tensor]:
+        """Sample action chunks by DDIM (deterministic given the initial noise).
+
+        Args:
+            obs: Observation histories, shape (B, 2, 10) or (2, 10), world frame.
+            generator: Source of the initial noise.
+
+        Returns:
+            ``{"action": (B, H, 2)}`` pusher positions, world frame, metres.
+        """
+        x = torch.as_tensor(np.asarray(obs, dtype=np.float32) if not isinstance(obs, Tensor)
+                            else obs, dtype=torch.float32)
+        if x.ndim == 2:
+            x = x[None]
+        features, _, origin, rotation = self.encode(x)
+        shape = (x.shape[0], self.config.action_horizon, 2)
+        sample = torch.randn(shape, generator=generator)
+        steps = self.config.train_steps
+        levels = torch.linspace(steps - 1, 0, self.config.sample_steps).round().long()
+        for i, k in enumerate(levels):
+            a_bar = self.alphas_cumprod[k]
+            a_prev = (self.alphas_cumprod[levels[i + 1]] if i + 1 < len(levels)
+                      else torch.tensor(1.0))
+            eps = self.denoise(sample, k.repeat(shape[0]), features)
+            x0 = ((sample - (1 - a_bar).sqrt() * eps) / a_bar.sqrt()).clamp(-5.0, 5.0)
+            sample = a_prev.sqrt() * x0 + (1 - a_prev).sqrt() * eps
+        local = self.normalizer.unactions(sample)
+        world = torch.einsum("bji,bhj->bhi", rotation, local) + origin[:, None, :]
+        return {"action": world}
+
+
+def save_policy(policy: DiffusionPolicy, path: Path, extra: dict[str, Any] | None = None) -> None:
+    """Write weights, buffers and config; loadable with ``torch.load(weights_only=True)``."""
+    state = {k: v.detach().clone() for k, v in policy.state_dict().items()}
+    torch.save({"format": CHECKPOINT_FORMAT, "config": asdict(policy.config),
+                "state_dict": state, "extra": dict(extra or {})}, path)
+
+
+def load_policy(path: Path) -> DiffusionPolicy:
+    """Read a checkpoint written by :func:`save_policy` (tensors and plain data only).
+
+    Raises:
+        ValueError: The file is not a push-policy checkpoint of a known format.
+    """
+    data = torch.load(path, map_location="cpu", weights_only=True)
+    if not isinstance(data, dict) or data.get("format") != CHECKPOINT_FORMAT:
+        raise ValueError(f"{path} is not a push-policy checkpoint of format {CHECKPOINT_FORMAT}")
+    policy = DiffusionPolicy(PolicyConfig(**data["config"]))
+    policy.load_state_dict(data["state_dict"])
+    policy.eval()
+    return policy
+
+
+class DiffusionController:
+    """The policy as a push controller: predicts a chunk, hands out its first ``action_exec``.
+
+    Args:
+        policy: A trained policy.
+    """
+
+    def __init__(self, policy: DiffusionPolicy) -> None:
+        self.policy = policy
+        self.generator = torch.Generator().manual_seed(0)
+
+    def reset(self, rng: np.random.Generator) -> None:
+        """Seed the sampling noise from ``rng``."""
+        self.generator.manual_seed(int(rng.integers(2**62)))
+        self.policy.reset()
+
+    def act(self, history: FloatArray) -> FloatArray:
+        """The next ``action_exec`` pusher positions, world x-y, shape (k, 2)."""
+        chunk = self.policy.predict_action(history, self.generator)["action"][0]
+        return chunk[: self.policy.config.action_exec].numpy().astype(float)
