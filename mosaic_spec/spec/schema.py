@@ -30,6 +30,11 @@ def _schema_of(model: type[BaseModel], file_name: str, title: str) -> Callable[[
             "description": "A base document (path relative to this file) that this one "
             "deep-merges over: mappings merge, lists and scalars replace.",
         }
+        # A document that extends a base may leave required keys to the base.
+        required = schema.pop("required", None)
+        if required:
+            schema["if"] = {"required": ["extends"]}
+            schema["else"] = {"required": required}
         return {
             "$schema": "https://json-schema.org/draft/2020-12/schema",
             "$id": f"{_BASE_URL}/{file_name}",

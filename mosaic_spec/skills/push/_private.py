@@ -19,6 +19,7 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Protocol
 
 import numpy as np
@@ -34,7 +35,7 @@ from mosaic_spec.state import WorldState
 from mosaic_spec.trajectory import JointTrajectory
 
 __all__ = ["OBS_DIM", "PushController", "PushExecutor", "PushOutcome", "PushSettings",
-           "observation"]
+           "make_context", "observation"]
 
 OBS_DIM = 10
 
@@ -124,6 +125,18 @@ def observation(plate: FloatArray, target: FloatArray, pusher_xy: FloatArray) ->
     yaw = yaw_of(plate[3:])
     return np.array([plate[0], plate[1], math.cos(yaw), math.sin(yaw), target[0], target[1],
                      math.cos(target[2]), math.sin(target[2]), pusher_xy[0], pusher_xy[1]])
+
+
+def make_context(task: Path) -> SkillContext:
+    """Compile a task file and build the skill services on it (demonstrations, evaluation)."""
+    from mosaic_spec.motion.planner import MotionPlanner
+    from mosaic_spec.scene.compiler import compile_scene
+    from mosaic_spec.sim.rollout import Simulation
+    from mosaic_spec.spec.loader import load_task
+
+    loaded = load_task(task)
+    scene = compile_scene(loaded)
+    return SkillContext(scene, Simulation(scene), MotionPlanner(loaded, scene.geometry))
 
 
 def _unit(v: FloatArray) -> FloatArray:
@@ -285,7 +298,8 @@ class PushExecutor:
 
     def run(self, start: WorldState, target: FloatArray, controller: PushController,
             rng: np.random.Generator, *, approach: bool = True,
-            rules: ContactRules | None = None) -> PushOutcome:
+            rules: ContactRules | None = None,
+            pusher_start: FloatArray | None = None) -> PushOutcome:
         """Push the plate from ``start`` towards ``target`` (``[x, y, yaw]``).
 
         Args:
@@ -297,6 +311,8 @@ class PushExecutor:
             rng: Source of IK restarts and of the controller's randomness.
             approach: Plan the approach instead of starting at the first contact point.
             rules: Contact rules; the robot may touch the plate only, by default.
+            pusher_start: Where the pusher starts instead of the first contact point
+                (demonstrations that begin out of place, so that recoveries are in the data).
 
         Returns:
             The outcome; ``reason`` is set when the push could not be executed.
@@ -306,7 +322,8 @@ class PushExecutor:
         world = start.replace(q_gripper=np.zeros(len(start.q_gripper)))
         plate_xy = np.asarray(start.X_WO[obj][:2])
         target = np.asarray(target, dtype=float)
-        pre = self.pre_contact(plate_xy, target[:2])
+        pre = (self.pre_contact(plate_xy, target[:2]) if pusher_start is None
+               else np.asarray(pusher_start, dtype=float))
         yaw = face_yaw(pre, plate_xy, 0.0)
         nominal = self.nominal(world, rng)
         if approach:

@@ -50,7 +50,8 @@ class PolicyConfig:
         obs_horizon: Observations per decision (2, as in the paper's low-dim policies).
         action_horizon: Pusher positions per chunk (0.8 s at 10 Hz).
         action_exec: Positions executed before the policy is asked again.
-        hidden: Width of the MLP.
+        hidden: Width of the MLP (192 x 3 blocks: 0.5 M parameters, a 2 MB checkpoint, and
+            a chunk in about 6 ms on one CPU thread; 256 x 4 took 7-21 ms).
         blocks: FiLM residual blocks.
         step_embedding: Width of the sinusoidal step embedding.
         train_steps: DDPM noise levels during training.
@@ -60,8 +61,8 @@ class PolicyConfig:
     obs_horizon: int = 2
     action_horizon: int = 8
     action_exec: int = 4
-    hidden: int = 256
-    blocks: int = 4
+    hidden: int = 192
+    blocks: int = 3
     step_embedding: int = 64
     train_steps: int = 100
     sample_steps: int = 10
@@ -212,7 +213,7 @@ class DiffusionPolicy(nn.Module):
         noisy = a_bar.sqrt() * target + (1 - a_bar).sqrt() * noise
         return nn.functional.mse_loss(self.denoise(noisy, k, features), noise)
 
-    @torch.no_grad()
+    @torch.inference_mode()
     def predict_action(self, obs: Tensor | FloatArray,
                        generator: torch.Generator | None = None) -> dict[str, Tensor]:
         """Sample action chunks by DDIM (deterministic given the initial noise).

@@ -1,0 +1,8 @@
+# expect: object_not_at_rest 8:13
+extends: base.yaml
+name: floating_object
+scene:
+  objects:
+    plate:
+      cylinder: {radius: 0.12, length: 0.02}
+      pose: {xyz: [0.75, 0.05, 0.86]}

@@ -1,0 +1,92 @@
+"""The command line, end to end through Typer's CliRunner: validate, schema, show."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from mosaic_spec.cli import app
+
+from .conftest import REPO, TASKS
+
+BROKEN = sorted(
+    p for d in (REPO / "tests" / "spec" / "broken", REPO / "tests" / "scene" / "broken")
+    for p in d.iterdir()
+    if p.name.endswith((".yaml", ".yaml.j2")) and p.read_text().startswith("# expect:")
+)
+
+runner = CliRunner()
+
+
+def _expectation(path: Path) -> tuple[str, int, int]:
+    code, where = path.read_text().splitlines()[0].removeprefix("# expect:").split()
+    line, col = where.split(":")
+    return code, int(line), int(col)
+
+
+def test_the_corpus_covers_every_required_kind_of_breakage():
+    codes = {_expectation(p)[0] for p in BROKEN}
+    required = {"wrong_type", "unknown_key", "missing_field", "invalid_value", "duplicate_key",
+                "object_not_at_rest", "start_in_collision", "home_out_of_limits",
+                "path_outside_root", "template_unsafe", "forbidden_tag", "alias_bomb"}
+    assert required <= codes, required - codes
+    assert len(BROKEN) >= 12
+
+
+@pytest.mark.parametrize("path", BROKEN, ids=lambda p: p.name)
+def test_validate_reports_one_located_line_and_exits_1(path: Path):
+    code, line, col = _expectation(path)
+    result = runner.invoke(app, ["validate", str(path)])
+    assert result.exit_code == 1, result.output
+    assert "Traceback" not in result.output
+    issues = [ln for ln in result.output.splitlines() if not re.match(r"^\d+ valid", ln)]
+    assert issues, result.output
+    for issue in issues:
+        assert re.match(rf"^{re.escape(str(path))}:\d+:\d+: \S", issue), issue
+    as_json = runner.invoke(app, ["validate", "--format", "json", str(path)])
+    assert as_json.exit_code == 1
+    first = json.loads(as_json.stdout)["files"][0]["issues"][0]
+    assert (first["code"], first["line"], first["column"]) == (code, line, col), first
+
+
+def test_the_shipped_tasks_and_libraries_are_valid():
+    result = runner.invoke(app, ["validate", str(TASKS), str(REPO / "skills")])
+    assert result.exit_code == 0, result.output
+
+
+def test_usage_errors_exit_2(tmp_path: Path):
+    assert runner.invoke(app, ["validate", str(tmp_path / "missing.yaml")]).exit_code == 2
+    assert runner.invoke(app, ["validate", "--format", "xml", str(TASKS)]).exit_code == 2
+
+
+def test_committed_schemas_are_in_sync():
+    result = runner.invoke(app, ["schema", "--check", "--out", str(REPO / "schemas")])
+    assert result.exit_code == 0, result.output
+
+
+def test_shipped_tasks_name_their_schema():
+    for task in TASKS.glob("*.yaml"):
+        first = task.read_text().splitlines()[0]
+        assert first == "# yaml-language-server: $schema=../schemas/task.schema.json", task
+
+
+def test_show_prints_the_compiled_scene_and_its_timing():
+    result = runner.invoke(app, ["show", "--timing", str(TASKS / "plate_transport.yaml")])
+    assert result.exit_code == 0, result.output
+    assert "joint elbow_joint" in result.output and "bin_interior" in result.output
+    assert re.search(r"compile \d+\.\d+ s", result.output)
+
+
+def test_check_jsonschema_accepts_the_shipped_tasks():
+    import subprocess
+    import sys
+
+    tasks = sorted(str(p) for p in TASKS.glob("*.yaml"))
+    cmd = [sys.executable, "-m", "check_jsonschema", "--schemafile",
+           str(REPO / "schemas" / "task.schema.json"), *tasks]
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    assert done.returncode == 0, done.stdout + done.stderr
