@@ -354,6 +354,9 @@ def main() -> None:
         for line in str(exc).splitlines():
             _err.print(line, markup=False)
         sys.exit(1)
+    except KeyboardInterrupt:
+        _err.print("interrupted", markup=False)
+        sys.exit(130)
 
 
 if __name__ == "__main__":

@@ -230,6 +230,13 @@ class Evaluator:
         """This process's compiled world of the task (for the goal, start and skill roles)."""
         return open_world(self.ref)
 
+    def verify(self, steps: Sequence[Any]) -> Any:
+        """Re-simulate a chain of steps end to end in a fresh simulation (``verify_steps``)."""
+        from mosaic_spec.planners.base import verify_steps
+
+        self.stats.verifications += 1
+        return verify_steps(self.world(), steps)
+
     def evaluate(self, calls: Sequence[SkillCall]) -> list[SkillResult]:
         """Run calls (in parallel where the executor allows) and count the results."""
         t0 = time.perf_counter()

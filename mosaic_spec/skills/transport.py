@@ -56,6 +56,10 @@ class TransportParams(SkillParams):
     """Height the tool rises after the release, metres."""
     match_tolerance_m: float = Field(0.03, gt=0)
     """For a world-state target: how close the object must land, metres."""
+    place_on_states: bool = False
+    """Whether the skill also connects to world-state targets (placing the object at its
+    pose there). Off by default: transport is for carrying into a goal region, and the
+    oracle then spends no calls on placing plates back onto the table."""
 
 
 @SKILLS.register("transport")
@@ -81,6 +85,9 @@ class Transport(Connector):
             held = start.grasped or "nothing"
             return (Reason.NOT_APPLICABLE,
                     f"transport carries '{self.p.object}', but the gripper holds {held}")
+        if isinstance(target, WorldState) and not self.p.place_on_states:
+            return (Reason.NOT_APPLICABLE,
+                    "transport connects to conditions only (params.place_on_states is off)")
         return None
 
     def _release(self, start: WorldState, target: Target, theta: Theta, held: HeldObject,

@@ -30,7 +30,6 @@ from mosaic_spec.planners.base import (
     PlanStep,
     Progress,
     ProgressCallback,
-    verify_steps,
 )
 from mosaic_spec.planners.evaluator import Evaluator, SkillCall
 from mosaic_spec.planners.mosaic.graph import GOAL, GraphEdge, GraphNode, MosaicGraph
@@ -251,8 +250,7 @@ class _SolveState:
                 steps.append(PlanStep(item.skill or "", "generator", item.result))
                 links.append(item)
         stats = self.evaluator.stats
-        stats.verifications += 1
-        verification = verify_steps(self.world, steps)
+        verification = self.evaluator.verify(steps)
         if verification.ok:
             return steps, verification
         stats.verification_failures.append(verification.message)

@@ -109,7 +109,8 @@ class ContactAngleMpc:
                        theta[1:] == theta[:-1] + dt * self.omega,
                        y[1:] == y[:-1] + self.v_dt * theta[:-1],
                        cp.abs(self.omega) <= self.omega_max]
-        cost = (config.w_lateral * cp.sum_squares(y[1:]) + config.w_angle * cp.sum_squares(theta[1:])
+        cost = (config.w_lateral * cp.sum_squares(y[1:])
+                + config.w_angle * cp.sum_squares(theta[1:])
                 + config.w_turn * cp.sum_squares(self.omega)
                 + config.w_jerk * cp.sum_squares(cp.diff(self.omega)))
         self.problem = cp.Problem(cp.Minimize(cost), constraints)

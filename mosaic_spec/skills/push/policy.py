@@ -100,6 +100,11 @@ def contact_frame(obs: Tensor) -> tuple[Tensor, Tensor, Tensor]:
 class Normalizer(nn.Module):
     """Per-dimension z-scores of features and actions; the statistics are buffers."""
 
+    feature_mean: Tensor
+    feature_std: Tensor
+    action_mean: Tensor
+    action_std: Tensor
+
     def __init__(self, feature_dim: int = FEATURE_DIM, action_dim: int = 2) -> None:
         super().__init__()
         self.register_buffer("feature_mean", torch.zeros(feature_dim))
@@ -162,6 +167,8 @@ class DiffusionPolicy(nn.Module):
     Args:
         config: Network and diffusion settings.
     """
+
+    alphas_cumprod: Tensor
 
     def __init__(self, config: PolicyConfig = PolicyConfig()) -> None:
         super().__init__()

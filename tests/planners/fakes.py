@@ -1,0 +1,128 @@
+"""A fake world on a line, for planner tests without Drake.
+
+The plate sits at x = 0. It can be picked only at x >= 1 ("the edge"), and
+the goal is the plate at x >= 5, not held. Push moves it along the table up to
+x = 1.2; Pick grasps it where it lies; Transport carries a held plate to x = 5.
+So every solution needs the non-obvious push first, as in scenario (a).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from mosaic_spec.planners.base import Verification
+from mosaic_spec.planners.evaluator import SkillCall, Stats
+from mosaic_spec.reasons import Reason
+from mosaic_spec.skills.base import SkillResult
+from mosaic_spec.spec.world import CompiledCondition
+from mosaic_spec.state import WorldState
+from mosaic_spec.trajectory import JointTrajectory
+
+Q = np.zeros(1)
+
+
+def state(x: float, grasped: bool = False) -> WorldState:
+    return WorldState(Q, Q, {"plate": np.array([x, 0, 0, 1, 0, 0, 0])},
+                      "plate" if grasped else None)
+
+
+def _traj() -> JointTrajectory:
+    return JointTrajectory(np.array([0.0, 1.0]), np.zeros((2, 2)), 1)
+
+
+def ok(skill: str, start: WorldState, end: WorldState, theta: dict[str, float]) -> SkillResult:
+    return SkillResult(skill, True, None, "", start, end, _traj(), cost=1.0, theta=theta)
+
+
+def fail(skill: str, start: WorldState, reason: Reason, theta: dict[str, float]) -> SkillResult:
+    return SkillResult.failure(skill, reason, "fake failure", start, theta)
+
+
+@dataclass
+class FakeSkill:
+    name: str
+    roles: tuple[str, ...]
+
+    def sample_theta(self, rng: np.random.Generator) -> dict[str, float]:
+        return {"x": float(rng.uniform(0.8, 1.2))}
+
+    def precheck(self, start: WorldState, target: Any) -> tuple[Reason, str] | None:
+        held = start.grasped is not None
+        if self.name == "transport" and (not held or isinstance(target, WorldState)):
+            return Reason.NOT_APPLICABLE, "transport needs a held plate and a condition"
+        if self.name == "push" and (held or not isinstance(target, WorldState)
+                                    or target.grasped is not None):
+            return Reason.NOT_APPLICABLE, "push needs a free plate and a state"
+        return None
+
+
+def run(call: SkillCall, start_state: WorldState) -> SkillResult:
+    x = float(call.theta["x"])
+    if call.skill == "pick":
+        s = call.start or state(x)
+        px = s.position("plate")[0]
+        if px < 1.0 or s.grasped:
+            return fail("pick", s, Reason.NOT_APPLICABLE, call.theta)
+        return ok("pick", s, state(px, grasped=True), call.theta)
+    assert call.start is not None
+    if call.skill == "push":
+        target = call.target
+        assert target is not None
+        tx = target.position("plate")[0]
+        if tx > 1.2:
+            return fail("push", call.start, Reason.TARGET_MISSED, call.theta)
+        return ok("push", call.start, state(tx), call.theta)
+    if call.skill == "transport":
+        if call.target is not None:
+            return fail("transport", call.start, Reason.TARGET_MISSED, call.theta)
+        return ok("transport", call.start, state(5.0), call.theta)
+    raise AssertionError(call.skill)
+
+
+@dataclass
+class FakeWorld:
+    skills: dict[str, FakeSkill] = field(default_factory=lambda: {
+        "push": FakeSkill("push", ("connector",)),
+        "pick": FakeSkill("pick", ("generator",)),
+        "transport": FakeSkill("transport", ("connector",)),
+    })
+    start: WorldState = field(default_factory=lambda: state(0.0))
+    goal: CompiledCondition = field(default_factory=lambda: CompiledCondition(
+        lambda s: s.position("plate")[0] >= 5.0 and s.grasped is None,
+        lambda s: max(0.0, 5.0 - s.position("plate")[0]) + (s.grasped is not None),
+        "plate at x >= 5"))
+
+
+@dataclass
+class FakeEvaluator:
+    """The evaluator interface planners use: world, evaluate, verify, stats, workers."""
+
+    workers: int = 1
+    interrupt_after: int | None = None
+    stats: Stats = field(default_factory=Stats)
+    calls: list[SkillCall] = field(default_factory=list)
+    _world: FakeWorld = field(default_factory=FakeWorld)
+
+    def world(self) -> FakeWorld:
+        return self._world
+
+    def evaluate(self, calls: list[SkillCall]) -> list[SkillResult]:
+        if self.interrupt_after is not None and len(self.calls) >= self.interrupt_after:
+            raise KeyboardInterrupt
+        self.calls.extend(calls)
+        results = [run(c, self._world.start) for c in calls]
+        for r in results:
+            self.stats.record(r)
+        return results
+
+    def verify(self, steps: list[Any]) -> Verification:
+        self.stats.verifications += 1
+        s = self._world.start
+        for step in steps:
+            s = step.result.end
+        holds = self._world.goal.holds(s)
+        return Verification(holds, "" if holds else "goal fails", s,
+                            self._world.goal.distance(s))

@@ -1,0 +1,86 @@
+"""MOSAIC's graph, oracle and loop on a fake world (no Drake)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from mosaic_spec.planners.base import Budget
+from mosaic_spec.planners.mosaic import Mosaic, MosaicOptions, ucb_score
+from mosaic_spec.planners.mosaic.graph import MosaicGraph
+from mosaic_spec.planners.mosaic.oracle import Arm, Oracle
+from mosaic_spec.spec.models import OracleConfig
+
+from .fakes import FakeEvaluator, ok, state
+
+
+def solve(seed: int = 0, **kw):
+    evaluator = FakeEvaluator(**kw)
+    planner = Mosaic(MosaicOptions(), OracleConfig())
+    result = planner.solve(evaluator, Budget(30.0, max_evaluations=300),
+                           np.random.default_rng(seed))
+    return result, evaluator
+
+
+def test_ucb_is_the_papers_formula():
+    # alpha s + (1 - alpha) sqrt(ln(sum_j (t_j + 1) / (t_i + 1))) + n
+    assert ucb_score(0.5, 3, 10, 0.5, 0.0) == pytest.approx(0.25 + 0.5 * math.sqrt(math.log(2.5)))
+    assert ucb_score(0.0, 9, 10, 0.5, 0.2) == pytest.approx(0.2)
+
+
+def test_oracle_prefers_connectors_when_nodes_outnumber_edges():
+    oracle = Oracle(OracleConfig(), [Arm("g", "generator"), Arm("c", "connector")],
+                    lambda s: 0.0)
+    graph = MosaicGraph(state(0.0))
+    graph.add_node(ok("g", state(1.0), state(1.0, True), {}))
+    assert oracle.choose_kind(graph) == "connector"
+    graph.add_edge("start", "n0", ok("c", state(0.0), state(1.0), {}))
+    graph.add_node(ok("g", state(2.0), state(2.0, True), {}))
+    graph.add_edge("n0", "n1", ok("c", state(1.0), state(2.0), {}))
+    graph.add_edge("n1", "goal", ok("c", state(1.0), state(2.0), {}))
+    assert oracle.choose_kind(graph) == "generator"
+
+
+def test_failed_pairs_are_penalised_then_dropped():
+    oracle = Oracle(OracleConfig(max_pair_failures=2), [Arm("c", "connector")], lambda s: 1.0)
+    graph = MosaicGraph(state(0.0))
+    graph.add_node(ok("g", state(1.0), state(1.0, True), {}))
+    pairs = oracle.candidate_pairs(graph, lambda p: True)
+    base = {p: oracle.pair_distance(graph, p) for p in pairs}
+    graph.record_pair_failure("start", "n0")
+    pair = next(p for p in pairs if p.target == "n0" and p.source == "start")
+    assert oracle.pair_distance(graph, pair) == pytest.approx(base[pair] + 1.0)
+    graph.record_pair_failure("start", "n0")
+    assert pair not in oracle.candidate_pairs(graph, lambda p: True)
+
+
+def test_mosaic_finds_the_push_before_the_pick():
+    result, evaluator = solve()
+    assert result.solved, result.message
+    assert [s.skill for s in result.steps] == ["push", "pick", "transport"]
+    assert result.verification is not None and result.verification.ok
+    assert evaluator.stats.verifications >= 1
+
+
+def test_the_same_seed_gives_the_same_graph():
+    a, _ = solve(seed=3)
+    b, _ = solve(seed=3)
+    assert a.graph.to_json() == b.graph.to_json()
+    c, _ = solve(seed=4)
+    assert c.solved
+
+
+def test_two_workers_batch_proposals_deterministically():
+    a, ev = solve(seed=1, workers=2)
+    b, _ = solve(seed=1, workers=2)
+    assert a.solved and a.graph.to_json() == b.graph.to_json()
+    assert len(ev.calls) >= 2
+
+
+def test_interrupt_returns_the_partial_graph():
+    result, _ = solve(interrupt_after=3)
+    assert not result.solved and result.interrupted
+    assert result.graph.node_count >= 2
+    assert result.stats.evaluations == 3

@@ -1,0 +1,61 @@
+"""End-to-end solves with real physics: solve, verify, an interrupted solve, a timeout."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from mosaic_spec.cli import app
+
+from .conftest import REPO
+
+pytestmark = pytest.mark.slow
+
+SMALL = REPO / "tests" / "data" / "plate_at_edge.yaml"
+runner = CliRunner()
+
+
+def test_small_task_is_solved_verified_and_drawn(tmp_path: Path):
+    plan, graph = tmp_path / "plan.json", tmp_path / "graph.png"
+    result = runner.invoke(app, ["solve", str(SMALL), "--quiet", "--out", str(plan),
+                                 "--graph", str(graph), "--time-limit", "120"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(plan.read_text())
+    assert data["solved"] and [s["skill"] for s in data["steps"]] == ["pick", "transport"]
+    assert data["stats"]["evaluations"] >= 2 and data["verification"]["ok"]
+    assert graph.stat().st_size > 10_000
+    verified = runner.invoke(app, ["verify", str(plan)])
+    assert verified.exit_code == 0, verified.output
+
+
+def test_a_timeout_writes_the_partial_result_and_exits_1(tmp_path: Path):
+    plan = tmp_path / "partial.json"
+    result = runner.invoke(app, ["solve", str(REPO / "tasks" / "plate_transport.yaml"),
+                                 "--quiet", "--out", str(plan), "--time-limit", "4"])
+    assert result.exit_code == 1, result.output
+    data = json.loads(plan.read_text())
+    assert not data["solved"] and data["graph"]["nodes"]
+    assert data["stats"]["evaluations"] >= 1
+
+
+def test_ctrl_c_leaves_a_readable_partial_result(tmp_path: Path):
+    plan = tmp_path / "interrupted.json"
+    cmd = [sys.executable, "-m", "mosaic_spec.cli", "solve",
+           str(REPO / "tasks" / "plate_transport.yaml"), "--quiet", "--out", str(plan),
+           "--time-limit", "120"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(8.0)
+    proc.send_signal(signal.SIGINT)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode != 0, out + err
+    assert "Traceback" not in err
+    data = json.loads(plan.read_text())
+    assert data["interrupted"] and not data["solved"]
+    assert data["graph"]["nodes"][0]["key"] == "start"
