@@ -346,6 +346,53 @@ def skills_list(output: FormatOption = OutputFormat.text) -> None:
     _out.print(table)
 
 
+@skills_app.command("bench")
+def skills_bench(
+    task: Annotated[Path, typer.Argument(help="A task file whose library is benchmarked.")],
+    samples: Annotated[int, typer.Option("--samples", help="Calls per skill and role.",
+                                         min=1)] = 10,
+    seed: Annotated[int, typer.Option(help="Seed of every random choice.")] = 0,
+    output: FormatOption = OutputFormat.text,
+    set_: SetOption = None,
+    allow_outside: AllowOutside = False,
+) -> None:
+    """Success rate, failure reasons and wall time per call of every skill, on real physics."""
+    from rich.progress import Progress
+
+    from mosaic_spec.bench.skills import bench_skills
+    from mosaic_spec.planners.problem import TaskRef, open_world
+
+    _load(task, set_, allow_outside)
+    try:
+        world = open_world(TaskRef.of(task, _variables(set_), allow_outside))
+    except MosaicError as exc:
+        raise _fail(exc) from None
+    total = samples * sum(len(s.roles) for s in world.skills.values())
+    with Progress(console=_err, transient=True) as bar:
+        job = bar.add_task("skill calls", total=total)
+        rows = bench_skills(world, samples, seed,
+                            on_call=lambda name: bar.update(job, advance=1, description=name))
+    data = [r.to_json() for r in rows]
+    if output is OutputFormat.json:
+        _out.print_json(json.dumps({"task": str(task), "samples": samples, "seed": seed,
+                                    "skills": data}))
+        return
+    from rich.table import Table
+
+    table = Table("skill", "role", "calls", "success", "wall median / p90 s",
+                  "solve median / p90 s", "sim median / p90 s", "sim s per wall s",
+                  "failure reasons", title=f"{task} ({samples} samples, seed {seed})")
+    for r in data:
+        table.add_row(r["skill"], r["role"], str(r["calls"]),
+                      f"{r['success_rate']:.0%}" if r["success_rate"] is not None else "-",
+                      f"{r['wall_s']['median']} / {r['wall_s']['p90']}",
+                      f"{r['solve_s']['median']} / {r['solve_s']['p90']}",
+                      f"{r['sim_s']['median']} / {r['sim_s']['p90']}",
+                      str(r["real_time_factor"]),
+                      ", ".join(f"{k} {v}" for k, v in r["failure_reasons"].items()) or "-")
+    _out.print(table)
+
+
 def main() -> None:
     """Console-script entry point."""
     try:
