@@ -124,21 +124,32 @@ def schema(
     out: Annotated[Path, typer.Option("--out", help="Folder to write the schemas into.")] = Path(
         "schemas"),
     check: Annotated[bool, typer.Option("--check", help="Fail if the files are stale.")] = False,
+    reference: Annotated[
+        Path | None, typer.Option("--reference", help="Also write the Markdown spec reference.")
+    ] = None,
 ) -> None:
     """Write the JSON Schemas of tasks, skill libraries and plans."""
+    from mosaic_spec.spec.reference import render_reference
     from mosaic_spec.spec.schema import render_schemas, write_schemas
 
     if check:
-        stale = [name for name, text in render_schemas().items()
-                 if not (out / name).exists() or (out / name).read_text() != text]
+        wanted = {out / name: text for name, text in render_schemas().items()}
+        if reference is not None:
+            wanted[reference] = render_reference()
+        stale = [str(path) for path, text in wanted.items()
+                 if not path.exists() or path.read_text() != text]
         if stale:
-            _err.print(f"stale schemas in {out}: {', '.join(stale)}; run `mosaic schema "
-                       f"--out {out}`", markup=False)
+            _err.print(f"stale: {', '.join(stale)}; run `mosaic schema --out {out}"
+                       f"{' --reference ' + str(reference) if reference else ''}`",
+                       markup=False)
             raise typer.Exit(1)
         _out.print(f"schemas in {out} are up to date", markup=False)
         return
     for path in write_schemas(out):
         _out.print(f"wrote {path}", markup=False)
+    if reference is not None:
+        reference.write_text(render_reference(), encoding="utf-8")
+        _out.print(f"wrote {reference}", markup=False)
 
 
 @app.command()

@@ -64,7 +64,8 @@ def test_usage_errors_exit_2(tmp_path: Path):
 
 
 def test_committed_schemas_are_in_sync():
-    result = runner.invoke(app, ["schema", "--check", "--out", str(REPO / "schemas")])
+    result = runner.invoke(app, ["schema", "--check", "--out", str(REPO / "schemas"),
+                                 "--reference", str(REPO / "docs" / "spec-reference.md")])
     assert result.exit_code == 0, result.output
 
 
