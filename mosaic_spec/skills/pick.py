@@ -63,8 +63,10 @@ class EdgePickParams(SkillParams):
     """Range of overhang for proposed islands, metres. drake-notes: 7 cm held the plate."""
     min_overhang_m: float = Field(0.04, gt=0)
     """Least overhang a pinch can use: the lower jaw must stay beyond the edge."""
-    along_range_m: tuple[float, float] = (0.5, 1.0)
-    """Range of the island's position along the edge (x for y-edges, y for x-edges), metres."""
+    along_range_m: tuple[float, float] = (0.45, 0.85)
+    """Range of the island's position along the edge (x for y-edges, y for x-edges), metres.
+    The default is the part of the table's sides where a UR10e on the pedestal reaches the
+    rim with a horizontal gripper: pre-grasps beyond x = 0.9 had no IK solution."""
     pad_outside_edge_m: float = Field(0.015, ge=0)
     """How far beyond the edge the pad centres stay, so the lower jaw clears the table."""
     approach_m: float = Field(0.08, gt=0)

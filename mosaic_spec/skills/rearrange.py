@@ -103,6 +103,9 @@ class Rearrange(Connector):
         """Nothing to do, or a target that asks to move an excluded object."""
         if start.grasped is not None:
             return Reason.NOT_APPLICABLE, f"the gripper is holding '{start.grasped}'"
+        if not isinstance(target, WorldState) and self.p.parking_region is None:
+            return (Reason.NOT_APPLICABLE,
+                    "a condition target needs params.parking_region to put objects in")
         if isinstance(target, WorldState):
             fixed = [n for n in start.X_WO if n not in self._movable()
                      and np.linalg.norm(target.position(n) - start.position(n))

@@ -11,6 +11,7 @@ x, y, cos yaw, sin yaw; pusher (fingertip centre) x, y.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Protocol
@@ -22,10 +23,11 @@ from mosaic_spec.geometry import FloatArray, yaw_of
 from mosaic_spec.reasons import Reason
 from mosaic_spec.sim.rollout import Rollout
 from mosaic_spec.skills.base import SkillContext
+from mosaic_spec.spec.world import TopFace
 from mosaic_spec.state import WorldState
 
 __all__ = ["OBS_DIM", "PushController", "PushOutcome", "PushSettings", "face_yaw",
-           "make_context", "observation", "tool_down", "unit"]
+           "make_context", "observation", "target_box", "tool_down", "unit"]
 
 OBS_DIM = 10
 
@@ -127,6 +129,22 @@ def make_context(task: Path) -> SkillContext:
     loaded = load_task(task)
     scene = compile_scene(loaded)
     return SkillContext(scene, Simulation(scene), MotionPlanner(loaded, scene.geometry))
+
+
+def target_box(face: TopFace, radius: float, overhang_edges: Sequence[str],
+               max_overhang_m: float) -> tuple[FloatArray, FloatArray]:
+    """Corners (x, y) of where a plate centre may be pushed to on a table face.
+
+    The plate lies fully on the face except across ``overhang_edges`` (``"-y"``,
+    ``"+x"``, ...), which it may overhang by up to ``max_overhang_m``.
+    """
+    lo, hi = face.lo + radius, face.hi - radius
+    for axis, name in ((0, "x"), (1, "y")):
+        if f"-{name}" in overhang_edges:
+            lo[axis] -= max_overhang_m
+        if f"+{name}" in overhang_edges:
+            hi[axis] += max_overhang_m
+    return lo, hi
 
 
 def unit(v: FloatArray) -> FloatArray:

@@ -30,7 +30,7 @@ import numpy as np
 from mosaic_spec.errors import MosaicError
 from mosaic_spec.geometry import FloatArray, quat_from_rpy
 from mosaic_spec.skills.push._executor import PushExecutor
-from mosaic_spec.skills.push._private import PushSettings, make_context
+from mosaic_spec.skills.push._private import PushSettings, make_context, target_box
 from mosaic_spec.skills.push.expert import ExpertConfig, ScriptedExpert
 from mosaic_spec.spec.world import TopFace
 
@@ -66,12 +66,7 @@ class PairDistribution:
         """A start and a target, each ``[x, y, yaw]``, on table face ``face``."""
         lo_s = face.lo + radius + self.start_margin_m
         hi_s = face.hi - radius - self.start_margin_m
-        lo_t, hi_t = face.lo + radius, face.hi - radius
-        for axis, name in ((0, "x"), (1, "y")):
-            if f"-{name}" in self.overhang_edges:
-                lo_t[axis] -= self.max_overhang_m
-            if f"+{name}" in self.overhang_edges:
-                hi_t[axis] += self.max_overhang_m
+        lo_t, hi_t = target_box(face, radius, self.overhang_edges, self.max_overhang_m)
         while True:
             start = np.array([*rng.uniform(lo_s, hi_s), rng.uniform(-math.pi, math.pi)])
             target = np.array([*rng.uniform(lo_t, hi_t), rng.uniform(-math.pi, math.pi)])
@@ -101,7 +96,7 @@ class DatasetConfig:
     task: str = "tasks/plate_transport.yaml"
     object: str = "plate"
     fixture: str = "table"
-    episodes: int = 400
+    episodes: int = 500
     seed: int = 0
     out_of_place_fraction: float = 0.3
     success_tolerance_m: float = 0.02
@@ -194,7 +189,7 @@ def generate(config: DatasetConfig, out_dir: Path, *, progress: Progress | None 
         kept = len(arrays["episode_ends"])
     context = make_context(Path(config.task))
     executor = PushExecutor(context, config.object, config.fixture, config.settings)
-    expert = ScriptedExpert(config.expert)
+    expert = ScriptedExpert(config.expert, executor.contact_distance)
     base = context.scene.start_state()
     z = base.X_WO[config.object][2]
     t_run = time.perf_counter()

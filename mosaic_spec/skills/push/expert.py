@@ -47,7 +47,6 @@ class ExpertConfig:
     """Gains and limits of the scripted expert.
 
     Attributes:
-        contact_distance_m: Plate radius plus the pusher's half width (0.12 + 0.015).
         dt_s: Control period.
         horizon: MPC ticks (1 s: about the time a steering correction takes).
         speed_gain_per_s: Push speed per metre of remaining distance, so it slows down.
@@ -69,7 +68,6 @@ class ExpertConfig:
         w_jerk: Weight of turn-rate change, per (rad/s)^2.
     """
 
-    contact_distance_m: float = 0.135
     dt_s: float = 0.1
     horizon: int = 10
     speed_gain_per_s: float = 0.8
@@ -152,10 +150,14 @@ class ScriptedExpert:
 
     Args:
         config: Gains and limits.
+        contact_distance_m: Plate radius plus the pusher's half width, from the scene
+            (0.12 + 0.015 for the plate and the closed ur10e_gripper jaws).
     """
 
-    def __init__(self, config: ExpertConfig = ExpertConfig()) -> None:
+    def __init__(self, config: ExpertConfig = ExpertConfig(),
+                 contact_distance_m: float = 0.135) -> None:
         self.config = config
+        self.contact_distance_m = contact_distance_m
         self.mpc = ContactAngleMpc(config)
 
     def reset(self, rng: np.random.Generator) -> None:
@@ -174,20 +176,20 @@ class ScriptedExpert:
         distance = float(np.linalg.norm(to_target))
         u = to_target / max(distance, 1e-9)
         offset = plate - pusher
-        gap = float(np.linalg.norm(offset)) - c.contact_distance_m
+        gap = float(np.linalg.norm(offset)) - self.contact_distance_m
         n = offset / max(float(np.linalg.norm(offset)), 1e-9)
         aim = to_target + c.aim_past_m * n
         theta = _signed_angle(aim / float(np.linalg.norm(aim)), n)
         behind = float(np.dot(to_target, n)) < 0.0
         if (gap > c.lost_contact_m or behind
                 or abs(theta) > math.radians(c.reapproach_angle_deg)):
-            return (plate - (c.contact_distance_m + c.approach_gap_m) * u)[None, :]
+            return (plate - (self.contact_distance_m + c.approach_gap_m) * u)[None, :]
         aim_dir = _rotate(n, -theta)
         speed = float(np.clip(c.speed_gain_per_s * distance, c.min_speed_m_s, c.max_speed_m_s))
         omega = self.mpc.solve(theta, speed, c.dt_s)
         n_next = _rotate(aim_dir, theta + c.dt_s * float(omega[0]))
         plate_next = plate + speed * c.dt_s * n
-        point = plate_next - (c.contact_distance_m - c.push_depth_m) * n_next
+        point = plate_next - (self.contact_distance_m - c.push_depth_m) * n_next
         step = point - pusher
         closing = float(np.dot(step, n))
         limit = (speed + c.closing_speed_m_s) * c.dt_s

@@ -162,7 +162,7 @@ def train(data_path: Path, config: TrainConfig, state_path: Path | None = None, 
         with torch.no_grad():
             for p_ema, p in zip(ema.parameters(), policy.parameters(), strict=True):
                 p_ema.lerp_(p, 1 - config.ema_decay)
-        running.append(float(loss))
+        running.append(float(loss.detach()))
         step += 1
         if step % 100 == 0 or step == config.steps:
             history.append(float(np.mean(running)))
