@@ -31,6 +31,10 @@ app = typer.Typer(
 )
 skills_app = typer.Typer(help="Inspect and benchmark skills.", no_args_is_help=True)
 app.add_typer(skills_app, name="skills")
+train_app = typer.Typer(help="Train learned skills.", no_args_is_help=True)
+app.add_typer(train_app, name="train")
+eval_app = typer.Typer(help="Evaluate learned skills.", no_args_is_help=True)
+app.add_typer(eval_app, name="eval")
 
 _out = Console(highlight=False, soft_wrap=True)
 _err = Console(stderr=True, highlight=False, soft_wrap=True)
@@ -211,7 +215,8 @@ def _progress_table(snapshot: Any, time_limit: float) -> Any:
                   f"{snapshot.evaluations} evaluations")
     rates = ", ".join(f"{k} {v:.0%}" for k, v in snapshot.success_rates.items())
     table.add_row("success", rates)
-    table.add_row("best path", " -> ".join(snapshot.best_path) if snapshot.best_path else "none yet")
+    best = " -> ".join(snapshot.best_path) if snapshot.best_path else "none yet"
+    table.add_row("best path", best)
     return table
 
 
@@ -402,6 +407,153 @@ def skills_bench(
                       str(r["real_time_factor"]),
                       ", ".join(f"{k} {v}" for k, v in r["failure_reasons"].items()) or "-")
     _out.print(table)
+
+
+class PushPolicy(StrEnum):
+    """Who pushes in ``mosaic eval push``."""
+
+    diffusion = "diffusion"
+    scripted = "scripted"
+
+
+def _push_progress(bar: Any) -> Any:
+    jobs: dict[str, Any] = {}
+
+    def update(phase: str, done: int, total: int, note: str) -> None:
+        if phase not in jobs:
+            jobs[phase] = bar.add_task(phase, total=total)
+        bar.update(jobs[phase], completed=done, total=total, description=f"{phase}: {note}")
+
+    return update
+
+
+@train_app.command("push")
+def train_push_command(
+    episodes: Annotated[int, typer.Option(help="Expert demonstrations to generate.",
+                                          min=1)] = 500,
+    seed: Annotated[int, typer.Option(help="Seed of the demonstrations and training.")] = 0,
+    steps: Annotated[int, typer.Option(help="Gradient steps.", min=1)] = 20000,
+    data_dir: Annotated[Path, typer.Option(
+        "--data", help="Folder of the demonstrations and the resumable training state.")] = Path(
+        "out/push_data"),
+    checkpoint: Annotated[Path, typer.Option(
+        help="Checkpoint to write; its metadata goes beside it as .json.")] = Path(
+        "skills/push_policy.pt"),
+    task: Annotated[Path, typer.Option(help="Task whose scene the demonstrations use.")] = Path(
+        "tasks/plate_transport.yaml"),
+    eval_pairs: Annotated[int, typer.Option(help="Closed-loop pushes on held-out pairs after "
+                                            "training, for the metadata (0: none).",
+                                            min=0)] = 20,
+    threads: Annotated[int, typer.Option(help="torch CPU threads.", min=1)] = 1,
+    output: FormatOption = OutputFormat.text,
+) -> None:
+    """Generate expert push demonstrations (resumable), train the diffusion policy, write it."""
+    from dataclasses import replace
+
+    from rich.progress import Progress
+
+    from mosaic_spec.skills.push.dataset import DatasetConfig
+    from mosaic_spec.skills.push.train import TrainConfig, TrainPushOptions, train_push
+
+    options = TrainPushOptions(
+        data=replace(DatasetConfig(), episodes=episodes, seed=seed, task=str(task)),
+        train=replace(TrainConfig(), steps=steps, seed=seed), data_dir=data_dir,
+        checkpoint=checkpoint, eval_pairs=eval_pairs, threads=threads)
+    try:
+        with Progress(console=_err) as bar:
+            metadata = train_push(options, progress=_push_progress(bar))
+    except MosaicError as exc:
+        raise _fail(exc) from None
+    if output is OutputFormat.json:
+        _out.print_json(json.dumps(metadata))
+        return
+    figures, data = metadata["figures"], metadata["data"]
+    _out.print(f"wrote {checkpoint} and {checkpoint.with_suffix('.json')}", markup=False)
+    _out.print(f"demonstrations: {data['episodes_kept']} episodes, {data['samples']} samples, "
+               f"{data['generation_s']:.0f} s to generate", markup=False)
+    _out.print(f"training: {figures['training_s']:.0f} s, final loss "
+               f"{figures['train_loss_final']:.4f}, validation loss "
+               f"{figures.get('val_loss', float('nan')):.4f}", markup=False)
+    if "eval" in figures:
+        _out.print(_push_eval_text(figures["eval"], "diffusion"), markup=False)
+
+
+def _push_eval_text(m: dict[str, Any], policy: str) -> str:
+    e, inf, wall = m["final_error_m"], m["inference_ms_per_chunk"], m["wall_s_per_push"]
+    hist = ", ".join(f"{k} {v}" for k, v in e["histogram"].items())
+    fails = ", ".join(f"{k} {v}" for k, v in m["failures"].items()) or "none"
+    return "\n".join([
+        f"push eval: {policy} policy, {m['pairs']} held-out pairs (seed {m['seed']})",
+        f"  success rate        {m['success_rate']:.0%}  ({m['criterion']})",
+        f"  final error         mean {e['mean'] * 100:.1f} cm, median {e['median'] * 100:.1f} cm,"
+        f" p90 {e['p90'] * 100:.1f} cm, max {e['max'] * 100:.1f} cm",
+        f"  error histogram     {hist}",
+        f"  orientation         tilt max {m['tilt_deg']['max']:.1f} deg; yaw error median "
+        f"{m['yaw_error_deg']['median']:.0f} deg (axisymmetric plate: not controlled)",
+        f"  inference / chunk   mean {inf.get('mean', 0):.1f} ms, p90 {inf.get('p90', 0):.1f} ms, "
+        f"max {inf.get('max', 0):.1f} ms ({inf['calls']} calls)",
+        f"  wall time / push    mean {wall['mean']:.2f} s, median {wall['median']:.2f} s, "
+        f"max {wall['max']:.2f} s",
+        f"  re-approaches       {m['reapproaches_per_push']:.2f} per push",
+        f"  failures            {fails}",
+    ])
+
+
+@eval_app.command("push")
+def eval_push_command(
+    pairs: Annotated[int, typer.Option(help="Held-out start/target pairs.", min=1)] = 50,
+    seed: Annotated[int, typer.Option(help="Which held-out pairs.")] = 0,
+    policy: Annotated[PushPolicy, typer.Option(help="The learned policy or the scripted "
+                                               "expert.")] = PushPolicy.diffusion,
+    checkpoint: Annotated[Path, typer.Option(help="The diffusion policy's checkpoint.")] = Path(
+        "skills/push_policy.pt"),
+    task: Annotated[Path, typer.Option(help="Task whose scene is used.")] = Path(
+        "tasks/plate_transport.yaml"),
+    approach: Annotated[bool, typer.Option(
+        help="Start at the robot's home and plan the approach, as the skill does.")] = False,
+    threads: Annotated[int, typer.Option(help="torch CPU threads.", min=1)] = 1,
+    output: FormatOption = OutputFormat.text,
+) -> None:
+    """Push plates to held-out targets in simulation: success, errors, inference and wall time."""
+    from dataclasses import replace
+
+    from rich.progress import Progress
+
+    from mosaic_spec.skills.push.dataset import DatasetConfig
+    from mosaic_spec.skills.push.evaluate import EvalConfig, EvalRunner
+
+    if policy is PushPolicy.diffusion and not checkpoint.exists():
+        _err.print(f"no checkpoint at {checkpoint}; train one with `mosaic train push`",
+                   markup=False)
+        raise typer.Exit(2)
+    config = EvalConfig(pairs=pairs, seed=seed, approach=approach,
+                        data=replace(DatasetConfig(), task=str(task)))
+    try:
+        runner = EvalRunner(config)
+    except MosaicError as exc:
+        raise _fail(exc) from None
+    controller: Any
+    if policy is PushPolicy.scripted:
+        from mosaic_spec.skills.push.expert import ScriptedExpert
+
+        controller = ScriptedExpert(config.data.expert, runner.executor.contact_distance)
+    else:
+        import torch
+
+        from mosaic_spec.skills.push.policy import DiffusionController, load_policy
+
+        torch.set_num_threads(threads)
+        controller = DiffusionController(load_policy(checkpoint))
+    with Progress(console=_err, transient=True) as bar:
+        metrics = runner.run(controller, progress=lambda d, n, note: _push_progress(bar)(
+            "pushes", d, n, note) if False else bar.update(
+            bar.task_ids[0] if bar.task_ids else bar.add_task("pushes", total=n),
+            completed=d, description=f"pushes: {note}"))
+    metrics = {"policy": policy.value, **metrics}
+    if output is OutputFormat.json:
+        _out.print_json(json.dumps(metrics))
+        return
+    _out.print(_push_eval_text(metrics, policy.value), markup=False)
 
 
 def main() -> None:

@@ -97,7 +97,8 @@ class WorldState:
 
     def __repr__(self) -> str:
         objs = ", ".join(f"{k}@{np.round(v[:3], 3).tolist()}" for k, v in self.X_WO.items())
-        return f"WorldState(q_arm={np.round(self.q_arm, 3).tolist()}, {objs}, grasped={self.grasped})"
+        q = np.round(self.q_arm, 3).tolist()
+        return f"WorldState(q_arm={q}, {objs}, grasped={self.grasped})"
 
 
 @dataclass(frozen=True)

@@ -320,11 +320,11 @@ class MotionPlanner:
                                     f"the straight tool path breaks off at "
                                     f"{np.round(X.translation(), 3).tolist()}: {answer.message}",
                                     time.perf_counter() - t0)
-            if np.max(np.abs(answer.q_arm - q_prev)) > 0.5:
+            jump = float(np.max(np.abs(answer.q_arm - q_prev)))
+            if jump > 0.5:
                 return MotionResult(None, Reason.IK_FAILED,
                                     "the straight tool path needs a joint to flip "
-                                    f"({np.max(np.abs(answer.q_arm - q_prev)):.2f} rad in one step)",
-                                    time.perf_counter() - t0)
+                                    f"({jump:.2f} rad in one step)", time.perf_counter() - t0)
             knots.append(answer.q_arm)
             q_prev = answer.q_arm
         length = float(np.linalg.norm(X_WT_end.translation() - X_start.translation()))

@@ -46,9 +46,9 @@ __all__ = ["Rearrange", "RearrangeParams"]
 class RearrangeParams(SkillParams):
     """Parameters of ``rearrange``."""
 
-    exclude: list[str] = ["plate"]
+    exclude: tuple[str, ...] = ("plate",)
     """Objects this skill never moves (other skills handle them)."""
-    objects: list[str] = []
+    objects: tuple[str, ...] = ()
     """For a condition target: the objects to move (all movable, not excluded, if empty)."""
     parking_region: str | None = None
     """For a condition target: region where moved objects are put down."""
@@ -119,7 +119,7 @@ class Rearrange(Connector):
 
     def _top_grasp(self, X_WO: np.ndarray, yaw: float) -> RigidTransform:
         R = RotationMatrix.MakeZRotation(yaw) @ RotationMatrix.MakeXRotation(np.pi)
-        return RigidTransform(R, X_WO[:3] + [0.0, 0.0, self.p.grip_height_m])
+        return RigidTransform(R, X_WO[:3] + np.array([0.0, 0.0, self.p.grip_height_m]))
 
     def _move_one(self, builder: CommandBuilder, state: WorldState, name: str,
                   goal: np.ndarray, yaw: float, rng: np.random.Generator) -> str | None:

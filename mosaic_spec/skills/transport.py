@@ -99,7 +99,7 @@ class Transport(Connector):
         X_TO = pose_to_rigid_transform(held.X_TO)
         if isinstance(target, WorldState):
             X_WO = pose_to_rigid_transform(target.X_WO[p.object])
-            X_WO = RigidTransform(X_WO.rotation(), X_WO.translation() + [0, 0, 0.02])
+            X_WO = RigidTransform(X_WO.rotation(), X_WO.translation() + np.array([0.0, 0.0, 0.02]))
             return motion.ik(start, X_WO @ X_TO.inverse(), rng, held=held)
         box = self.context.scene.geometry.regions[p.region]
         lo = np.append(box.lo[:2] + p.region_margin_m, box.hi[2] + theta["height_m"])
@@ -142,7 +142,7 @@ class Transport(Connector):
         X_WO_release = rigid_transform_to_pose(X_WT_release @ X_TO)
         dropped = start.with_objects(**{p.object: X_WO_release}).replace(grasped=None)
         X_WT_retreat = RigidTransform(X_WT_release.rotation(),
-                                      X_WT_release.translation() + [0, 0, p.retreat_m])
+                                      X_WT_release.translation() + np.array([0.0, 0.0, p.retreat_m]))
         retreat = motion.cartesian(dropped, release.q_arm, X_WT_retreat, speed_m_s=0.15)
         if retreat.trajectory is None:
             return SkillResult.failure(self.name, Reason.IK_FAILED, f"retreat: {retreat.message}",

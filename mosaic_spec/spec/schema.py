@@ -69,10 +69,7 @@ SCHEMAS: dict[str, Callable[[], dict[str, Any]]] = {
 def render_schemas() -> dict[str, str]:
     """Every schema as the exact text that is committed (sorted keys, 2-space indent)."""
     out = {name: build() for name, build in SCHEMAS.items()}
-    try:
-        out["plan.schema.json"] = _plan_schema()
-    except ImportError:
-        pass
+    out["plan.schema.json"] = _plan_schema()
     return {name: json.dumps(s, indent=2, sort_keys=True) + "\n" for name, s in out.items()}
 
 

@@ -11,6 +11,7 @@ whose start *is* another node's end, e.g. a generator run from that state.
 
 from __future__ import annotations
 
+import itertools
 from collections import Counter
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -144,7 +145,7 @@ class MosaicGraph:
             return None
         keys = nx.shortest_path(self.g, START, GOAL, weight="weight")
         chain: list[GraphNode | GraphEdge] = []
-        for u, v in zip(keys, keys[1:], strict=False):
+        for u, v in itertools.pairwise(keys):
             parallel = self.g.get_edge_data(u, v)
             edge = min((d["edge"] for d in parallel.values()), key=lambda e: e.cost)
             chain.append(edge)

@@ -136,7 +136,7 @@ class Oracle:
             if graph.g.has_edge(source, GOAL):
                 continue  # already at the goal
             for target in targets:
-                if target == source or target == START:
+                if target in (source, START):
                     continue
                 pair = BoundaryPair(source, target)
                 if graph.pair_failures[(source, target)] >= limit:

@@ -1,0 +1,272 @@
+"""Push (generator and connector): slide a plate across the table with the closed gripper.
+
+Physically: the jaws close and the tool points straight down, its fingertips 1 cm
+above the table top, so the fingers (a 3 x 3 cm square prism) meet the rim of the
+2 cm plate. The arm moves (KTO) above a contact point behind the plate as seen
+from the target and descends; then a controller names pusher positions at 10 Hz
+from the plate's pose: the learned diffusion policy (``policy: diffusion``, the
+default, trained by ``mosaic train push``) or the scripted MPC expert that made its
+demonstrations (``policy: scripted``). A named point far from the last one is
+reached by lifting over the plate. When the plate is within ``stop_tolerance_m`` of
+the target, or the step budget is spent, the pusher backs off and lifts. Every push
+is one closed-loop physics rollout.
+
+Roles:
+    connector: towards the target's plate pose (a world state), or towards the pose
+        nearest the plate that satisfies a condition target (sampled on the table).
+    generator: towards a target sampled on the table (``theta``); the island is
+        where the plate actually ended.
+
+Assumptions: the object is a flat cylinder lying on a box fixture; the closed jaws
+are the pusher (tool +z out of the flange); the plate is axisymmetric, so its yaw
+is neither controlled nor checked.
+
+Reasons it returns:
+    not_applicable: the plate is held or not lying flat on the fixture, the target
+        holds it or is off the fixture, or no table pose satisfies a condition target.
+    ik_failed: no IK for the first contact point, or along the push (out of reach).
+    trajopt_failed: no collision-free motion to the first contact point.
+    collision: the arm touched something but the plate, or another object moved.
+    object_dropped: the plate fell off the table.
+    target_missed: the push ended farther than ``tolerance_m`` from the target
+        (connector), or the plate moved less than ``min_progress_m`` (generator).
+    timeout: the rollout exceeded its wall-time or simulated-time bound.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import ClassVar, Literal
+
+import numpy as np
+from pydantic import Field
+
+from mosaic_spec.errors import PluginError
+from mosaic_spec.geometry import rotation_from_quat, yaw_of
+from mosaic_spec.reasons import Reason
+from mosaic_spec.registry import SKILLS
+from mosaic_spec.sim.rollout import ContactRules
+from mosaic_spec.skills.base import (
+    Connector,
+    Generator,
+    Role,
+    SkillParams,
+    SkillResult,
+    Target,
+    Theta,
+)
+from mosaic_spec.skills.push._executor import PushExecutor
+from mosaic_spec.skills.push._private import PushController, PushSettings, target_box
+from mosaic_spec.spec.world import CompiledCondition
+from mosaic_spec.state import WorldState
+
+__all__ = ["Push", "PushParams"]
+
+Edge = Literal["+x", "-x", "+y", "-y"]
+
+
+class PushParams(SkillParams):
+    """Parameters of ``push``."""
+
+    object: str = "plate"
+    """The flat cylinder to push."""
+    fixture: str = "table"
+    """The box fixture it slides on."""
+    policy: Literal["diffusion", "scripted"] = "diffusion"
+    """Who names the pusher positions: the learned policy or the scripted MPC expert."""
+    checkpoint: str = "push_policy.pt"
+    """The diffusion policy's checkpoint, relative to the skill library file."""
+    tolerance_m: float = Field(0.02, gt=0)
+    """A connection succeeds when the plate ends this close to the target, metres."""
+    stop_tolerance_m: float = Field(0.01, gt=0)
+    """The push stops once the plate centre is this close; below ``tolerance_m`` because
+    the plate coasts 1-2 mm and the back-off can nudge it."""
+    max_ticks: int = Field(150, gt=0)
+    """Step budget in 0.1 s ticks: 15 s, twice the longest demonstration."""
+    overhang_edges: list[Edge] = Field(default=["-y", "+y"])
+    """Edges that sampled (generator) targets may overhang: the sides Pick grasps from."""
+    max_overhang_m: float = Field(0.08, ge=0)
+    """Largest overhang of a sampled target, metres (Pick uses 5-8 cm)."""
+    min_progress_m: float = Field(0.02, gt=0)
+    """A generated push must move the plate at least this far, metres."""
+
+
+@SKILLS.register("push")
+class Push(Generator, Connector):
+    """Push a plate on the table with the closed gripper, by diffusion policy or MPC expert."""
+
+    Params: ClassVar[type[SkillParams]] = PushParams
+    supported_roles: ClassVar[tuple[Role, ...]] = ("generator", "connector")
+
+    _executor: PushExecutor | None = None
+    _controller: PushController | None = None
+
+    @property
+    def p(self) -> PushParams:
+        """Typed parameters."""
+        assert isinstance(self.params, PushParams)
+        return self.params
+
+    @property
+    def executor(self) -> PushExecutor:
+        """The closed-loop executor on this skill's scene (built on first use)."""
+        if self._executor is None:
+            settings = PushSettings(stop_tolerance_m=self.p.stop_tolerance_m,
+                                    max_ticks=self.p.max_ticks)
+            self._executor = PushExecutor(self.context, self.p.object, self.p.fixture, settings)
+        return self._executor
+
+    def controller(self) -> PushController:
+        """The policy or the expert; the checkpoint is loaded on first use.
+
+        Raises:
+            SpecError: The checkpoint file does not exist (located in the library).
+            PluginError: The file is not a push-policy checkpoint.
+        """
+        if self._controller is None:
+            if self.p.policy == "scripted":
+                from mosaic_spec.skills.push.expert import ScriptedExpert
+
+                self._controller = ScriptedExpert(
+                    contact_distance_m=self.executor.contact_distance)
+            else:
+                from mosaic_spec.skills.push.policy import DiffusionController, load_policy
+
+                path = self.context.scene.loaded.resolve(
+                    self.p.checkpoint, key_path=("skills", "skills", self.name, "params",
+                                                 "checkpoint"), what="checkpoint")
+                try:
+                    policy = load_policy(path)
+                except (ValueError, RuntimeError, KeyError, TypeError) as exc:
+                    raise PluginError(f"{path}: cannot load the push policy: {exc}") from exc
+                self._controller = DiffusionController(policy)
+        return self._controller
+
+    def sample_theta(self, rng: np.random.Generator) -> Theta:
+        """A target on the table as fractions of the target region, and a yaw."""
+        return {"u": float(rng.uniform()), "v": float(rng.uniform()),
+                "yaw": float(rng.uniform(-math.pi, math.pi))}
+
+    # -- checks ---------------------------------------------------------------------------
+
+    def _resting(self, X: np.ndarray, what: str) -> str | None:
+        """Why pose ``X`` is not the plate lying flat on the fixture, or None."""
+        ex = self.executor
+        cylinder = self.context.scene.geometry.object_body(self.p.object).cylinder
+        half = 0.5 * cylinder.length if cylinder is not None else 0.0
+        tilt = math.degrees(math.acos(float(np.clip(rotation_from_quat(X[3:])[2, 2], -1, 1))))
+        if abs(X[2] - half - ex.face.z) > 0.01 or tilt > 10.0:
+            return (f"{what} '{self.p.object}' is not lying flat on '{self.p.fixture}' "
+                    f"(z = {X[2]:.3f} m, tilt {tilt:.0f} deg)")
+        if np.any(X[:2] < ex.face.lo) or np.any(X[:2] > ex.face.hi):
+            return f"{what} '{self.p.object}' at {np.round(X[:2], 3).tolist()} is off the table"
+        return None
+
+    def precheck(self, start: WorldState, target: Target) -> tuple[Reason, str] | None:
+        """Push needs the plate lying on the table, not held, and a target on the table."""
+        obj = self.p.object
+        if start.grasped is not None:
+            return (Reason.NOT_APPLICABLE,
+                    f"push needs free hands, but the gripper holds '{start.grasped}'")
+        why = self._resting(np.asarray(start.X_WO[obj]), "the start's")
+        if why is None and isinstance(target, WorldState):
+            if target.grasped is not None:
+                why = f"the target holds '{target.grasped}'; a push cannot grasp"
+            else:
+                why = self._resting(np.asarray(target.X_WO[obj]), "the target's")
+        return None if why is None else (Reason.NOT_APPLICABLE, why)
+
+    def _condition_target(self, start: WorldState, target: CompiledCondition,
+                          rng: np.random.Generator) -> np.ndarray | None:
+        """The sampled table pose nearest the plate that satisfies a condition target."""
+        ex, obj = self.executor, self.p.object
+        lo, hi = target_box(ex.face, ex.radius, self.p.overhang_edges, self.p.max_overhang_m)
+        X = np.array(start.X_WO[obj], dtype=float)
+        best, best_d = None, math.inf
+        for xy in rng.uniform(lo, hi, size=(256, 2)):
+            X[:2] = xy
+            if target.holds(start.with_objects(**{obj: X})):
+                d = float(np.linalg.norm(xy - start.X_WO[obj][:2]))
+                if d < best_d:
+                    best, best_d = np.array([xy[0], xy[1], yaw_of(X[3:])]), d
+        return best
+
+    # -- the skill ------------------------------------------------------------------------
+
+    def connect(self, start: WorldState, target: Target, theta: Theta,
+                rng: np.random.Generator) -> SkillResult:
+        """Push the plate from ``start`` towards the target's plate pose."""
+        refused = self.precheck(start, target)
+        if refused is not None:
+            return SkillResult.failure(self.name, refused[0], refused[1], start, theta)
+        if isinstance(target, WorldState):
+            X = target.X_WO[self.p.object]
+            goal = np.array([X[0], X[1], yaw_of(X[3:])])
+        else:
+            found = self._condition_target(start, target, rng)
+            if found is None:
+                return SkillResult.failure(self.name, Reason.NOT_APPLICABLE,
+                                           f"no pose of '{self.p.object}' on the table "
+                                           f"satisfies '{target.text}'", start, theta)
+            goal = found
+        return self._push(start, goal, theta, rng, connector=True)
+
+    def generate(self, state: WorldState | None, theta: Theta,
+                 rng: np.random.Generator) -> SkillResult:
+        """Push the plate towards the target ``theta`` names; the island is where it ends."""
+        start = state if state is not None else self.context.scene.start_state()
+        ex = self.executor
+        lo, hi = target_box(ex.face, ex.radius, self.p.overhang_edges, self.p.max_overhang_m)
+        goal = np.array([lo[0] + theta["u"] * (hi[0] - lo[0]),
+                         lo[1] + theta["v"] * (hi[1] - lo[1]), theta["yaw"]])
+        refused = self.precheck(start, target=start)
+        if refused is None and np.linalg.norm(goal[:2] - start.X_WO[self.p.object][:2]) \
+                < 2 * self.p.min_progress_m:
+            refused = (Reason.NOT_APPLICABLE,
+                       f"the sampled target {np.round(goal[:2], 3).tolist()} is where "
+                       f"'{self.p.object}' already lies")
+        if refused is not None:
+            return SkillResult.failure(self.name, refused[0], refused[1], start, theta)
+        return self._push(start, goal, theta, rng, connector=False)
+
+    def _push(self, start: WorldState, goal: np.ndarray, theta: Theta,
+              rng: np.random.Generator, *, connector: bool) -> SkillResult:
+        t0 = time.perf_counter()
+        obj = self.p.object
+        others = tuple(n for n in start.X_WO if n != obj)
+        rules = ContactRules(robot_may_touch=(obj,), objects_must_stay=others)
+        out = self.executor.run(start, goal, self.controller(), rng, approach=True,
+                                rules=rules)
+        solve = out.solve_time_s
+        theta = {**theta, "target_x": float(goal[0]), "target_y": float(goal[1]),
+                 "target_yaw": float(goal[2])}
+        rollout, command = out.rollout, (out.rollout.command if out.rollout else None)
+        if rollout is None:
+            assert out.reason is not None
+            return SkillResult.failure(self.name, out.reason, out.message, start, theta,
+                                       time.perf_counter() - t0)
+        if not rollout.ok:
+            assert rollout.reason is not None
+            return SkillResult.failure(self.name, rollout.reason, rollout.message, start, theta,
+                                       solve, rollout, command)
+        if out.reason is not None:
+            return SkillResult.failure(self.name, out.reason, out.message, start, theta, solve,
+                                       rollout, command)
+        end = rollout.end.X_WO[obj]
+        error = float(np.linalg.norm(end[:2] - goal[:2]))
+        moved = float(np.linalg.norm(end[:2] - start.X_WO[obj][:2]))
+        ticks = f"{len(out.actions)} ticks of {self.p.max_ticks}"
+        if connector and error > self.p.tolerance_m:
+            return SkillResult.failure(
+                self.name, Reason.TARGET_MISSED,
+                f"'{obj}' ended {error * 100:.1f} cm from the target (tolerance "
+                f"{self.p.tolerance_m * 100:.0f} cm) after {ticks}", start, theta, solve,
+                rollout, command)
+        if not connector and moved < self.p.min_progress_m:
+            return SkillResult.failure(
+                self.name, Reason.TARGET_MISSED,
+                f"'{obj}' moved only {moved * 100:.1f} cm in {ticks}", start, theta, solve,
+                rollout, command)
+        assert command is not None
+        return SkillResult.success(self.name, start, command, rollout, theta, solve)

@@ -91,7 +91,7 @@ class EvalRunner:
         c, obj = self.config, self.config.data.object
         base = self.context.scene.start_state()
         z = base.X_WO[obj][2]
-        pushes = []
+        pushes: list[dict[str, Any]] = []
         for i in range(c.pairs):
             start, target = self.pair(i)
             X = np.array([start[0], start[1], z, *quat_from_rpy([0, 0, start[2]])])
