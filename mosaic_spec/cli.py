@@ -545,10 +545,9 @@ def eval_push_command(
         torch.set_num_threads(threads)
         controller = DiffusionController(load_policy(checkpoint))
     with Progress(console=_err, transient=True) as bar:
-        metrics = runner.run(controller, progress=lambda d, n, note: _push_progress(bar)(
-            "pushes", d, n, note) if False else bar.update(
-            bar.task_ids[0] if bar.task_ids else bar.add_task("pushes", total=n),
-            completed=d, description=f"pushes: {note}"))
+        update = _push_progress(bar)
+        metrics = runner.run(controller,
+                             progress=lambda done, n, note: update("pushes", done, n, note))
     metrics = {"policy": policy.value, **metrics}
     if output is OutputFormat.json:
         _out.print_json(json.dumps(metrics))

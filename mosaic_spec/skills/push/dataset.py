@@ -152,14 +152,15 @@ def _empty() -> dict[str, list[np.ndarray]]:
             "final_error_m": []}
 
 
-def generate(config: DatasetConfig, out_dir: Path, *, progress: Progress | None = None
-             ) -> Path:
+def generate(config: DatasetConfig, out_dir: Path, *, progress: Progress | None = None,
+             flush_every: int = 10) -> Path:
     """Generate (or finish generating) the demonstrations; the path of ``push_demos.npz``.
 
     Args:
         config: What to generate.
         out_dir: Folder of the dataset (created).
         progress: Called after every episode.
+        flush_every: Episodes between saves of the partial dataset (what a resume keeps).
 
     Raises:
         MosaicError: A partial or finished dataset in ``out_dir`` was made with another config.
@@ -218,7 +219,7 @@ def generate(config: DatasetConfig, out_dir: Path, *, progress: Progress | None 
         finished = index + 1
         if progress is not None:
             progress(finished, config.episodes, f"kept {kept} of {finished}")
-        if finished % 10 == 0 or finished == config.episodes:
+        if finished % flush_every == 0 or finished == config.episodes:
             wall = elapsed + time.perf_counter() - t_run
             arrays = _pack(rec)
             meta = {"config": wanted, "next_episode": finished, "kept": kept,

@@ -1,0 +1,50 @@
+"""Prints skill evaluations per second of a MOSAIC solve with 1 and with 2 workers.
+
+Both runs use the same task, seed and a fixed number of evaluations (the
+planner stops when it is spent, or when it solves), and exclude the one-off
+start-up of the worker processes. On a 2-core machine the target is a 1.6x
+speed-up.
+
+    python tests/perf/bench_workers.py [TASK] [--evaluations N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+from pathlib import Path
+
+from mosaic_spec.planners.problem import TaskRef
+from mosaic_spec.solving import SolveSettings, make_executor, solve
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def main() -> None:
+    """Run the two solves and print their rates."""
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("task", nargs="?", default=str(REPO / "tasks" / "plate_transport.yaml"))
+    parser.add_argument("--evaluations", type=int, default=40)
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+    ref = TaskRef.of(args.task)
+    rates = {}
+    for workers in (1, 2):
+        executor = make_executor(ref, workers)  # workers compile here, outside the timing
+        try:
+            t0 = time.perf_counter()
+            result, _ = solve(ref, SolveSettings(seed=args.seed, time_limit_s=1e9,
+                                                 max_evaluations=args.evaluations,
+                                                 workers=workers), executor=executor)
+            wall = time.perf_counter() - t0
+        finally:
+            executor.close()
+        n = result.stats.evaluations
+        rates[workers] = n / wall
+        print(f"workers={workers}: {n} evaluations in {wall:.1f} s = {rates[workers]:.2f}/s "
+              f"(solved: {result.solved})")
+    print(f"speed-up: {rates[2] / rates[1]:.2f}x")
+
+
+if __name__ == "__main__":
+    main()
