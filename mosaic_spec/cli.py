@@ -345,7 +345,7 @@ def skills_list(output: FormatOption = OutputFormat.text) -> None:
     """List the registered skill types, their roles and where they come from."""
     from mosaic_spec.registry import SKILLS
 
-    rows = []
+    rows: list[dict[str, Any]] = []
     for name in SKILLS.names():
         cls: Any = SKILLS.get(name)
         rows.append({"type": name, "roles": list(cls.supported_roles),
@@ -358,7 +358,8 @@ def skills_list(output: FormatOption = OutputFormat.text) -> None:
 
     table = Table("type", "roles", "from", "summary")
     for row in rows:
-        table.add_row(row["type"], ", ".join(row["roles"]), row["origin"], row["summary"])
+        table.add_row(str(row["type"]), ", ".join(row["roles"]), str(row["origin"]),
+                      str(row["summary"]))
     _out.print(table)
 
 

@@ -117,7 +117,7 @@ def quat_multiply(a: FloatArray, b: FloatArray) -> FloatArray:
 def quat_angle(a: FloatArray, b: FloatArray) -> float:
     """The angle in radians of the rotation between two orientations, in [0, pi]."""
     dot = abs(float(np.dot(a, b)) / (np.linalg.norm(a) * np.linalg.norm(b)))
-    return float(2.0 * np.arccos(min(1.0, dot)))
+    return float(2.0 * np.arccos(np.clip(dot, 0.0, 1.0)))
 
 
 def pose_from_rotation(p: FloatArray, R: FloatArray) -> FloatArray:

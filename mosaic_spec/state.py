@@ -67,7 +67,7 @@ class WorldState:
 
     def replace(self, **changes: Any) -> WorldState:
         """A copy with some fields replaced."""
-        values = {
+        values: dict[str, Any] = {
             "q_arm": self.q_arm,
             "q_gripper": self.q_gripper,
             "X_WO": self.X_WO,

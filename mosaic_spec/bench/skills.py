@@ -12,6 +12,7 @@ import time
 from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -94,7 +95,7 @@ def bench_skills(world: SkillWorld, samples: int, seed: int = 0,
             continue
         for _ in range(samples):
             theta = skill.sample_theta(rng)
-            result = call(name, "generator", lambda s=skill, th=theta: s.generate(None, th, rng))
+            result = call(name, "generator", partial(skill.generate, None, theta, rng))
             if result.ok and result.end is not None:
                 starts.append(result.start)
                 ends.append(result.end)
@@ -108,6 +109,5 @@ def bench_skills(world: SkillWorld, samples: int, seed: int = 0,
         for _ in range(samples):
             source, target = pairs[int(rng.integers(len(pairs)))]
             theta = skill.sample_theta(rng)
-            call(name, "connector",
-                 lambda s=skill, a=source, b=target, th=theta: s.connect(a, b, th, rng))
+            call(name, "connector", partial(skill.connect, source, target, theta, rng))
     return list(rows.values())

@@ -351,8 +351,8 @@ class MotionPlanner:
         q0 = np.asarray(state.q_arm if q_start is None else q_start, dtype=float)
         q1 = np.asarray(q_goal, dtype=float)
         if np.max(np.abs(q1 - q0)) < 1e-4:
-            traj = JointTrajectory(np.array([0.0, 0.2]), np.vstack([q0, q1]), len(q0))
-            return MotionResult(traj, solve_time_s=time.perf_counter() - t0)
+            still = JointTrajectory(np.array([0.0, 0.2]), np.vstack([q0, q1]), len(q0))
+            return MotionResult(still, solve_time_s=time.perf_counter() - t0)
         world = self._world(state, held)
         guesses: list[list[FloatArray] | None] = [via or [], None]
         message = ""

@@ -70,9 +70,11 @@ def run_call(ref: TaskRef, call: SkillCall) -> SkillResult:
     try:
         skill = world.skills[call.skill]
         if call.role == "generator":
-            return skill.generate(call.start, call.theta, rng)  # type: ignore[no-any-return]
+            result: SkillResult = skill.generate(call.start, call.theta, rng)
+            return result
         target = world.goal if call.target is None else call.target
-        return skill.connect(start, target, call.theta, rng)  # type: ignore[no-any-return]
+        connected: SkillResult = skill.connect(start, target, call.theta, rng)
+        return connected
     except Exception:  # the sweep must survive a skill bug; the tests expect none
         return SkillResult.failure(call.skill, Reason.INTERNAL, traceback.format_exc(), start,
                                    call.theta)

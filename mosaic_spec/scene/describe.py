@@ -49,6 +49,6 @@ def describe_scene(scene: CompiledScene) -> str:
                  f"{goal.distance(start):.3f}")
     library = task.library()
     lines.append(f"skills ({library.library}):")
-    for name, spec in library.skills.items():
-        lines.append(f"  {name:12s} {spec.type:12s} {', '.join(spec.roles)}")
+    for name, skill in library.skills.items():
+        lines.append(f"  {name:12s} {skill.type:12s} {', '.join(skill.roles)}")
     return "\n".join(lines)

@@ -109,7 +109,8 @@ class Transport(Connector):
         if restarts_only:
             seed = start.q_arm + rng.normal(0.0, 0.8, len(start.q_arm))
         return motion.ik_region(start, rng, p_TQ=X_TO.translation(), lo_W=lo, hi_W=hi,
-                                axis_T=X_TO.rotation().matrix()[:, 2], axis_W=[0, 0, 1.0],
+                                axis_T=X_TO.rotation().matrix()[:, 2],
+                                axis_W=np.array([0.0, 0.0, 1.0]),
                                 angle_tol_rad=0.05, held=held, q_seed=seed)
 
     def connect(self, start: WorldState, target: Target, theta: Theta,
@@ -133,17 +134,18 @@ class Transport(Connector):
             second = self._release(start, target, theta, held, rng, restarts_only=True)
             if second.q_arm is not None:
                 release = second
-                carry = motion.plan(start, release.q_arm, held=held)
-        if carry.trajectory is None:
+                carry = motion.plan(start, second.q_arm, held=held)
+        if carry.trajectory is None or release.q_arm is None:
             return SkillResult.failure(self.name, Reason.TRAJOPT_FAILED,
                                        f"carrying: {carry.message}", start, theta,
                                        time.perf_counter() - t0)
-        X_WT_release = motion.tool_pose(start, release.q_arm)
+        q_release = release.q_arm
+        X_WT_release = motion.tool_pose(start, q_release)
         X_WO_release = rigid_transform_to_pose(X_WT_release @ X_TO)
         dropped = start.with_objects(**{p.object: X_WO_release}).replace(grasped=None)
-        X_WT_retreat = RigidTransform(X_WT_release.rotation(),
-                                      X_WT_release.translation() + np.array([0.0, 0.0, p.retreat_m]))
-        retreat = motion.cartesian(dropped, release.q_arm, X_WT_retreat, speed_m_s=0.15)
+        rise = np.array([0.0, 0.0, p.retreat_m])
+        X_WT_retreat = RigidTransform(X_WT_release.rotation(), X_WT_release.translation() + rise)
+        retreat = motion.cartesian(dropped, q_release, X_WT_retreat, speed_m_s=0.15)
         if retreat.trajectory is None:
             return SkillResult.failure(self.name, Reason.IK_FAILED, f"retreat: {retreat.message}",
                                        start, theta, time.perf_counter() - t0)

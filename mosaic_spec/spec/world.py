@@ -171,7 +171,8 @@ class TaskGeometry:
         start = task.start if isinstance(task.start, StartState) else StartState()
         X_WO: dict[str, FloatArray] = {}
         for name, obj in scene.objects.items():
-            pose, key = obj.pose, ("scene", "objects", name, "pose", "relative_to")
+            key: tuple[str | int, ...] = ("scene", "objects", name, "pose", "relative_to")
+            pose = obj.pose
             if name in start.objects:
                 pose, key = start.objects[name], ("start", "objects", name, "relative_to")
             try:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Sequence
 
+import numpy as np
 from pydrake.geometry import Meshcat
 
 from mosaic_spec.scene.compiler import compile_scene
@@ -32,7 +33,7 @@ def render_start_html(loaded: LoadedTask) -> str:
     return str(meshcat.StaticHtml())
 
 
-def animate_states_html(loaded: LoadedTask, times: Sequence[float],
+def animate_states_html(loaded: LoadedTask, times: Sequence[float] | np.ndarray,
                         states: Sequence[WorldState], frame_rate: float = 32.0) -> str:
     """A self-contained HTML page that animates a sequence of world states.
 
