@@ -153,7 +153,7 @@ class PushExecutor:
             if q is None or np.max(np.abs(q - knots[-1])) > 0.6:
                 return f"no smooth IK for the tool at {np.round(p, 3).tolist()}"
             knots.append(q)
-        q_full = np.hstack([np.array(knots), np.zeros((len(knots), 2))])
+        q_full = np.hstack([np.array(knots), np.zeros((len(knots), len(world.q_gripper)))])
         return JointTrajectory(np.array([0.0, *times]), q_full, len(q0))
 
     def _move(self, world: WorldState, q0: FloatArray, legs: Sequence[tuple[FloatArray, float]],
@@ -275,6 +275,7 @@ class _Loop:
         self.done = False
 
     def step(self, t: float, state: WorldState) -> JointTrajectory | None:
+        """The next tick's segment (see ``Simulation.run_closed_loop``), or None when done."""
         if self.done:
             return None
         ex, st = self.ex, self.ex.settings
@@ -304,6 +305,9 @@ class _Loop:
         step = point - self.xy_last
         plate_xy = np.asarray(plate[:2])
         if np.linalg.norm(step) > st.jump_m:
+            # A re-approach ends at the approach gap from the rim, at the angle named: a
+            # policy between two modes named points on the plate, and the fingers landed on it.
+            point = plate_xy + (ex.contact_distance + st.approach_gap_m) * unit(point - plate_xy)
             self.queue.clear()
             self.reapproaches += 1
             yaw = face_yaw(point, plate_xy, 0.0)
@@ -337,4 +341,8 @@ class _Loop:
         segment = ex._move(self.world, self.q_last, legs,
                            np.array([*self.xy_last, ex.push_z]), self.yaw_last,
                            self.yaw_last, self.rng)
-        return None if isinstance(segment, str) else segment
+        if isinstance(segment, str):
+            self.reason = self.reason or Reason.IK_FAILED
+            self.message = self.message or f"retreat: {segment}"
+            return None
+        return segment

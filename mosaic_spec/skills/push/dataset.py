@@ -159,7 +159,7 @@ def generate(config: DatasetConfig, out_dir: Path, *, progress: Progress | None 
     Args:
         config: What to generate.
         out_dir: Folder of the dataset (created).
-        progress: Called after every episode.
+        progress: Called after every episode (after it was saved, if it was).
         flush_every: Episodes between saves of the partial dataset (what a resume keeps).
 
     Raises:
@@ -217,8 +217,6 @@ def generate(config: DatasetConfig, out_dir: Path, *, progress: Progress | None 
             rec["final_error_m"].append(np.asarray(error))
             kept += 1
         finished = index + 1
-        if progress is not None:
-            progress(finished, config.episodes, f"kept {kept} of {finished}")
         if finished % flush_every == 0 or finished == config.episodes:
             wall = elapsed + time.perf_counter() - t_run
             arrays = _pack(rec)
@@ -232,6 +230,8 @@ def generate(config: DatasetConfig, out_dir: Path, *, progress: Progress | None 
                 _save(final, arrays, meta)
                 partial.unlink(missing_ok=True)
                 partial.with_suffix(".json").unlink(missing_ok=True)
+        if progress is not None:
+            progress(finished, config.episodes, f"kept {kept} of {finished}")
     return final
 
 
