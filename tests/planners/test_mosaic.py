@@ -84,3 +84,16 @@ def test_interrupt_returns_the_partial_graph():
     assert not result.solved and result.interrupted
     assert result.graph.node_count >= 2
     assert result.stats.evaluations == 3
+
+
+def test_revalidated_nodes_do_not_count_as_islands():
+    oracle = Oracle(OracleConfig(), [Arm("g", "generator"), Arm("c", "connector")],
+                    lambda s: 0.0)
+    graph = MosaicGraph(state(0.0))
+    graph.add_node(ok("g", state(1.0), state(1.0, True), {}))
+    graph.add_edge("start", "n0", ok("c", state(0.0), state(1.0), {}))
+    for _ in range(3):  # each connection brings a re-validated copy of its target
+        key = graph.add_node(ok("g", state(1.0), state(1.0, True), {}), validates="n0")
+        graph.add_edge("start", key, ok("c", state(0.0), state(1.0), {}))
+    assert graph.node_count == 5 and graph.island_count == 2
+    assert oracle.choose_kind(graph) == "generator"

@@ -127,6 +127,12 @@ class MosaicGraph:
         return len(self.nodes)
 
     @property
+    def island_count(self) -> int:
+        """Nodes the oracle grew (the start and generator proposals); re-validations of a
+        node from a reached state are continuations, not new islands."""
+        return sum(1 for n in self.nodes.values() if n.validates is None)
+
+    @property
     def connector_edge_count(self) -> int:
         """Edges made by connectors (identity joins excluded)."""
         return sum(1 for _, _, d in self.g.edges(data=True) if d["edge"].result is not None)

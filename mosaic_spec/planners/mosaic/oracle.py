@@ -90,11 +90,16 @@ class Oracle:
         return {a.kind for a in self.arms}
 
     def choose_kind(self, graph: MosaicGraph) -> Kind:
-        """Connector when nodes outnumber edges by more than the ratio, else generator."""
+        """Connector when nodes outnumber edges by more than the ratio, else generator.
+
+        Nodes are counted as islands: every successful connection to a node re-validates
+        it as a new node, so counting those would hold the ratio above 1 for ever and
+        starve the generators (seen: 140 pushes, one pick, no solution).
+        """
         available = self.kinds()
         if len(available) == 1:
             return next(iter(available))
-        ratio = graph.node_count / max(1, graph.connector_edge_count)
+        ratio = graph.island_count / max(1, graph.connector_edge_count)
         return "connector" if ratio > self.config.node_edge_ratio else "generator"
 
     def choose_skill(self, kind: Kind, rng: np.random.Generator,
