@@ -141,6 +141,10 @@ class MosaicGraph:
         """Every node but the start."""
         return (n for n in self.nodes.values() if n.key != START)
 
+    def reachable_from_start(self) -> set[str]:
+        """Keys of the nodes a path from the start reaches (the start included)."""
+        return {START, *nx.descendants(self.g, START)}
+
     def has_path(self) -> bool:
         """Whether the goal is reachable from the start."""
         return bool(nx.has_path(self.g, START, GOAL))

@@ -132,10 +132,18 @@ class Oracle:
 
     def candidate_pairs(self, graph: MosaicGraph,
                         admissible: Callable[[BoundaryPair], bool]) -> list[BoundaryPair]:
-        """Every pair a connector could try: any node's end to another node's start or the
-        goal, not yet failed too often, and that the connector's precheck admits."""
+        """Every pair a connector could try: any node's end to an island's start or the
+        goal, not yet failed too often, and that the connector's precheck admits.
+
+        Targets are islands the start does not reach yet. A re-validated node starts where
+        a connection already arrived, and an island the start reaches needs no second way
+        in; offering them anyway let easy, useless connections crowd out the ones that
+        extend the reachable part of the graph (seen: 63 pushes, no path, in 300 s).
+        """
         limit = self.config.max_pair_failures
-        targets = [n.key for n in graph.generator_nodes()] + [GOAL]
+        reached = graph.reachable_from_start()
+        targets = [n.key for n in graph.generator_nodes()
+                   if n.validates is None and n.key not in reached] + [GOAL]
         pairs = []
         for source in graph.nodes:
             if graph.g.has_edge(source, GOAL):
