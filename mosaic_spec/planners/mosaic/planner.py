@@ -126,6 +126,9 @@ class _SolveState:
         self.oracle = oracle
         self.graph = graph
         self.rng = rng
+        # Re-validations owed by successful connections; they go first into the next
+        # batch, so that with several workers none waits idle for a batch of one.
+        self.pending: list[_Proposal] = []
 
     def _seed(self) -> int:
         return int(self.rng.integers(2**31 - 1))
@@ -178,26 +181,23 @@ class _SolveState:
 
     def step(self) -> None:
         """Algorithm 1, lines 9-21, for as many proposals as there are workers."""
+        workers = self.evaluator.workers
+        proposals, self.pending = self.pending[:workers], self.pending[workers:]
         taken: set[BoundaryPair] = set()
-        proposals = []
-        for _ in range(self.evaluator.workers):
+        while len(proposals) < workers:
             proposal = self._propose(taken)
-            if proposal is not None:
-                proposals.append(proposal)
+            if proposal is None:
+                break
+            proposals.append(proposal)
         if not proposals:
             raise RuntimeError("the skill library has no generator and no admissible pair")
         self._run(proposals)
 
     def _run(self, proposals: list[_Proposal]) -> None:
+        # Validation calls count as generator evaluations: they are physics rollouts.
         results = self.evaluator.evaluate([p.call for p in proposals])
-        revalidate: list[_Proposal] = []
         for proposal, result in zip(proposals, results, strict=True):
-            self._fold(proposal, result, revalidate)
-        if revalidate:
-            # Validation calls count as generator evaluations: they are physics rollouts.
-            results = self.evaluator.evaluate([p.call for p in revalidate])
-            for proposal, result in zip(revalidate, results, strict=True):
-                self._fold(proposal, result, [])
+            self._fold(proposal, result, self.pending)
 
     def _fold(self, proposal: _Proposal, result: SkillResult,
               revalidate: list[_Proposal]) -> None:
