@@ -281,11 +281,18 @@ def solve(
     if result.solved:
         _out.print("plan: " + " -> ".join(s.skill for s in result.steps) +
                    f"  (cost {result.cost:.1f})", markup=False)
-    if graph is not None and result.graph is not None:
-        from mosaic_spec.viz.graph import draw_graph
+    if graph is not None:
+        from mosaic_spec.planners.mosaic.graph import MosaicGraph
 
-        draw_graph(result.graph, graph, title=f"{loaded.task.name}, seed {used['seed']}")
-        _out.print(f"wrote {graph}", markup=False)
+        if isinstance(result.graph, MosaicGraph):
+            from mosaic_spec.viz.graph import draw_graph
+
+            draw_graph(result.graph, graph, title=f"{loaded.task.name}, seed {used['seed']}")
+            _out.print(f"wrote {graph}", markup=False)
+        else:
+            # Only MOSAIC builds a mosaic graph; the baselines' searches are not drawn.
+            _err.print(f"--graph: planner '{used['planner']}' builds no mosaic graph; "
+                       "nothing drawn", markup=False)
     if html is not None and result.solved and result.verification is not None:
         from mosaic_spec.viz.meshcat import animate_states_html
 
@@ -338,6 +345,126 @@ def replay(
     output.write_text(html, encoding="utf-8")
     _out.print(f"wrote {output} ({len(verification.states)} frames; goal "
                f"{'holds' if verification.ok else 'does not hold'})", markup=False)
+
+
+class ExecutorKind(StrEnum):
+    """Where ``mosaic bench`` runs its trials."""
+
+    local = "local"
+    ray = "ray"
+
+
+@app.command()
+def bench(
+    tasks: Annotated[list[Path], typer.Argument(help="Task files to benchmark.")],
+    planners: Annotated[str, typer.Option(
+        "--planners", help="Comma-separated planner algorithms.")] = (
+        "mosaic,roadmap,incremental_roadmap,options,cem"),
+    trials: Annotated[int, typer.Option(help="Seeds per (task, planner).", min=1)] = 10,
+    time_limit: Annotated[float, typer.Option(
+        "--time-limit", help="Wall-time limit of each solve, seconds.", min=0.001)] = 120.0,
+    out: Annotated[Path, typer.Option(
+        "--out", help="Folder of raw.jsonl (resumable), runs.jsonl and the report.")] = Path(
+        "out/bench"),
+    workers: Annotated[int | None, typer.Option(
+        help="Trials at once (local: 1 by default; ray: the cluster's CPUs).", min=1)] = None,
+    executor: Annotated[ExecutorKind, typer.Option(
+        help="local: a process pool on this machine; ray: actors on a Ray cluster.")] = (
+        ExecutorKind.local),
+    address: Annotated[str | None, typer.Option(
+        help="Ray cluster address (e.g. auto); without it a local Ray is started.")] = None,
+    seed_start: Annotated[int, typer.Option("--seed-start", help="First seed.", min=0)] = 0,
+    max_evaluations: Annotated[int | None, typer.Option(
+        "--max-evaluations", help="Also stop each solve after this many skill calls.",
+        min=1)] = None,
+    report_only: Annotated[bool, typer.Option(
+        "--report-only", help="Rebuild the table and plots from raw.jsonl; run nothing.")] = (
+        False),
+    set_: SetOption = None,
+    allow_outside: AllowOutside = False,
+) -> None:
+    """Run every (task, planner, seed), resumably, and write a Table-1 report with plots."""
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+    )
+
+    from mosaic_spec.bench.report import render_markdown, summarise, write_report
+    from mosaic_spec.bench.sweep import (
+        RAW_FILE,
+        SweepSettings,
+        make_sweep_executor,
+        pending_trials,
+        plan_trials,
+        run_sweep,
+        select_records,
+    )
+    from mosaic_spec.planners.problem import TaskRef
+
+    names = [p.strip() for p in planners.split(",") if p.strip()]
+    try:
+        variables = _variables(set_)
+    except MosaicError as exc:
+        raise _fail(exc, 2) from None
+    missing = [str(t) for t in tasks if not t.exists()]
+    if missing:
+        _err.print(f"no such task file: {', '.join(missing)}", markup=False)
+        raise typer.Exit(2)
+    settings = SweepSettings([TaskRef.of(t, variables, allow_outside) for t in tasks], out,
+                             names, trials, time_limit, seed_start, max_evaluations)
+    summary = None
+    t_start = time.perf_counter()
+    try:
+        planned = plan_trials(settings)
+    except MosaicError as exc:
+        raise _fail(exc) from None
+    if not report_only:
+        try:
+            todo = pending_trials(out, planned)
+            refs = list(dict.fromkeys(t.task for t in todo))
+            pool = make_sweep_executor(executor.value, workers, address, refs) if todo else None
+        except MosaicError as exc:
+            raise _fail(exc) from None
+        columns = [TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+                   TimeElapsedColumn()]
+        with Progress(*columns, console=_err, transient=False) as bar:
+            job = bar.add_task(f"trials ({len(planned) - len(todo)} already done)",
+                               total=len(todo))
+
+            def advance(record: dict[str, Any]) -> None:
+                outcome = ("solved" if record["success"] else
+                           "crashed" if record.get("error") else "not solved")
+                bar.update(job, advance=1, description=(
+                    f"{record['task']} {record['planner']} seed {record['seed']}: {outcome}"))
+
+            if pool is not None:
+                with pool:
+                    summary = run_sweep(settings, pool, trials=planned, on_record=advance,
+                                        executor_name=executor.value, t_start=t_start)
+    try:
+        records = select_records(out, planned)
+    except MosaicError as exc:
+        raise _fail(exc) from None
+    if summary is not None:
+        _out.print(f"ran {summary.run} trials ({summary.skipped} already done, "
+                   f"{summary.errors} crashed) in {summary.wall_s:.0f} s", markup=False)
+    elif not report_only:
+        _out.print(f"nothing to run: all {len(planned)} trials are in {out / RAW_FILE}",
+                   markup=False)
+    if records:
+        written = write_report(out, records, names)
+        _out.print(render_markdown(summarise(records, names)), markup=False)
+        _out.print("wrote " + ", ".join(str(p) for p in written), markup=False)
+    if summary is not None and summary.interrupted:
+        why = summary.stopped or "interrupted"
+        _err.print(f"{why}; run the same command again to resume", markup=False)
+        raise typer.Exit(130)
+    if not records:
+        _err.print(f"none of these trials is in {out / RAW_FILE}", markup=False)
+        raise typer.Exit(1)
 
 
 @skills_app.command("list")

@@ -115,6 +115,8 @@ SKILLS: Registry[object] = Registry(
 
 PLANNERS: Registry[object] = Registry(
     "planner", "mosaic_spec.planners",
-    ("mosaic_spec.planners.mosaic",),
+    ("mosaic_spec.planners.mosaic", "mosaic_spec.planners.roadmap",
+     "mosaic_spec.planners.incremental_roadmap", "mosaic_spec.planners.options",
+     "mosaic_spec.planners.cem"),
 )
 """Planner types, by the name ``planner.algorithm`` uses."""

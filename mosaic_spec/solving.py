@@ -54,8 +54,11 @@ def solve(ref: TaskRef, settings: SolveSettings = SolveSettings(),
     config = world.loaded.task.planner
     name = settings.planner or config.algorithm
     cls: Any = PLANNERS.get(name)
+    # The task's options belong to its own algorithm; another planner picked with
+    # --planner (or by a sweep) runs with its defaults rather than failing on them.
+    raw_options = config.options if name == config.algorithm else {}
     try:
-        options = cls.Options.model_validate(config.options)
+        options = cls.Options.model_validate(raw_options)
     except ValidationError as exc:
         raise SpecError.single("invalid_options", f"planner.options: {exc.errors()[0]['msg']}",
                                world.loaded.locate(("planner", "options"))) from exc

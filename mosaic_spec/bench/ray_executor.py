@@ -1,0 +1,121 @@
+"""A Ray executor: the same ``Executor`` interface, spread over a Ray cluster.
+
+Work runs on a pool of long-lived Ray actors, one per worker. An actor is one
+process, so ``open_world``'s per-process cache means it compiles each task's Drake
+scene once, at warm-up, and reuses it for every item it runs. Items go to idle
+actors as they free up and come back in order of completion
+(:meth:`RayExecutor.as_completed`), which is what a sweep saves one by one.
+
+Ray is optional (``pip install 'mosaic-spec[ray]'``) and imported only here. On a
+cluster every node needs mosaic-spec installed in the same environment as the
+driver (an editable install on a shared filesystem works).
+"""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Callable, Iterable, Iterator, Sequence
+from typing import Any, TypeVar
+
+from mosaic_spec.errors import PluginError
+from mosaic_spec.planners.evaluator import Executor
+from mosaic_spec.planners.problem import TaskRef, open_world
+
+__all__ = ["RayExecutor"]
+
+T = TypeVar("T")
+R = TypeVar("R")
+
+
+def _import_ray() -> Any:
+    try:
+        import ray
+    except ImportError as exc:
+        raise PluginError("the ray executor needs Ray: pip install 'mosaic-spec[ray]'") from exc
+    return ray
+
+
+class _Worker:
+    """The body of one Ray actor: a process that keeps its compiled worlds."""
+
+    def warm(self, refs: list[TaskRef]) -> int:
+        """Compile every task now, so that no trial pays for it."""
+        for ref in refs:
+            open_world(ref)
+        import os
+
+        return os.getpid()
+
+    def run(self, fn: Callable[[Any], Any], item: Any) -> Any:
+        """``fn(item)`` in this process."""
+        return fn(item)
+
+
+class RayExecutor(Executor):
+    """Runs items on a pool of Ray actors.
+
+    Args:
+        workers: Actors in the pool (default: the cluster's CPUs).
+        address: The cluster to join (``auto``, ``ray://host:10001``, ...). Without it an
+            already initialised Ray is used, or a local instance is started.
+        warm: Tasks every actor compiles when it starts.
+
+    Raises:
+        PluginError: If Ray is not installed.
+    """
+
+    def __init__(self, workers: int | None = None, address: str | None = None,
+                 warm: Iterable[TaskRef] = ()) -> None:
+        ray = _import_ray()
+        self._ray = ray
+        self._owns = not ray.is_initialized()
+        if self._owns:
+            # Workers' log lines would tear the progress display; they stay in Ray's logs.
+            ray.init(address=address, include_dashboard=False, log_to_driver=False)
+        cpus = int(ray.cluster_resources().get("CPU", 1))
+        self.workers = max(1, workers or cpus)
+        actor = ray.remote(num_cpus=1)(_Worker)
+        self._actors = [actor.remote() for _ in range(self.workers)]
+        refs = list(warm)
+        # Every actor answers the warm-up (compiling first if asked), so that the pool is
+        # known to be up before work is handed out.
+        self.pids = ray.get([a.warm.remote(refs) for a in self._actors])
+
+    def map(self, fn: Callable[[T], R], items: Sequence[T]) -> list[R]:
+        """Parallel map over the actors; results in item order."""
+        results: list[Any] = [None] * len(items)
+        for index, result in self.as_completed(fn, items):
+            results[index] = result
+        return results
+
+    def as_completed(self, fn: Callable[[T], R], items: Sequence[T]) -> Iterator[tuple[int, R]]:
+        """Items to idle actors as they free up; ``(index, result)`` in order of completion."""
+        ray = self._ray
+        idle = list(reversed(self._actors))
+        running: dict[Any, tuple[int, Any]] = {}
+        next_item = 0
+        try:
+            while next_item < len(items) or running:
+                while idle and next_item < len(items):
+                    actor = idle.pop()
+                    running[actor.run.remote(fn, items[next_item])] = (next_item, actor)
+                    next_item += 1
+                ready, _ = ray.wait(list(running), num_returns=1)
+                for ref in ready:
+                    index, actor = running.pop(ref)
+                    idle.append(actor)
+                    yield index, ray.get(ref)
+        finally:
+            for ref in running:
+                # Cancelling raises an interrupt in the actor, so its solve returns early;
+                # it is best effort, as the actor may already be gone.
+                with contextlib.suppress(Exception):
+                    ray.cancel(ref)
+
+    def close(self) -> None:
+        """Stop the actors, and the local Ray instance if this executor started it."""
+        for actor in self._actors:
+            self._ray.kill(actor)
+        self._actors = []
+        if self._owns:
+            self._ray.shutdown()
