@@ -58,10 +58,11 @@ def test_a_ray_sweep_of_a_real_task_matches_a_local_process_pool(tmp_path: Path,
     ref = TaskRef.of(REPO / "tests" / "data" / "plate_at_edge.yaml")
 
     def settings(out: str) -> SweepSettings:
-        # An evaluation budget as well as the time limit, so that no outcome can depend on
-        # how fast the machine happens to be.
+        # The evaluation budget binds, not the time limit, so that no outcome can depend on
+        # how loaded the machine is (at 60 s, one trial timed out under load in one of the
+        # two sweeps).
         return SweepSettings([ref], tmp_path / out, planners=("mosaic", "options"), trials=2,
-                             time_limit_s=60.0, max_evaluations=30)
+                             time_limit_s=900.0, max_evaluations=30)
 
     with ProcessExecutor(2, warm=[ref]) as pool:
         local = run_sweep(settings("local"), pool)
