@@ -77,8 +77,9 @@ class JointTrajectory:
         return cls(t, np.vstack(waypoints), n_arm)
 
     def to_json(self) -> dict[str, Any]:
-        """JSON-ready dict."""
-        return {"t": self.t.round(6).tolist(), "q": self.q.round(6).tolist(), "n_arm": self.n_arm}
+        """JSON-ready dict, at full precision: a plan replayed from knots rounded to 1e-6
+        diverged from its in-process verification (a held plate slipped out)."""
+        return {"t": self.t.tolist(), "q": self.q.tolist(), "n_arm": self.n_arm}
 
     @classmethod
     def from_json(cls, data: Mapping[str, Any]) -> JointTrajectory:
