@@ -19,6 +19,7 @@ from .conftest import REPO
 pytestmark = pytest.mark.slow
 
 SMALL = REPO / "tests" / "data" / "plate_at_edge.yaml"
+UNSOLVABLE = REPO / "tests" / "data" / "unsolvable.yaml"
 runner = CliRunner()
 
 
@@ -37,8 +38,8 @@ def test_small_task_is_solved_verified_and_drawn(tmp_path: Path):
 
 def test_a_timeout_writes_the_partial_result_and_exits_1(tmp_path: Path):
     plan = tmp_path / "partial.json"
-    result = runner.invoke(app, ["solve", str(REPO / "tasks" / "plate_transport.yaml"),
-                                 "--quiet", "--out", str(plan), "--time-limit", "4"])
+    result = runner.invoke(app, ["solve", str(UNSOLVABLE), "--quiet", "--out", str(plan),
+                                 "--time-limit", "4"])
     assert result.exit_code == 1, result.output
     data = json.loads(plan.read_text())
     assert not data["solved"] and data["graph"]["nodes"]
@@ -47,9 +48,8 @@ def test_a_timeout_writes_the_partial_result_and_exits_1(tmp_path: Path):
 
 def test_ctrl_c_leaves_a_readable_partial_result(tmp_path: Path):
     plan = tmp_path / "interrupted.json"
-    cmd = [sys.executable, "-m", "mosaic_spec.cli", "solve",
-           str(REPO / "tasks" / "plate_transport.yaml"), "--quiet", "--out", str(plan),
-           "--time-limit", "120"]
+    cmd = [sys.executable, "-m", "mosaic_spec.cli", "solve", str(UNSOLVABLE), "--quiet",
+           "--out", str(plan), "--time-limit", "120"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(8.0)
     proc.send_signal(signal.SIGINT)
