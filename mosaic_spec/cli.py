@@ -9,7 +9,9 @@ commands that need it, so ``--help`` stays fast.
 from __future__ import annotations
 
 import json
+import signal
 import sys
+import threading
 import time
 from enum import StrEnum
 from pathlib import Path
@@ -256,10 +258,23 @@ def solve(
                              workers=workers)
     live = None if quiet else Live(console=_err, refresh_per_second=4, transient=False)
 
+    # Ctrl-C only sets a flag that the planner sees between skill calls: raised inside a
+    # Drake simulation, the interrupt came back as a RuntimeError, which the rollout
+    # reports as a diverged simulation, and the solve went on. A second Ctrl-C stops at once.
+    stop = threading.Event()
+
+    def on_interrupt(signum: int, frame: Any) -> None:
+        if stop.is_set():
+            raise KeyboardInterrupt
+        stop.set()
+
     def show(snapshot: Any) -> None:
         if live is not None:
             live.update(_progress_table(snapshot, limit))
+        if stop.is_set():
+            raise KeyboardInterrupt
 
+    previous = signal.signal(signal.SIGINT, on_interrupt)
     try:
         if live is not None:
             live.start()
@@ -267,6 +282,7 @@ def solve(
     except MosaicError as exc:
         raise _fail(exc) from None
     finally:
+        signal.signal(signal.SIGINT, previous)
         if live is not None:
             live.stop()
     out.parent.mkdir(parents=True, exist_ok=True)

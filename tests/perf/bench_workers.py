@@ -7,7 +7,7 @@ evaluating skills (the final end-to-end verification runs in the main process
 either way), and the whole solve's rate is printed too. On a 2-core machine
 the target is a 1.6x speed-up.
 
-    python tests/perf/bench_workers.py [TASK] [--evaluations N]
+    python tests/perf/bench_workers.py [TASK] [--evaluations N] [--fixed-batch N]
 """
 
 from __future__ import annotations
@@ -16,10 +16,42 @@ import argparse
 import time
 from pathlib import Path
 
+import numpy as np
+
 from mosaic_spec.planners.problem import TaskRef
 from mosaic_spec.solving import SolveSettings, make_executor, solve
 
 REPO = Path(__file__).resolve().parents[2]
+
+
+def fixed_batch(ref: TaskRef, calls: int, seed: int) -> None:
+    """The same list of generator calls (every generator of the library in turn, seeded
+    thetas) through the evaluator with 1 and with 2 workers: a like-for-like rate."""
+    from mosaic_spec.planners.evaluator import Evaluator, SkillCall
+    from mosaic_spec.planners.problem import open_world
+
+    world = open_world(ref)
+    rng = np.random.default_rng(seed)
+    names = [n for n, s in world.skills.items() if "generator" in s.roles]
+    batch = [SkillCall(names[i % len(names)], "generator", None, None,
+                       world.skills[names[i % len(names)]].sample_theta(rng), i)
+             for i in range(calls)]
+    rates = {}
+    for workers in (1, 2):
+        executor = make_executor(ref, workers)
+        try:
+            evaluator = Evaluator(ref, executor)
+            t0 = time.perf_counter()
+            for k in range(0, calls, workers):
+                evaluator.evaluate(batch[k:k + workers])
+            wall = time.perf_counter() - t0
+        finally:
+            executor.close()
+        rates[workers] = calls / wall
+        ok = sum(s.successes for s in evaluator.stats.per_skill.values())
+        print(f"fixed batch, workers={workers}: {calls} calls ({ok} ok) in {wall:.1f} s "
+              f"= {rates[workers]:.2f}/s")
+    print(f"fixed-batch speed-up: {rates[2] / rates[1]:.2f}x")
 
 
 def main() -> None:
@@ -28,8 +60,12 @@ def main() -> None:
     parser.add_argument("task", nargs="?", default=str(REPO / "tasks" / "plate_transport.yaml"))
     parser.add_argument("--evaluations", type=int, default=40)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--fixed-batch", type=int, default=0, metavar="N",
+                        help="Also time N identical generator calls with 1 and 2 workers.")
     args = parser.parse_args()
     ref = TaskRef.of(args.task)
+    if args.fixed_batch:
+        fixed_batch(ref, args.fixed_batch, args.seed)
     rates = {}
     for workers in (1, 2):
         executor = make_executor(ref, workers)  # workers compile here, outside the timing
