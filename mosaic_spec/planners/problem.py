@@ -8,7 +8,7 @@ worker builds its Drake scene exactly once.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
 from typing import Any
@@ -67,7 +67,6 @@ class SkillWorld:
     skills: dict[str, Any]
     goal: CompiledCondition
     start: WorldState
-    extras: dict[str, Any] = field(default_factory=dict)
 
 
 def build_skills(loaded: LoadedTask, context: Any) -> dict[str, Any]:

@@ -397,13 +397,6 @@ class CompiledScene:
         return np.array([plant.GetJointByName(n, inst).position_start() for n in names])
 
     @cached_property
-    def robot_velocity_indices(self) -> np.ndarray:
-        """Indices into the plant's v of the robot command vector."""
-        plant, inst = self.plant, self.parts.robot_instance
-        names = (*self.robot.arm_joints, *self.robot.gripper_joints)
-        return np.array([plant.GetJointByName(n, inst).velocity_start() for n in names])
-
-    @cached_property
     def actuator_order(self) -> np.ndarray:
         """For each actuator of the robot (in Drake's order), its index in the command vector."""
         plant, inst = self.plant, self.parts.robot_instance
@@ -466,11 +459,6 @@ class CompiledScene:
         plant = self.plant
         frame = plant.GetFrameByName(self.robot.tcp_frame, self.parts.robot_instance)
         return frame.CalcPoseInWorld(self.plant_context(root))
-
-    def hold_trajectory(self, q: FloatArray, duration: float = 1.0) -> PiecewisePolynomial:
-        """A constant trajectory of the robot command vector."""
-        return PiecewisePolynomial.ZeroOrderHold([0.0, duration],
-                                                 np.column_stack([q, q]))
 
 
 def compile_scene(loaded: LoadedTask, geometry: TaskGeometry | None = None, *,
