@@ -5,14 +5,28 @@ returned as data in a ``SkillResult`` and never raised.
 
 ::
 
-    MosaicError                 anything mosaic-spec raises on purpose
-    ├── SpecError               a task, library or template is malformed (one or more Issues)
-    ├── SceneError              a well-formed spec cannot be compiled into a Drake scene
-    ├── PluginError             a skill or planner name does not resolve, or a plug-in is broken
-    └── PlanFileError           a plan file cannot be read back
+    class                       what happened                                 code
+    MosaicError                 anything mosaic-spec raises on purpose        mosaic_error
+    ├── SpecError               a task, library or template is malformed      invalid_spec
+    │                           (one or more Issues, each with its own code)
+    ├── SceneError              a well-formed spec cannot be compiled into    scene_error
+    │                           a Drake scene
+    ├── ConfigError             a skill or planner is set up for a scene or   config_error
+    │                           library it cannot work with
+    ├── PluginError             a skill or planner name does not resolve, or  plugin_error
+    │   │                       a plug-in is broken
+    │   └── CheckpointError     a checkpoint file is not one the skill can    bad_checkpoint
+    │                           load
+    └── PlanFileError           a plan file cannot be read back               plan_file_error
 
-Every error carries the places it is about as ``file:line:col`` where known,
-and says what would be valid.
+Every error has a stable machine-readable ``code`` (the class's, above, unless
+the raise site names a more specific one; a ``SpecError`` of exactly one issue
+takes that issue's code) and, where there is one, a ``location``: the place it
+is about as ``file:line:col``. The message says what would be valid. The
+specific codes: ``SceneError`` ``robot_model_rejected``, ``directives_rejected``,
+``mesh_needs_source``; ``ConfigError`` ``needs_cylinder``, ``fixture_unreachable``,
+``no_generator``; ``PluginError`` ``unknown_robot_model``; ``CheckpointError``
+``unknown_checkpoint_format``.
 """
 
 from __future__ import annotations
@@ -21,6 +35,8 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
 __all__ = [
+    "CheckpointError",
+    "ConfigError",
     "Issue",
     "Location",
     "MosaicError",
@@ -79,19 +95,56 @@ class Issue:
 
 
 class MosaicError(Exception):
-    """Something mosaic-spec was asked to do cannot be done as asked."""
+    """Something mosaic-spec was asked to do cannot be done as asked.
 
+    Args:
+        message: What is wrong and what would be valid. When omitted, the issues one per
+            line. When a ``location`` is given too, the message is shown after it.
+        issues: The problems found, for errors that collect several (``SpecError``).
+        code: A stable machine-readable code for this kind of mistake; the class's
+            ``code`` when omitted, or the code of the only issue.
+        location: Where the mistake is, if known; the first located issue's otherwise.
+
+    Attributes:
+        code: The stable code, e.g. ``robot_model_rejected``.
+        message: The message without the location in front.
+        location: Where it happened, or None when nothing places it.
+        issues: Every problem found (empty for errors that are about one thing).
+    """
+
+    code: str = "mosaic_error"
+    message: str
     issues: tuple[Issue, ...]
+    location: Location | None
 
-    def __init__(self, message: str | None = None, issues: Iterable[Issue] = ()) -> None:
+    def __init__(
+        self,
+        message: str | None = None,
+        issues: Iterable[Issue] = (),
+        *,
+        code: str | None = None,
+        location: Location | None = None,
+    ) -> None:
         self.issues = tuple(issues)
+        if code is None and len(self.issues) == 1:
+            code = self.issues[0].code
+        self.code = code or type(self).code
         if message is None:
             message = "\n".join(str(i) for i in self.issues) or self.__class__.__name__
-        super().__init__(message)
+            shown = message
+        else:
+            shown = message if location is None else f"{location}: {message}"
+        if location is None:
+            location = next((i.location for i in self.issues if i.location is not None), None)
+        self.message = message
+        self.location = location
+        super().__init__(shown)
 
 
 class SpecError(MosaicError):
     """A task, skill library or template does not satisfy the task language."""
+
+    code = "invalid_spec"
 
     @classmethod
     def single(
@@ -108,10 +161,28 @@ class SpecError(MosaicError):
 class SceneError(MosaicError):
     """A well-formed spec describes a scene that Drake cannot build or that fails a scene check."""
 
+    code = "scene_error"
+
+
+class ConfigError(MosaicError):
+    """A skill or planner is configured for a scene or skill library it cannot work with."""
+
+    code = "config_error"
+
 
 class PluginError(MosaicError):
     """A skill or planner type is not registered, or a plug-in failed to load."""
 
+    code = "plugin_error"
+
+
+class CheckpointError(PluginError):
+    """A checkpoint file is not one that the skill naming it can load."""
+
+    code = "bad_checkpoint"
+
 
 class PlanFileError(MosaicError):
     """A plan file is missing, malformed, or belongs to a task that cannot be loaded."""
+
+    code = "plan_file_error"

@@ -17,11 +17,15 @@ import logging
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from importlib.metadata import entry_points
-from typing import Generic, TypeVar
+from typing import TYPE_CHECKING, Any, Generic, TypeVar
 
 from mosaic_spec.errors import PluginError
 
-__all__ = ["PLANNERS", "SKILLS", "Registry"]
+if TYPE_CHECKING:  # annotations only: the registry imports no skill and no planner
+    from mosaic_spec.planners.base import Planner
+    from mosaic_spec.skills.base import Skill
+
+__all__ = ["PLANNERS", "SKILLS", "Registry", "skill_types"]
 
 _log = logging.getLogger(__name__)
 
@@ -106,17 +110,33 @@ class Registry(Generic[T]):
         return self._origin[name]
 
 
-SKILLS: Registry[object] = Registry(
+SKILLS: Registry[Skill[Any]] = Registry(
     "skill", "mosaic_spec.skills",
     ("mosaic_spec.skills.pick", "mosaic_spec.skills.transport", "mosaic_spec.skills.rearrange",
      "mosaic_spec.skills.push"),
 )
 """Skill types, by the name a library's ``type:`` uses."""
 
-PLANNERS: Registry[object] = Registry(
+PLANNERS: Registry[Planner[Any]] = Registry(
     "planner", "mosaic_spec.planners",
     ("mosaic_spec.planners.mosaic", "mosaic_spec.planners.roadmap",
      "mosaic_spec.planners.incremental_roadmap", "mosaic_spec.planners.options",
      "mosaic_spec.planners.cem"),
 )
 """Planner types, by the name ``planner.algorithm`` uses."""
+
+
+def skill_types() -> list[dict[str, Any]]:
+    """Every registered skill type, sorted: its ``type``, ``roles``, ``origin`` (the module or
+    entry point that registered it) and ``summary`` (its docstring's first line).
+
+    Raises:
+        PluginError: If a plug-in fails to load.
+    """
+    rows: list[dict[str, Any]] = []
+    for name in SKILLS.names():
+        cls = SKILLS.get(name)
+        rows.append({"type": name, "roles": list(cls.supported_roles),
+                     "origin": SKILLS.origin(name),
+                     "summary": ((cls.__doc__ or "").strip().splitlines() or [""])[0]})
+    return rows

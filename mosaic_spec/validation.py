@@ -16,8 +16,9 @@ from typing import Any
 from pydantic import ValidationError
 
 from mosaic_spec.errors import Issue, Location, MosaicError, SpecError
+from mosaic_spec.spec.compile_conditions import compile_condition
 from mosaic_spec.spec.loader import LoadedTask, load_library, load_task
-from mosaic_spec.spec.world import TaskGeometry, compile_condition
+from mosaic_spec.spec.task_geometry import TaskGeometry
 
 __all__ = ["ValidationReport", "collect_task_files", "validate_file", "validate_paths"]
 
@@ -179,15 +180,20 @@ def validate_file(path: Path, *, variables: Mapping[str, str] | None = None,
             return report
         loaded = load_task(path, variables=variables, allow_outside=allow_outside)
     except SpecError as exc:
-        report.issues = list(exc.issues) or [Issue("invalid", str(exc), Location(str(path)))]
+        report.issues = list(exc.issues) or [_issue_of(exc, path)]
         return report
     report.timings["load"] = time.perf_counter() - t0
     try:
         report.issues = validate_task(loaded, scene_checks=scene_checks, timings=report.timings)
     except MosaicError as exc:
-        issues = list(exc.issues) or [Issue("scene_error", str(exc), Location(str(path)))]
+        issues = list(exc.issues) or [_issue_of(exc, path)]
         report.issues = _located(loaded, issues)
     return report
+
+
+def _issue_of(error: MosaicError, path: Path) -> Issue:
+    """A raised error that holds no issues, as the one issue of the file it is about."""
+    return Issue(error.code, error.message, error.location or Location(str(path)))
 
 
 def validate_paths(paths: Iterable[Path], **options: Any) -> list[ValidationReport]:

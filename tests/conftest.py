@@ -19,19 +19,15 @@ def plate_task():
 
 
 @pytest.fixture(scope="session")
-def plate_scene(plate_task):
-    """Scenario (a), compiled into a Drake diagram."""
-    from mosaic_spec.scene.compiler import compile_scene
+def skill_context(plate_task):
+    """Scenario (a) compiled into a Drake scene, with the simulation and motion services
+    every skill is built with."""
+    from mosaic_spec.skills.base import SkillContext
 
-    return compile_scene(plate_task)
+    return SkillContext.for_task(plate_task)
 
 
 @pytest.fixture(scope="session")
-def skill_context(plate_task, plate_scene):
-    """Simulation and motion services on scenario (a)."""
-    from mosaic_spec.motion.planner import MotionPlanner
-    from mosaic_spec.sim.rollout import Simulation
-    from mosaic_spec.skills.base import SkillContext
-
-    return SkillContext(plate_scene, Simulation(plate_scene),
-                        MotionPlanner(plate_task, plate_scene.geometry))
+def plate_scene(skill_context):
+    """Scenario (a), compiled into a Drake diagram."""
+    return skill_context.scene

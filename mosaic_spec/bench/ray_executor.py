@@ -1,7 +1,7 @@
 """A Ray executor: the same ``Executor`` interface, spread over a Ray cluster.
 
 Work runs on a pool of long-lived Ray actors, one per worker. An actor is one
-process, so ``open_world``'s per-process cache means it compiles each task's Drake
+process, so ``open_task``'s per-process cache means it compiles each task's Drake
 scene once, at warm-up, and reuses it for every item it runs. Items go to idle
 actors as they free up and come back in order of completion
 (:meth:`RayExecutor.as_completed`), which is what a sweep saves one by one.
@@ -18,8 +18,8 @@ from collections.abc import Callable, Iterable, Iterator, Sequence
 from typing import Any, TypeVar
 
 from mosaic_spec.errors import PluginError
-from mosaic_spec.planners.evaluator import Executor
-from mosaic_spec.planners.problem import TaskRef, open_world
+from mosaic_spec.runtime.executors import Executor
+from mosaic_spec.runtime.task import TaskRef, open_task
 
 __all__ = ["RayExecutor"]
 
@@ -36,12 +36,12 @@ def _import_ray() -> Any:
 
 
 class _Worker:
-    """The body of one Ray actor: a process that keeps its compiled worlds."""
+    """The body of one Ray actor: a process that keeps its compiled tasks."""
 
     def warm(self, refs: list[TaskRef]) -> int:
         """Compile every task now, so that no trial pays for it."""
         for ref in refs:
-            open_world(ref)
+            open_task(ref)
         import os
 
         return os.getpid()

@@ -17,11 +17,11 @@ from typing import Any
 
 import numpy as np
 
-from mosaic_spec.planners.problem import SkillWorld
-from mosaic_spec.skills.base import SkillResult
+from mosaic_spec.runtime.task import CompiledTask, TaskRef, open_task
+from mosaic_spec.skills.base import Connector, Generator, SkillResult, Target
 from mosaic_spec.state import WorldState
 
-__all__ = ["SkillBenchRow", "bench_skills"]
+__all__ = ["SkillBenchRow", "bench_skills", "bench_task_skills"]
 
 
 @dataclass
@@ -66,12 +66,12 @@ class SkillBenchRow:
         }
 
 
-def bench_skills(world: SkillWorld, samples: int, seed: int = 0,
+def bench_skills(task: CompiledTask, samples: int, seed: int = 0,
                  on_call: Callable[[str], None] | None = None) -> list[SkillBenchRow]:
-    """Run every skill ``samples`` times on a task's world.
+    """Run every skill ``samples`` times on a compiled task.
 
     Args:
-        world: The task's compiled world.
+        task: The compiled task.
         samples: Calls per skill and role.
         seed: Seed of every random choice.
         on_call: Called after each call with the skill's name (for progress bars).
@@ -79,7 +79,7 @@ def bench_skills(world: SkillWorld, samples: int, seed: int = 0,
     rng = np.random.default_rng(seed)
     rows: dict[tuple[str, str], SkillBenchRow] = {}
     starts: list[WorldState] = []   # generator starts: connector targets
-    ends: list[WorldState] = [world.start]  # sources
+    ends: list[WorldState] = [task.start]  # sources
 
     def call(name: str, role: str, fn: Callable[[], SkillResult]) -> SkillResult:
         t0 = time.perf_counter()
@@ -90,8 +90,8 @@ def bench_skills(world: SkillWorld, samples: int, seed: int = 0,
             on_call(name)
         return result
 
-    for name, skill in world.skills.items():
-        if "generator" not in skill.roles:
+    for name, skill in task.skills.items():
+        if not (isinstance(skill, Generator) and skill.is_generator):
             continue
         for _ in range(samples):
             theta = skill.sample_theta(rng)
@@ -99,11 +99,11 @@ def bench_skills(world: SkillWorld, samples: int, seed: int = 0,
             if result.ok and result.end is not None:
                 starts.append(result.start)
                 ends.append(result.end)
-    for name, skill in world.skills.items():
-        if "connector" not in skill.roles:
+    targets: list[Target] = [*starts, task.goal]
+    for name, skill in task.skills.items():
+        if not (isinstance(skill, Connector) and skill.is_connector):
             continue
-        pairs = [(s, t) for s in ends for t in [*starts, world.goal]
-                 if skill.precheck(s, t) is None]
+        pairs = [(s, t) for s in ends for t in targets if skill.precheck(s, t) is None]
         if not pairs:
             continue
         for _ in range(samples):
@@ -111,3 +111,27 @@ def bench_skills(world: SkillWorld, samples: int, seed: int = 0,
             theta = skill.sample_theta(rng)
             call(name, "connector", partial(skill.connect, source, target, theta, rng))
     return list(rows.values())
+
+
+def bench_task_skills(ref: TaskRef, samples: int, seed: int = 0, *,
+                      on_start: Callable[[int], None] | None = None,
+                      on_call: Callable[[str], None] | None = None) -> list[SkillBenchRow]:
+    """Compile a task and run :func:`bench_skills` on it.
+
+    Args:
+        ref: The task.
+        samples: Calls per skill and role.
+        seed: Seed of every random choice.
+        on_start: Called once the task is compiled, with the number of calls to come
+            (``samples`` per skill and role; fewer when no connector pair passes its
+            precheck).
+        on_call: Called after each call with the skill's name.
+
+    Raises:
+        MosaicError: If the task does not load, its scene does not compile or its library
+            names an unknown skill.
+    """
+    task = open_task(ref)
+    if on_start is not None:
+        on_start(samples * sum(len(s.roles) for s in task.skills.values()))
+    return bench_skills(task, samples, seed, on_call=on_call)

@@ -34,8 +34,8 @@ from typing import Any
 
 from mosaic_spec.errors import MosaicError
 from mosaic_spec.planners.base import PlanResult
-from mosaic_spec.planners.evaluator import Executor, InlineExecutor
-from mosaic_spec.planners.problem import TaskRef
+from mosaic_spec.runtime.executors import Executor, InlineExecutor
+from mosaic_spec.runtime.task import TaskRef
 
 __all__ = [
     "DEFAULT_PLANNERS",
@@ -142,9 +142,9 @@ def trial_record(spec: TrialSpec, result: PlanResult, trial_wall_s: float) -> di
 
 
 def run_trial(spec: TrialSpec) -> dict[str, Any]:
-    """Solve one trial in this process (its world compiled once per process); never raises
+    """Solve one trial in this process (its task compiled once per process); never raises
     but for an interrupt: a crash comes back as a record with ``error`` set."""
-    from mosaic_spec.solving import SolveSettings, solve
+    from mosaic_spec.runtime.solve import SolveSettings, solve
 
     t0 = time.perf_counter()
     settings = SolveSettings(planner=spec.planner, seed=spec.seed,
@@ -276,7 +276,7 @@ def make_sweep_executor(kind: str, workers: int | None, address: str | None,
         from mosaic_spec.bench.ray_executor import RayExecutor
 
         return RayExecutor(workers, address, warm)
-    from mosaic_spec.planners.evaluator import ProcessExecutor
+    from mosaic_spec.runtime.executors import ProcessExecutor
 
     return ProcessExecutor(workers or 1, warm=warm, initializer=_interrupt_only_trials)
 

@@ -3,33 +3,31 @@
 Every query is about a world: the object poses come from a ``WorldState`` and
 are welded into a small planning plant (rebuilt when they change, ~20 ms),
 so that the plant's positions are exactly the robot's joints. A held object
-is welded to the tool frame and carried along.
+is welded to the tool frame and carried along. The plants are
+:mod:`mosaic_spec.motion._planning_plant`; trajectory optimisation is
+:mod:`mosaic_spec.motion._trajopt`; the settings are
+:class:`~mosaic_spec.motion.settings.MotionSettings`.
 """
 
 from __future__ import annotations
 
 import logging
 import time
-from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.math import BsplineBasis, RigidTransform, RotationMatrix
-from pydrake.multibody.inverse_kinematics import (
-    InverseKinematics,
-    MinimumDistanceLowerBoundConstraint,
-)
-from pydrake.multibody.plant import MultibodyPlant
-from pydrake.planning import KinematicTrajectoryOptimization
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.solvers import SnoptSolver, SolverOptions
-from pydrake.systems.framework import Context, Diagram
-from pydrake.trajectories import BsplineTrajectory
 
 from mosaic_spec.geometry import FloatArray
+from mosaic_spec.motion._planning_plant import PlanningPlantCache
+from mosaic_spec.motion._trajopt import solve_kto
+from mosaic_spec.motion.settings import MotionSettings
 from mosaic_spec.reasons import Reason
-from mosaic_spec.scene.compiler import HeldObject, PlantParts, build_planning_plant
+from mosaic_spec.scene.compiler import HeldObject
 from mosaic_spec.spec.loader import LoadedTask
-from mosaic_spec.spec.world import TaskGeometry
+from mosaic_spec.spec.task_geometry import TaskGeometry
 from mosaic_spec.state import WorldState
 from mosaic_spec.trajectory import JointTrajectory
 
@@ -37,31 +35,7 @@ __all__ = ["IkResult", "MotionPlanner", "MotionResult", "MotionSettings", "strai
 
 _log = logging.getLogger(__name__)
 
-
-@dataclass(frozen=True)
-class MotionSettings:
-    """Tolerances and budgets of motion queries.
-
-    Attributes:
-        min_distance_m: Clearance the optimiser keeps from obstacles (1 cm).
-        check_distance_m: Clearance the dense check demands; below the optimiser's
-            bound so that its own solutions pass, above zero so that grazing fails.
-        collision_samples: Points along the path with a distance constraint. drake-notes:
-            25 samples left 6 of 10 "solved" paths in collision, 50 left 1 of 10.
-        check_samples: Points of the dense check after solving (300 as in drake-notes).
-        control_points: B-spline control points (10 measured at 0.15 s median).
-        major_iterations: SNOPT's major iteration limit per solve, which bounds its wall time
-            (an infeasible pair took 6-21 s in drake-notes; SNOPT here ignores a time limit).
-        ik_restarts: Random restarts of IK after the seeded attempt.
-    """
-
-    min_distance_m: float = 0.01
-    check_distance_m: float = 0.003
-    collision_samples: int = 50
-    check_samples: int = 300
-    control_points: int = 10
-    major_iterations: int = 60
-    ik_restarts: int = 8
+_DEFAULT_SETTINGS = MotionSettings()
 
 
 @dataclass
@@ -94,21 +68,6 @@ class MotionResult:
         return self.trajectory is not None
 
 
-@dataclass
-class _PlanningWorld:
-    diagram: Diagram
-    parts: PlantParts
-    context: Context
-
-    @property
-    def plant(self) -> MultibodyPlant:
-        return self.parts.plant
-
-    @property
-    def plant_context(self) -> Context:
-        return self.parts.plant.GetMyMutableContextFromRoot(self.context)
-
-
 class MotionPlanner:
     """IK and collision-free joint trajectories in the world of a given state.
 
@@ -119,75 +78,44 @@ class MotionPlanner:
     """
 
     def __init__(self, loaded: LoadedTask, geometry: TaskGeometry,
-                 settings: MotionSettings = MotionSettings()) -> None:
+                 settings: MotionSettings = _DEFAULT_SETTINGS) -> None:
         self.loaded = loaded
         self.geometry = geometry
         self.settings = settings
-        self._cache: OrderedDict[tuple[object, ...], _PlanningWorld] = OrderedDict()
-
-    # -- planning worlds ------------------------------------------------------------------
-
-    def _world(self, state: WorldState, held: HeldObject | None) -> _PlanningWorld:
-        poses = {n: X for n, X in state.X_WO.items() if held is None or n != held.name}
-        key = (tuple((n, tuple(np.round(X, 4))) for n, X in sorted(poses.items())),
-               None if held is None else (held.name, tuple(np.round(held.X_TO, 4))))
-        world = self._cache.get(key)
-        if world is None:
-            diagram, parts = build_planning_plant(self.loaded, self.geometry, poses, held=held)
-            world = _PlanningWorld(diagram, parts, diagram.CreateDefaultContext())
-            self._cache[key] = world
-            if len(self._cache) > 16:
-                self._cache.popitem(last=False)
-        self._cache.move_to_end(key)
-        return world
-
-    def _q_full(self, world: _PlanningWorld, q_arm: FloatArray, q_gripper: FloatArray
-                ) -> FloatArray:
-        robot = world.parts.robot
-        plant, inst = world.plant, world.parts.robot_instance
-        q = np.zeros(plant.num_positions())
-        for name, value in zip((*robot.arm_joints, *robot.gripper_joints),
-                               np.concatenate([q_arm, q_gripper]), strict=True):
-            q[plant.GetJointByName(name, inst).position_start()] = value
-        return q
-
-    def _arm_indices(self, world: _PlanningWorld) -> np.ndarray:
-        plant, inst = world.plant, world.parts.robot_instance
-        return np.array([plant.GetJointByName(n, inst).position_start()
-                         for n in world.parts.robot.arm_joints])
+        self._plants = PlanningPlantCache(loaded, geometry)
 
     # -- queries --------------------------------------------------------------------------
 
     def base_position(self) -> FloatArray:
         """World position of the robot's base, metres."""
-        world = next(iter(self._cache.values()), None)
-        if world is None:
-            world = self._world(WorldState(np.zeros(0), np.zeros(0),
-                                           dict(self.geometry.X_WO_start)), None)
-        frame = world.plant.GetFrameByName(world.parts.robot.base_link,
-                                           world.parts.robot_instance)
-        return np.asarray(frame.CalcPoseInWorld(world.plant_context).translation())
+        planning = self._plants.any()
+        if planning is None:
+            planning = self._plants.get(WorldState(np.zeros(0), np.zeros(0),
+                                                   dict(self.geometry.X_WO_start)), None)
+        frame = planning.plant.GetFrameByName(planning.parts.robot.base_link,
+                                              planning.parts.robot_instance)
+        return np.asarray(frame.CalcPoseInWorld(planning.plant_context).translation())
 
     def tool_pose(self, state: WorldState, q_arm: FloatArray | None = None) -> RigidTransform:
         """World pose of the tool (tcp) frame at ``q_arm`` (``state``'s arm by default)."""
-        world = self._world(state, None)
-        q = self._q_full(world, state.q_arm if q_arm is None else q_arm, state.q_gripper)
-        world.plant.SetPositions(world.plant_context, q)
-        frame = world.plant.GetFrameByName(world.parts.robot.tcp_frame,
-                                           world.parts.robot_instance)
-        return frame.CalcPoseInWorld(world.plant_context)
+        planning = self._plants.get(state, None)
+        q = planning.q_full(state.q_arm if q_arm is None else q_arm, state.q_gripper)
+        planning.plant.SetPositions(planning.plant_context, q)
+        frame = planning.plant.GetFrameByName(planning.parts.robot.tcp_frame,
+                                              planning.parts.robot_instance)
+        return frame.CalcPoseInWorld(planning.plant_context)
 
     def clearance(self, state: WorldState, q_arm: FloatArray, held: HeldObject | None = None,
                   max_distance: float = 0.05) -> tuple[float, str]:
         """The smallest signed distance between the robot (or held object) and anything else,
         and which pair it is, at one configuration."""
-        world = self._world(state, held)
-        world.plant.SetPositions(world.plant_context,
-                                 self._q_full(world, q_arm, state.q_gripper))
-        sg = world.parts.scene_graph
-        query = sg.get_query_output_port().Eval(sg.GetMyContextFromRoot(world.context))
+        planning = self._plants.get(state, held)
+        planning.plant.SetPositions(planning.plant_context,
+                                    planning.q_full(q_arm, state.q_gripper))
+        sg = planning.parts.scene_graph
+        query = sg.get_query_output_port().Eval(sg.GetMyContextFromRoot(planning.context))
         best, pair = max_distance, ""
-        owner = world.parts.geometry_owner
+        owner = planning.parts.geometry_owner
         for d in query.ComputeSignedDistancePairwiseClosestPoints(max_distance):
             if d.distance < best:
                 best = d.distance
@@ -247,11 +175,12 @@ class MotionPlanner:
         leaves the rotation about it to the solver.
         """
         t0 = time.perf_counter()
-        world = self._world(state, held)
-        plant = world.plant
-        frame = plant.GetFrameByName(world.parts.robot.tcp_frame, world.parts.robot_instance)
+        planning = self._plants.get(state, held)
+        plant = planning.plant
+        frame = plant.GetFrameByName(planning.parts.robot.tcp_frame,
+                                     planning.parts.robot_instance)
         bound = self.settings.min_distance_m if min_distance_m is None else min_distance_m
-        ik = InverseKinematics(plant, world.plant_context)
+        ik = InverseKinematics(plant, planning.plant_context)
         ik.AddPositionConstraint(frame, np.asarray(p_TQ, dtype=float), plant.world_frame(),
                                  np.asarray(lo_W, dtype=float), np.asarray(hi_W, dtype=float))
         if R_WT is not None:
@@ -265,9 +194,8 @@ class MotionPlanner:
             ik.AddMinimumDistanceLowerBoundConstraint(bound, 0.01)
         q_var = ik.q()
         prog = ik.get_mutable_prog()
-        arm_idx = self._arm_indices(world)
-        q_nominal = self._q_full(world, state.q_arm if q_seed is None else q_seed,
-                                 state.q_gripper)
+        arm_idx = planning.arm_indices()
+        q_nominal = planning.q_full(state.q_arm if q_seed is None else q_seed, state.q_gripper)
         # The gripper keeps its opening; only the arm moves.
         fixed = np.setdiff1d(np.arange(plant.num_positions()), arm_idx)
         for i in fixed:
@@ -304,7 +232,7 @@ class MotionPlanner:
         """A straight tool-frame line from the tool pose at ``q_start`` to ``X_WT_end``.
 
         IK is solved point by point, each warm-started from the previous one (about
-        50 ms for 30 points in drake-notes); joints may not jump between points.
+        50 ms for 30 points, measured); joints may not jump between points.
         """
         t0 = time.perf_counter()
         X_start = self.tool_pose(state, q_start)
@@ -353,7 +281,7 @@ class MotionPlanner:
         if np.max(np.abs(q1 - q0)) < 1e-4:
             still = JointTrajectory(np.array([0.0, 0.2]), np.vstack([q0, q1]), len(q0))
             return MotionResult(still, solve_time_s=time.perf_counter() - t0)
-        world = self._world(state, held)
+        planning = self._plants.get(state, held)
         guesses: list[list[FloatArray] | None] = [via or [], None]
         message = ""
         for waypoints in guesses:
@@ -362,7 +290,8 @@ class MotionPlanner:
                 if lifted is None:
                     break
                 waypoints = [lifted]
-            traj, message = self._solve_kto(world, state, q0, q1, waypoints, max_duration_s)
+            traj, message = solve_kto(planning, self.settings, state.q_gripper, q0, q1,
+                                      waypoints, max_duration_s)
             if traj is None:
                 continue
             ok, why = self.check_path(state, traj, held)
@@ -383,57 +312,6 @@ class MotionPlanner:
                          angle_tol_rad=0.4, restarts=2)
         return answer.q_arm
 
-    def _solve_kto(self, world: _PlanningWorld, state: WorldState, q0: FloatArray,
-                   q1: FloatArray, via: list[FloatArray], max_duration_s: float
-                   ) -> tuple[JointTrajectory | None, str]:
-        plant = world.plant
-        arm_idx = self._arm_indices(world)
-        n = plant.num_positions()
-        settings = self.settings
-        q_full0 = self._q_full(world, q0, state.q_gripper)
-        q_full1 = self._q_full(world, q1, state.q_gripper)
-        kto = KinematicTrajectoryOptimization(n, settings.control_points, 4, 2.0)
-        prog = kto.get_mutable_prog()
-        kto.AddDurationCost(1.0)
-        kto.AddPathLengthCost(1.0)
-        lo, hi = plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits()
-        fixed = np.setdiff1d(np.arange(n), arm_idx)
-        lo, hi = lo.copy(), hi.copy()
-        lo[fixed] = hi[fixed] = q_full0[fixed]
-        kto.AddPositionBounds(lo, hi)
-        v_hi = plant.GetVelocityUpperLimits().copy()
-        # Keep well inside the limits: PD tracking lags on fast moves.
-        v_hi = 0.5 * np.where(np.isfinite(v_hi), v_hi, 1.0)
-        kto.AddVelocityBounds(-v_hi, v_hi)
-        kto.AddDurationConstraint(0.3, max_duration_s)
-        kto.AddPathPositionConstraint(q_full0, q_full0, 0.0)
-        kto.AddPathPositionConstraint(q_full1, q_full1, 1.0)
-        zeros = np.zeros(n)
-        kto.AddPathVelocityConstraint(zeros, zeros, 0.0)
-        kto.AddPathVelocityConstraint(zeros, zeros, 1.0)
-        constraint = MinimumDistanceLowerBoundConstraint(
-            plant, settings.min_distance_m, world.plant_context, None, 0.01)
-        for s in np.linspace(0.0, 1.0, settings.collision_samples)[1:-1]:
-            kto.AddPathPositionConstraint(constraint, float(s))
-        knots = [q_full0, *[self._q_full(world, v, state.q_gripper) for v in via], q_full1]
-        kto.SetInitialGuess(_guess_spline(kto, np.array(knots), 2.0))
-        options = SolverOptions()
-        solver = SnoptSolver()
-        # This SNOPT ignores "Time limit" (measured: 7 s against a 2 s limit), so the wall
-        # time is bounded through the iteration count, at ~35 ms per major iteration.
-        options.SetOption(solver.solver_id(), "Major iterations limit",
-                          settings.major_iterations)
-        result = solver.Solve(prog, None, options)
-        if not result.is_success():
-            return None, (f"KinematicTrajectoryOptimization failed "
-                          f"({result.get_solution_result().name})")
-        spline = kto.ReconstructTrajectory(result)
-        T = spline.end_time()
-        times = np.linspace(0.0, T, max(8, int(T / 0.05)))
-        q_arm = np.array([spline.value(t).ravel()[arm_idx] for t in times])
-        return JointTrajectory(times, q_arm, len(arm_idx)), ""
-
-
 def _nearest_equivalent(q: FloatArray, ref: FloatArray, lo: FloatArray, hi: FloatArray
                         ) -> FloatArray:
     """Each revolute angle shifted by whole turns to lie closest to ``ref``, within limits.
@@ -449,19 +327,6 @@ def _nearest_equivalent(q: FloatArray, ref: FloatArray, lo: FloatArray, hi: Floa
         if lo[i] <= candidate <= hi[i]:
             out[i] = candidate
     return out
-
-
-def _guess_spline(kto: KinematicTrajectoryOptimization, knots: FloatArray,
-                  duration: float) -> BsplineTrajectory:
-    """A B-spline through ``knots`` (rows), piecewise-linearly resampled to the control points."""
-    n_cp = kto.num_control_points()
-    s_knots = np.linspace(0.0, 1.0, len(knots))
-    s_cp = np.linspace(0.0, 1.0, n_cp)
-    control = np.column_stack([np.interp(s_cp, s_knots, knots[:, j])
-                               for j in range(knots.shape[1])]).T
-    basis = BsplineBasis(kto.basis().order(),
-                         [duration * k for k in kto.basis().knots()])
-    return BsplineTrajectory(basis, control)
 
 
 def straight_line_poses(X_start: RigidTransform, X_end: RigidTransform,

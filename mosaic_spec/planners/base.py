@@ -1,35 +1,51 @@
-"""The planner interface every algorithm implements, and the shared final verification.
+"""The planner boundary: what a planner may see of a task, and how it asks for skill calls.
 
-A planner decides what to try; the :class:`~mosaic_spec.planners.evaluator.Evaluator`
-runs the tries. Whatever the algorithm, a path is only reported as solved
-after :func:`verify_steps` re-simulates it end to end, open loop, in a fresh
-simulation from the start state, and the goal holds at the end.
+A planner decides what to try; it never runs a skill or a simulation itself.
+Everything it may use is typed here:
+
+* a :class:`Problem`: the start state, the goal condition (``holds`` and ``distance``)
+  and the skills, each with its roles, a cheap ``precheck`` and its declared
+  parameter space (:class:`PlannerSkill`);
+* an :class:`Evaluator`: runs a batch of :class:`SkillCall` values and counts them,
+  and re-simulates a chain of steps end to end (``verify``).
+
+The concrete evaluator, which compiles the task and runs the calls on an executor,
+lives in :mod:`mosaic_spec.runtime`; planner tests use a fake one. Whatever the
+algorithm, a path is only reported as solved after ``verify`` has replayed it, open
+loop, in a fresh simulation from the start state, and the goal holds at the end.
 """
 
 from __future__ import annotations
 
 import abc
 import time
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import ClassVar, Generic, Literal, Protocol, TypeVar
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict
 
-from mosaic_spec.planners.evaluator import Evaluator, Stats
-from mosaic_spec.skills.base import SkillResult
-from mosaic_spec.state import WorldState, state_distance
+from mosaic_spec.planners.stats import Stats
+from mosaic_spec.reasons import Reason
+from mosaic_spec.skills.base import Role, SkillResult, Target, Theta, ThetaSpace
+from mosaic_spec.spec.compile_conditions import CompiledCondition
+from mosaic_spec.state import WorldState
+from mosaic_spec.verification import Verification
 
 __all__ = [
     "Budget",
+    "Evaluator",
     "PlanResult",
     "PlanStep",
     "Planner",
     "PlannerOptions",
+    "PlannerSkill",
+    "Problem",
     "Progress",
+    "ProgressCallback",
+    "SkillCall",
     "Verification",
-    "verify_steps",
 ]
 
 
@@ -37,6 +53,106 @@ class PlannerOptions(BaseModel):
     """Base of every planner's ``Options`` (the task's ``planner.options`` block)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, use_attribute_docstrings=True)
+
+
+OptionsT = TypeVar("OptionsT", bound=PlannerOptions)
+
+
+class PlannerSkill(Protocol):
+    """What a planner knows of one skill of the library."""
+
+    @property
+    def name(self) -> str:
+        """The skill's name in the library."""
+        ...
+
+    @property
+    def roles(self) -> tuple[Role, ...]:
+        """The roles the library offers it in."""
+        ...
+
+    def sample_theta(self, rng: np.random.Generator) -> Theta:
+        """Draw parameters from the skill's ranges."""
+        ...
+
+    def theta_space(self) -> ThetaSpace:
+        """The declared range of every entry of theta."""
+        ...
+
+    def precheck(self, start: WorldState, target: Target) -> tuple[Reason, str] | None:
+        """Why a call from ``start`` towards ``target`` cannot work, or None if it might."""
+        ...
+
+
+class Problem(Protocol):
+    """A task as a planner sees it."""
+
+    @property
+    def start(self) -> WorldState:
+        """The task's start state."""
+        ...
+
+    @property
+    def goal(self) -> CompiledCondition:
+        """The goal condition, with ``holds(state)`` and ``distance(state)``."""
+        ...
+
+    @property
+    def skills(self) -> Mapping[str, PlannerSkill]:
+        """The library's enabled skills, by name, in library order."""
+        ...
+
+
+@dataclass(frozen=True)
+class SkillCall:
+    """One skill invocation, as data.
+
+    Attributes:
+        skill: Name of the skill in the library.
+        role: "generator" or "connector".
+        start: The state to start from (None: a generator chooses).
+        target: A connector's target state; None means the task's goal.
+        theta: The parameters.
+        seed: Seed of the call's own random generator.
+    """
+
+    skill: str
+    role: Literal["generator", "connector"]
+    start: WorldState | None
+    target: WorldState | None
+    theta: Theta
+    seed: int
+
+
+@dataclass
+class PlanStep:
+    """One skill trajectory of a plan."""
+
+    skill: str
+    role: str
+    result: SkillResult
+
+
+class Evaluator(Protocol):
+    """Runs skill calls for a planner and counts them."""
+
+    @property
+    def workers(self) -> int:
+        """How many calls run at once; planners propose that many at a time."""
+        ...
+
+    @property
+    def stats(self) -> Stats:
+        """What the calls so far have spent."""
+        ...
+
+    def evaluate(self, calls: Sequence[SkillCall]) -> list[SkillResult]:
+        """Run calls (in parallel where possible) and count the results, in call order."""
+        ...
+
+    def verify(self, steps: Sequence[PlanStep]) -> Verification:
+        """Re-simulate a chain of steps end to end in a fresh simulation from the start."""
+        ...
 
 
 @dataclass(frozen=True)
@@ -57,28 +173,6 @@ class Budget:
 
 
 @dataclass
-class PlanStep:
-    """One skill trajectory of a plan."""
-
-    skill: str
-    role: str
-    result: SkillResult
-
-
-@dataclass
-class Verification:
-    """The end-to-end re-simulation of a path."""
-
-    ok: bool
-    message: str
-    end: WorldState | None
-    goal_distance: float
-    times: np.ndarray = field(default_factory=lambda: np.zeros(0))
-    states: list[WorldState] = field(default_factory=list)
-    weak_link: int | None = None
-
-
-@dataclass
 class Progress:
     """A snapshot for live displays."""
 
@@ -90,6 +184,14 @@ class Progress:
     best_path: list[str] | None
 
 
+class GraphSummary(Protocol):
+    """A planner's search structure, as much of it as plan files and drawings need."""
+
+    def to_json(self) -> dict[str, object]:
+        """A JSON summary."""
+        ...
+
+
 @dataclass
 class PlanResult:
     """The outcome of a solve: a verified plan, or why there is none, with statistics."""
@@ -99,7 +201,7 @@ class PlanResult:
     stats: Stats
     message: str
     verification: Verification | None = None
-    graph: Any = None
+    graph: GraphSummary | None = None
     interrupted: bool = False
 
     @property
@@ -111,7 +213,7 @@ class PlanResult:
 ProgressCallback = Callable[[Progress], None]
 
 
-class Planner(abc.ABC):
+class Planner(abc.ABC, Generic[OptionsT]):
     """A planning algorithm over a skill library.
 
     Subclasses set ``Options`` and implement :meth:`solve`. They are built from
@@ -120,63 +222,23 @@ class Planner(abc.ABC):
 
     Options: ClassVar[type[PlannerOptions]] = PlannerOptions
 
-    def __init__(self, options: PlannerOptions, oracle: Any = None) -> None:
-        self.options = options
-        self.oracle_config = oracle
+    def __init__(self, options: OptionsT) -> None:
+        self.options: OptionsT = options
 
     @abc.abstractmethod
-    def solve(self, evaluator: Evaluator, budget: Budget, rng: np.random.Generator,
+    def solve(self, problem: Problem, evaluator: Evaluator, budget: Budget,
+              rng: np.random.Generator,
               progress: ProgressCallback | None = None) -> PlanResult:
         """Search until a verified path exists or the budget is spent.
+
+        Args:
+            problem: The start, the goal and the skills.
+            evaluator: Runs the calls the planner proposes, and the final replay.
+            budget: Wall time and evaluations.
+            rng: The only source of randomness.
+            progress: Called with a snapshot as the search goes.
 
         Raises:
             KeyboardInterrupt: Never; an interrupt ends the search and returns the partial
                 result with ``interrupted=True``.
         """
-
-
-def verify_steps(world: Any, steps: Sequence[PlanStep], *,
-                 tolerance: float = 0.05) -> Verification:
-    """Re-simulate a chain of skill results from the start state, open loop, in a fresh
-    simulation of the task, and test the goal on the outcome.
-
-    Args:
-        world: The task's compiled world (``SkillWorld``); a fresh ``Simulation`` is built.
-        steps: The chain, first to last.
-        tolerance: If the goal fails, the first step whose simulated end differs from its
-            expected end by more than this (``state_distance``) is named the weak link.
-    """
-    from mosaic_spec.sim.replay import replay_chain
-    from mosaic_spec.sim.rollout import Simulation
-
-    parts = [s.result.trajectory for s in steps if s.result.trajectory is not None]
-    if not parts:
-        holds = world.goal.holds(world.start)
-        return Verification(holds, "" if holds else "empty plan", world.start,
-                            world.goal.distance(world.start))
-    sim = Simulation(world.scene)
-    rollout = replay_chain(sim, world.start, parts)
-    end = rollout.end
-    distance = world.goal.distance(end)
-    ok = rollout.ok and world.goal.holds(end)
-    message = "" if ok else (rollout.message or f"the goal does not hold after the replay "
-                                                  f"(distance {distance:.3f})")
-    weak = None
-    if not ok:
-        weak = _weak_link(rollout.times, rollout.states, steps, parts, tolerance)
-    return Verification(ok, message, end, distance, rollout.times, rollout.states, weak)
-
-
-def _weak_link(times: np.ndarray, states: list[WorldState], steps: Sequence[PlanStep],
-               parts: Sequence[Any], tolerance: float) -> int:
-    """The first step whose replayed end is farther than ``tolerance`` from its expected end."""
-    boundary = 0.0
-    for i, (step, part) in enumerate(zip(steps, parts, strict=False)):
-        boundary += part.duration
-        expected = step.result.end
-        k = int(np.searchsorted(times, boundary))
-        if expected is None or k >= len(states):
-            return i
-        if state_distance(states[k], expected) > tolerance:
-            return i
-    return len(steps) - 1

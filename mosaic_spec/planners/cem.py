@@ -33,24 +33,27 @@ until a whole push-pick-transport sequence happens to succeed.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 from pydantic import Field
 
-from mosaic_spec.planners._chains import Clock, finish
 from mosaic_spec.planners.base import (
     Budget,
+    Evaluator,
     Planner,
     PlannerOptions,
+    PlannerSkill,
     PlanResult,
     PlanStep,
+    Problem,
     Progress,
     ProgressCallback,
+    SkillCall,
 )
-from mosaic_spec.planners.evaluator import Evaluator, SkillCall
+from mosaic_spec.planners.budget import Clock, finish
 from mosaic_spec.registry import PLANNERS
-from mosaic_spec.skills.base import SkillResult
+from mosaic_spec.skills.base import SkillResult, Target
 from mosaic_spec.state import WorldState
 
 __all__ = ["Cem", "CemOptions"]
@@ -136,22 +139,22 @@ class _Distribution:
 
 
 @PLANNERS.register("cem")
-class Cem(Planner):
+class Cem(Planner[CemOptions]):
     """Receding-horizon cross-entropy optimisation over skill sequences and parameters."""
 
     Options: ClassVar[type[PlannerOptions]] = CemOptions
 
-    def solve(self, evaluator: Evaluator, budget: Budget, rng: np.random.Generator,
+    def solve(self, problem: Problem, evaluator: Evaluator, budget: Budget,
+              rng: np.random.Generator,
               progress: ProgressCallback | None = None) -> PlanResult:
         """Optimise, commit and re-plan until a candidate passes the replay or the budget ends."""
         clock = Clock(evaluator, budget)
-        world = evaluator.world()
-        if world.goal.holds(world.start):
+        if problem.goal.holds(problem.start):
             verification = evaluator.verify([])
             if verification.ok:
                 return finish(evaluator, clock, solved=True, message="solved",
                               verification=verification)
-        search = _Cem(world, self.options, evaluator, clock, rng, progress)
+        search = _Cem(problem, self.options, evaluator, clock, rng, progress)
         try:
             return search.run()
         except KeyboardInterrupt:
@@ -162,34 +165,30 @@ class Cem(Planner):
 class _Cem:
     """The state of one CEM solve."""
 
-    def __init__(self, world: Any, options: Any, evaluator: Evaluator, clock: Clock,
-                 rng: np.random.Generator, progress: ProgressCallback | None) -> None:
-        self.world, self.o, self.evaluator, self.clock = world, options, evaluator, clock
+    def __init__(self, problem: Problem, options: CemOptions, evaluator: Evaluator,
+                 clock: Clock, rng: np.random.Generator,
+                 progress: ProgressCallback | None) -> None:
+        self.problem, self.o, self.evaluator, self.clock = problem, options, evaluator, clock
         self.rng, self.progress = rng, progress
-        self.generators = [n for n, s in world.skills.items() if "generator" in s.roles]
-        self.connectors = [n for n, s in world.skills.items() if "connector" in s.roles]
-        self.bounds = {name: self._bounds(skill) for name, skill in world.skills.items()}
+        self.generators = [n for n, s in problem.skills.items() if "generator" in s.roles]
+        self.connectors = [n for n, s in problem.skills.items() if "connector" in s.roles]
+        self.bounds = {name: self._bounds(skill) for name, skill in problem.skills.items()}
         self.pool: list[_Subgoal] = []
         self.actions: list[_Action] = []
         self.message = "time limit reached"
 
     # -- parameters -------------------------------------------------------------------------
 
-    def _bounds(self, skill: Any) -> dict[str, tuple[float, float, bool]]:
-        """Range of each theta entry as the skill samples it, and whether it is an integer."""
-        draws = [skill.sample_theta(self.rng) for _ in range(32)]
-        keys = sorted(set().union(*draws)) if draws else []
-        out = {}
-        for key in keys:
-            values = np.array([d[key] for d in draws if key in d], dtype=float)
-            out[key] = (float(values.min()), float(values.max()),
-                        bool(np.all(values == np.round(values))))
-        return out
+    @staticmethod
+    def _bounds(skill: PlannerSkill) -> dict[str, tuple[float, float, bool]]:
+        """Range of each theta entry as the skill declares it, and whether it is an integer."""
+        space = skill.theta_space()
+        return {key: (r.low, r.high, r.integer) for key, r in sorted(space.items())}
 
     def _theta(self, skill: str, fit: dict[str, tuple[dict[str, float], dict[str, float]]]
                ) -> dict[str, float]:
         if skill not in fit:
-            return dict(self.world.skills[skill].sample_theta(self.rng))
+            return dict(self.problem.skills[skill].sample_theta(self.rng))
         mean, std = fit[skill]
         theta = {}
         for key, (lo, hi, integer) in self.bounds[skill].items():
@@ -271,13 +270,14 @@ class _Cem:
         if action.mode == "generator":
             return SkillCall(action.skill, "generator", r.state, None, choice.theta,
                              self._seed())
-        target: Any = self.world.goal if action.mode == "goal" else \
+        target: Target = self.problem.goal if action.mode == "goal" else \
             self.pool[choice.subgoal].state
-        if self.world.skills[action.skill].precheck(r.state, target) is not None:
+        if self.problem.skills[action.skill].precheck(r.state, target) is not None:
             r.failed = r.finished = True  # inapplicable: a failure that costs no call
             return None
-        return SkillCall(action.skill, "connector", r.state,
-                         None if action.mode == "goal" else target, choice.theta, self._seed())
+        subgoal = None if action.mode == "goal" else self.pool[choice.subgoal].state
+        return SkillCall(action.skill, "connector", r.state, subgoal, choice.theta,
+                         self._seed())
 
     def _fold(self, r: _Rollout, call: SkillCall, result: SkillResult) -> None:
         if not result.ok or result.end is None:
@@ -296,7 +296,7 @@ class _Cem:
         r.state = result.end
         if r.follow is None:
             r.h += 1
-            if self.world.goal.holds(r.state):
+            if self.problem.goal.holds(r.state):
                 r.reached = r.finished = True
 
     def _roll_out(self, rollouts: list[_Rollout]) -> bool:
@@ -316,7 +316,7 @@ class _Cem:
     def _propose(self) -> bool:
         """Fill the subgoal pool for a new episode; False if the budget ran out."""
         calls = [SkillCall(self.generators[i % len(self.generators)], "generator", None, None,
-                           self.world.skills[self.generators[i % len(self.generators)]]
+                           self.problem.skills[self.generators[i % len(self.generators)]]
                            .sample_theta(self.rng), self._seed())
                  for i in range(self.o.subgoals if self.generators else 0)]
         results = self.clock.run(calls)
@@ -363,7 +363,7 @@ class _Cem:
                       message=self.clock.spent() or self.message)
 
     def _episode(self) -> PlanResult | None:
-        state: WorldState = self.world.start
+        state: WorldState = self.problem.start
         committed: list[PlanStep] = []
         dist = self._uniform(self.o.horizon)
         stalls = 0
@@ -374,7 +374,7 @@ class _Cem:
                             for _ in range(self.o.population)]
                 complete = self._roll_out(rollouts)
                 for r in rollouts:
-                    r.score = self.world.goal.distance(r.state) + (
+                    r.score = self.problem.goal.distance(r.state) + (
                         self.o.failure_penalty if r.failed else 0.0)
                 outcome = self._try_plans(committed, rollouts)
                 if outcome is not None or not complete:

@@ -26,24 +26,27 @@ from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 from pydantic import Field
 
-from mosaic_spec.planners._chains import Clock, finish, same_state
 from mosaic_spec.planners.base import (
     Budget,
+    Evaluator,
     Planner,
     PlannerOptions,
     PlanResult,
     PlanStep,
+    Problem,
     Progress,
     ProgressCallback,
+    SkillCall,
 )
-from mosaic_spec.planners.evaluator import Evaluator, SkillCall
+from mosaic_spec.planners.budget import Clock, finish
+from mosaic_spec.planners.graph import same_state
 from mosaic_spec.registry import PLANNERS
-from mosaic_spec.skills.base import SkillResult
+from mosaic_spec.skills.base import SkillResult, Target
 from mosaic_spec.state import WorldState
 
 __all__ = ["SkillsAsOptions", "SkillsAsOptionsOptions"]
@@ -97,19 +100,19 @@ class _Pending:
 
 
 @PLANNERS.register("options")
-class SkillsAsOptions(Planner):
+class SkillsAsOptions(Planner[SkillsAsOptionsOptions]):
     """Skills as Options: random forward chaining of skills, restarting on failure."""
 
     Options: ClassVar[type[PlannerOptions]] = SkillsAsOptionsOptions
 
-    def solve(self, evaluator: Evaluator, budget: Budget, rng: np.random.Generator,
+    def solve(self, problem: Problem, evaluator: Evaluator, budget: Budget,
+              rng: np.random.Generator,
               progress: ProgressCallback | None = None) -> PlanResult:
         """Run episodes until one reaches the goal and passes the replay, or the budget ends."""
         clock = Clock(evaluator, budget)
-        options: Any = self.options
-        world = evaluator.world()
-        search = _Search(world, options, rng)
-        if world.goal.holds(world.start):
+        options = self.options
+        search = _Search(problem, options, rng)
+        if problem.goal.holds(problem.start):
             verification = evaluator.verify([])
             if verification.ok:
                 return finish(evaluator, clock, solved=True, message="solved", steps=[],
@@ -165,12 +168,13 @@ class SkillsAsOptions(Planner):
 class _Search:
     """The state shared by a solve's episodes: the subgoal pool and the option choice."""
 
-    def __init__(self, world: Any, options: Any, rng: np.random.Generator) -> None:
-        self.world = world
+    def __init__(self, problem: Problem, options: SkillsAsOptionsOptions,
+                 rng: np.random.Generator) -> None:
+        self.problem = problem
         self.options = options
         self.rng = rng
-        self.generators = [n for n, s in world.skills.items() if "generator" in s.roles]
-        self.connectors = [n for n, s in world.skills.items() if "connector" in s.roles]
+        self.generators = [n for n, s in problem.skills.items() if "generator" in s.roles]
+        self.connectors = [n for n, s in problem.skills.items() if "connector" in s.roles]
         self.subgoals: deque[_Subgoal] = deque(maxlen=options.max_subgoals)
         self.tries: dict[str, list[int]] = {}
 
@@ -181,14 +185,14 @@ class _Search:
         """An episode at the start, with its island proposals queued."""
         queue = deque(g for _ in range(self.options.subgoals_per_episode)
                       for g in self.generators)
-        return _Episode(self.world.start, proposals=queue)
+        return _Episode(self.problem.start, proposals=queue)
 
-    def _admits(self, skill: str, start: WorldState, target: Any) -> bool:
-        return self.world.skills[skill].precheck(start, target) is None
+    def _admits(self, skill: str, start: WorldState, target: Target) -> bool:
+        return self.problem.skills[skill].precheck(start, target) is None
 
     def next_call(self, episode: _Episode) -> _Pending | None:
         """The episode's next call, or None at a dead end (no applicable option)."""
-        skills = self.world.skills
+        skills = self.problem.skills
         if episode.proposals:
             name = episode.proposals.popleft()
             theta = skills[name].sample_theta(self.rng)
@@ -199,7 +203,7 @@ class _Search:
             sub, episode.follow = episode.follow, None
             return _Pending(episode, SkillCall(sub.skill, "generator", s, None, sub.theta,
                                                self._seed()), "generator")
-        goal = self.world.goal
+        goal = self.problem.goal
         to_goal = [c for c in self.connectors if self._admits(c, s, goal)]
         if to_goal and self.rng.uniform() < self.options.goal_bias:
             choice: tuple[str, str, _Subgoal | None] = (
@@ -246,7 +250,7 @@ class _Search:
             return False
         episode.steps.append(PlanStep(call.skill, call.role, result))
         episode.state = result.end
-        if self.world.goal.holds(result.end):
+        if self.problem.goal.holds(result.end):
             return True
         if pending.subgoal is not None:
             episode.follow = pending.subgoal

@@ -31,32 +31,34 @@ from __future__ import annotations
 from collections import Counter, deque
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 from pydantic import Field
 
-from mosaic_spec.planners._chains import (
-    GOAL,
-    START,
-    Clock,
-    ExactRoadmap,
-    RoadmapEdge,
-    RoadmapNode,
-    finish,
-    same_state,
-)
 from mosaic_spec.planners.base import (
     Budget,
+    Evaluator,
     Planner,
     PlannerOptions,
     PlanResult,
+    Problem,
     Progress,
     ProgressCallback,
+    SkillCall,
 )
-from mosaic_spec.planners.evaluator import Evaluator, SkillCall
+from mosaic_spec.planners.budget import Clock, finish
+from mosaic_spec.planners.graph import (
+    GOAL,
+    START,
+    GraphEdge,
+    GraphLink,
+    GraphNode,
+    SkillGraph,
+    same_state,
+)
 from mosaic_spec.registry import PLANNERS
-from mosaic_spec.skills.base import SkillResult
+from mosaic_spec.skills.base import SkillResult, Target
 from mosaic_spec.state import WorldState, state_distance
 
 __all__ = ["Roadmap", "RoadmapOptions"]
@@ -87,7 +89,7 @@ class _Job:
 
 
 @PLANNERS.register("roadmap")
-class Roadmap(Planner):
+class Roadmap(Planner[RoadmapOptions]):
     """A PRM-style batch roadmap over generators and connectors, searched after each batch."""
 
     Options: ClassVar[type[PlannerOptions]] = RoadmapOptions
@@ -95,16 +97,16 @@ class Roadmap(Planner):
     """Whether the roadmap is searched after every chunk of calls (the incremental
     variant) rather than once a batch is fully connected."""
 
-    def solve(self, evaluator: Evaluator, budget: Budget, rng: np.random.Generator,
+    def solve(self, problem: Problem, evaluator: Evaluator, budget: Budget,
+              rng: np.random.Generator,
               progress: ProgressCallback | None = None) -> PlanResult:
         """Add batches to the roadmap until it holds a verified path or the budget ends."""
         clock = Clock(evaluator, budget)
-        world = evaluator.world()
-        graph = ExactRoadmap(world.start)
-        builder = _Builder(world, self.options, graph, evaluator, clock, rng, progress,
+        graph = SkillGraph(problem.start, key_prefix="r")
+        builder = _Builder(problem, self.options, graph, evaluator, clock, rng, progress,
                            self.online)
         try:
-            if world.goal.holds(world.start):
+            if problem.goal.holds(problem.start):
                 graph.join_goal(START)
             while True:
                 outcome = builder.search()
@@ -121,10 +123,10 @@ class Roadmap(Planner):
                           interrupted=True)
 
 
-def _distinct(nodes: list[RoadmapNode],
-              state_of: Callable[[RoadmapNode], WorldState]) -> list[RoadmapNode]:
+def _distinct(nodes: list[GraphNode],
+              state_of: Callable[[GraphNode], WorldState]) -> list[GraphNode]:
     """The first node of each group whose states (``state_of``) are the same world."""
-    kept: list[RoadmapNode] = []
+    kept: list[GraphNode] = []
     for node in nodes:
         if not any(same_state(state_of(node), state_of(k)) for k in kept):
             kept.append(node)
@@ -134,14 +136,14 @@ def _distinct(nodes: list[RoadmapNode],
 class _Builder:
     """Samples, connects and searches one roadmap."""
 
-    def __init__(self, world: Any, options: Any, graph: ExactRoadmap, evaluator: Evaluator,
-                 clock: Clock, rng: np.random.Generator, progress: ProgressCallback | None,
-                 online: bool) -> None:
-        self.world, self.o, self.graph = world, options, graph
+    def __init__(self, problem: Problem, options: RoadmapOptions, graph: SkillGraph,
+                 evaluator: Evaluator, clock: Clock, rng: np.random.Generator,
+                 progress: ProgressCallback | None, online: bool) -> None:
+        self.problem, self.o, self.graph = problem, options, graph
         self.evaluator, self.clock, self.rng = evaluator, clock, rng
         self.progress, self.online = progress, online
-        self.generators = [n for n, s in world.skills.items() if "generator" in s.roles]
-        self.connectors = [n for n, s in world.skills.items() if "connector" in s.roles]
+        self.generators = [n for n, s in problem.skills.items() if "generator" in s.roles]
+        self.connectors = [n for n, s in problem.skills.items() if "connector" in s.roles]
         self.tried: Counter[tuple[str, str, str]] = Counter()
         self.queue: deque[_Job] = deque()
 
@@ -154,7 +156,7 @@ class _Builder:
         """Sample islands, then connect until no pair is left; a result if one is final."""
         for _ in range(self.o.nodes_per_generator):
             for name in self.generators:
-                theta = self.world.skills[name].sample_theta(self.rng)
+                theta = self.problem.skills[name].sample_theta(self.rng)
                 self.queue.append(_Job(SkillCall(name, "generator", None, None, theta,
                                                  self._seed()), "island"))
         outcome = self._drain()
@@ -166,12 +168,12 @@ class _Builder:
             outcome = self._drain()
         return outcome
 
-    def _admits(self, connector: str, source: RoadmapNode, target: Any) -> bool:
-        return self.world.skills[connector].precheck(source.end, target) is None
+    def _admits(self, connector: str, source: GraphNode, target: Target) -> bool:
+        return self.problem.skills[connector].precheck(source.end, target) is None
 
     def _connections(self) -> list[_Job]:
         """Every connection the k-nearest rule asks for that has not been tried enough."""
-        graph, goal, k = self.graph, self.world.goal, self.o.neighbours
+        graph, goal, k = self.graph, self.problem.goal, self.o.neighbours
         # Equal states are one roadmap vertex, as duplicate samples are in a PRM: a source
         # whose end (a target whose start) equals an earlier one's adds nothing to try.
         sources = _distinct([graph.nodes[key] for key in graph.reachable()
@@ -207,7 +209,7 @@ class _Builder:
             self.tried[triple] += 1
             start = graph.nodes[source_key].end
             end = None if target_key == GOAL else graph.nodes[target_key].start
-            theta = self.world.skills[connector].sample_theta(self.rng)
+            theta = self.problem.skills[connector].sample_theta(self.rng)
             jobs.append(_Job(SkillCall(connector, "connector", start, end, theta, self._seed()),
                              "connect", source_key, target_key))
         return jobs
@@ -239,7 +241,7 @@ class _Builder:
         return None
 
     def _fold(self, job: _Job, result: SkillResult) -> _Job | None:
-        graph, goal = self.graph, self.world.goal
+        graph, goal = self.graph, self.problem.goal
         if not result.ok or result.end is None:
             return None
         if job.kind == "island":
@@ -281,13 +283,13 @@ class _Builder:
                               graph=self.graph)
         return None
 
-    def _drop(self, chain: list[RoadmapEdge], links: list[Any], weak: int | None) -> None:
+    def _drop(self, chain: list[GraphEdge], links: list[GraphLink], weak: int | None) -> None:
         """Remove the step that broke the replay (the last one when it is not known)."""
         if not links:
             self.graph.remove_edge(chain[-1])
             return
         link = links[len(links) - 1 if weak is None else min(weak, len(links) - 1)]
-        if isinstance(link, RoadmapEdge):
+        if isinstance(link, GraphEdge):
             self.graph.remove_edge(link)
         else:
             self.graph.remove_node(link.key)

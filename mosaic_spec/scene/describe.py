@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from mosaic_spec.scene.compiler import CompiledScene
-from mosaic_spec.spec.world import compile_condition
+from mosaic_spec.spec.compile_conditions import compile_condition
 
 __all__ = ["describe_scene"]
 

@@ -125,7 +125,7 @@ _UR10E_GRIPPER = RobotModel(
     # 50 N per jaw, jaws steady to 0.01 mm. kd overdamps the 0.08 kg jaw.
     gripper_kp=10000.0,
     gripper_kd=150.0,
-    # drake-notes: the rim pinch held the plate at about 50 N per jaw.
+    # Measured: the rim pinch held the plate at about 50 N per jaw.
     gripper_force_n=50.0,
     pad_geometry_prefix="jaw_pad",
     flange_frame="flange",
@@ -165,5 +165,6 @@ def get_model(name: str) -> RobotModel:
         close = difflib.get_close_matches(name, valid, n=1)
         hint = f" Did you mean {close[0]!r}?" if close else ""
         raise PluginError(
-            f"Unknown robot model {name!r}. Valid names are: {', '.join(valid)}.{hint}"
+            f"Unknown robot model {name!r}. Valid names are: {', '.join(valid)}.{hint}",
+            code="unknown_robot_model",
         ) from None

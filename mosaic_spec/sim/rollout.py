@@ -91,8 +91,8 @@ class Rollout:
 def command_polynomial(traj: JointTrajectory) -> PiecewisePolynomial:
     """Shape-preserving cubic through the knots, with zero end velocities.
 
-    Shape-preserving interpolation does not overshoot during holds
-    (drake-notes pitfall 6), which matters while jaws squeeze a plate.
+    Shape-preserving interpolation does not overshoot during holds (a plain cubic
+    spline through repeated knots does), which matters while jaws squeeze a plate.
     """
     if len(traj.t) == 2:
         return PiecewisePolynomial.FirstOrderHold(traj.t, traj.q.T)

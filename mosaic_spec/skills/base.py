@@ -15,13 +15,13 @@ from __future__ import annotations
 import abc
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any, ClassVar, Literal
+from typing import TYPE_CHECKING, Any, ClassVar, Generic, Literal, TypeVar
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict
 
 from mosaic_spec.reasons import Reason
-from mosaic_spec.spec.world import CompiledCondition
+from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState
 from mosaic_spec.trajectory import JointTrajectory
 
@@ -29,21 +29,45 @@ if TYPE_CHECKING:
     from mosaic_spec.motion.planner import MotionPlanner
     from mosaic_spec.scene.compiler import CompiledScene
     from mosaic_spec.sim.rollout import Rollout, Simulation
+    from mosaic_spec.spec.loader import LoadedTask
 
 __all__ = [
     "Connector",
     "Generator",
+    "ParamsT",
     "Role",
+    "Skill",
     "SkillContext",
     "SkillParams",
     "SkillResult",
     "Target",
     "Theta",
+    "ThetaRange",
+    "ThetaSpace",
 ]
 
 Role = Literal["generator", "connector"]
 Theta = dict[str, float]
 """Sampled skill parameters, by name (SI units)."""
+
+
+@dataclass(frozen=True)
+class ThetaRange:
+    """The range one entry of theta is drawn from.
+
+    Attributes:
+        low: Smallest value (SI units, as the entry itself).
+        high: Largest value.
+        integer: Whether the entry takes whole numbers only (an index, e.g. a table edge).
+    """
+
+    low: float
+    high: float
+    integer: bool = False
+
+
+ThetaSpace = dict[str, ThetaRange]
+"""A skill's declared parameter space: the range of every entry of theta, by name."""
 Target = WorldState | CompiledCondition
 """What a connector must reach: a state (matched on objects and grasp) or a condition."""
 
@@ -52,6 +76,10 @@ class SkillParams(BaseModel):
     """Base of every skill's ``Params`` model (the library's ``params:`` block)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, use_attribute_docstrings=True)
+
+
+ParamsT = TypeVar("ParamsT", bound=SkillParams)
+"""A skill type's ``Params`` model, so that ``self.p`` is typed as it."""
 
 
 @dataclass
@@ -105,6 +133,15 @@ class SkillResult:
         return result
 
     @classmethod
+    def rollout_failed(cls, skill: str, start: WorldState, theta: Theta, solve_time_s: float,
+                       rollout: Rollout, trajectory: JointTrajectory | None) -> SkillResult:
+        """A failed result carrying a failed rollout's reason and message (``rollout.ok`` is
+        False, so it has a reason)."""
+        assert rollout.reason is not None
+        return cls.failure(skill, rollout.reason, rollout.message, start, theta, solve_time_s,
+                           rollout, trajectory)
+
+    @classmethod
     def success(cls, skill: str, start: WorldState, trajectory: JointTrajectory,
                 rollout: Rollout, theta: Theta, solve_time_s: float,
                 penalty: float = 0.0) -> SkillResult:
@@ -128,20 +165,44 @@ class SkillContext:
     sim: Simulation
     motion: MotionPlanner
 
+    @classmethod
+    def for_scene(cls, loaded: LoadedTask, scene: CompiledScene) -> SkillContext:
+        """The services on a compiled scene of a task: a simulation and a motion planner."""
+        from mosaic_spec.motion.planner import MotionPlanner
+        from mosaic_spec.sim.rollout import Simulation
 
-class _Skill(abc.ABC):
-    """What generators and connectors share: a name, roles, parameters and a context."""
+        return cls(scene, Simulation(scene), MotionPlanner(loaded, scene.geometry))
+
+    @classmethod
+    def for_task(cls, loaded: LoadedTask) -> SkillContext:
+        """Compile a task's scene and build the services on it (demonstrations, tests)."""
+        from mosaic_spec.scene.compiler import compile_scene
+
+        return cls.for_scene(loaded, compile_scene(loaded))
+
+
+class Skill(abc.ABC, Generic[ParamsT]):
+    """What generators and connectors share: a name, roles, parameters and a context.
+
+    Subclass with the type of the ``Params`` model, ``class MySkill(Connector[MyParams])``,
+    and ``self.p`` is typed as it.
+    """
 
     Params: ClassVar[type[SkillParams]] = SkillParams
     """The model of the library's ``params:`` block for this type."""
     supported_roles: ClassVar[tuple[Role, ...]] = ()
 
-    def __init__(self, name: str, context: SkillContext, params: SkillParams,
+    def __init__(self, name: str, context: SkillContext, params: ParamsT,
                  roles: tuple[Role, ...]) -> None:
         self.name = name
         self.context = context
         self.params = params
         self.roles = roles
+
+    @property
+    def p(self) -> ParamsT:
+        """The parameters, typed as this skill type's ``Params`` model."""
+        return self.params
 
     @property
     def is_generator(self) -> bool:
@@ -157,12 +218,25 @@ class _Skill(abc.ABC):
     def sample_theta(self, rng: np.random.Generator) -> Theta:
         """Draw parameters from the skill's ranges."""
 
+    @abc.abstractmethod
+    def theta_space(self) -> ThetaSpace:
+        """The declared range of every entry :meth:`sample_theta` draws (planners that
+        search over theta, such as CEM, stay inside it)."""
+
+    def precheck(self, start: WorldState, target: Target) -> tuple[Reason, str] | None:
+        """A cheap test that a call cannot work, with the reason; None if it might.
+
+        Generators are asked with ``target`` the state they would start from; connectors
+        with their target state or condition.
+        """
+        return None
+
     def describe(self) -> Mapping[str, Any]:
         """Parameters for reports."""
         return self.params.model_dump()
 
 
-class Generator(_Skill):
+class Generator(Skill[ParamsT]):
     """A skill that proposes trajectories from states of its own choosing."""
 
     supported_roles: ClassVar[tuple[Role, ...]] = ("generator",)
@@ -180,14 +254,10 @@ class Generator(_Skill):
         """
 
 
-class Connector(_Skill):
+class Connector(Skill[ParamsT]):
     """A skill that solves a boundary value problem between a state and a target."""
 
     supported_roles: ClassVar[tuple[Role, ...]] = ("connector",)
-
-    def precheck(self, start: WorldState, target: Target) -> tuple[Reason, str] | None:
-        """A cheap test that the connection cannot work, with the reason; None if it might."""
-        return None
 
     @abc.abstractmethod
     def connect(self, start: WorldState, target: Target, theta: Theta,

@@ -33,11 +33,20 @@ import numpy as np
 from pydantic import Field
 from pydrake.math import RigidTransform, RotationMatrix
 
+from mosaic_spec.errors import ConfigError
 from mosaic_spec.reasons import Reason
 from mosaic_spec.registry import SKILLS
 from mosaic_spec.sim.rollout import ContactRules
-from mosaic_spec.skills._private import CommandBuilder
-from mosaic_spec.skills.base import Generator, Role, SkillParams, SkillResult, Theta
+from mosaic_spec.skills.base import (
+    Generator,
+    Role,
+    SkillParams,
+    SkillResult,
+    Theta,
+    ThetaRange,
+    ThetaSpace,
+)
+from mosaic_spec.skills.command_builder import CommandBuilder
 from mosaic_spec.state import WorldState
 
 __all__ = ["EdgePick", "EdgePickParams"]
@@ -60,7 +69,7 @@ class EdgePickParams(SkillParams):
     """Edges an island may use, by outward normal. The defaults are the table's sides,
     which a UR10e beside the table reaches with a horizontal gripper."""
     overhang_m: tuple[float, float] = (0.05, 0.08)
-    """Range of overhang for proposed islands, metres. drake-notes: 7 cm held the plate."""
+    """Range of overhang for proposed islands, metres. Measured: 7 cm held the plate."""
     min_overhang_m: float = Field(0.04, gt=0)
     """Least overhang a pinch can use: the lower jaw must stay beyond the edge."""
     along_range_m: tuple[float, float] = (0.45, 0.85)
@@ -72,23 +81,17 @@ class EdgePickParams(SkillParams):
     approach_m: float = Field(0.08, gt=0)
     """Length of the straight approach, metres."""
     lift_m: float = Field(0.12, gt=0)
-    """Height of the lift, metres (12 cm in drake-notes)."""
+    """Height of the lift, metres (12 cm: the lift the picks were measured with)."""
     jaw_open_m: float = Field(0.025, gt=0)
     """Opening of each jaw from the centre during the approach, metres."""
 
 
 @SKILLS.register("edge_pick")
-class EdgePick(Generator):
+class EdgePick(Generator[EdgePickParams]):
     """Pinch the rim of a plate that overhangs a table edge, and lift it."""
 
     Params: ClassVar[type[SkillParams]] = EdgePickParams
     supported_roles: ClassVar[tuple[Role, ...]] = ("generator",)
-
-    @property
-    def p(self) -> EdgePickParams:
-        """Typed parameters."""
-        assert isinstance(self.params, EdgePickParams)
-        return self.params
 
     def sample_theta(self, rng: np.random.Generator) -> Theta:
         """Edge index, position along the edge and overhang."""
@@ -97,13 +100,20 @@ class EdgePick(Generator):
                 "along_m": float(rng.uniform(*p.along_range_m)),
                 "overhang_m": float(rng.uniform(*p.overhang_m))}
 
+    def theta_space(self) -> ThetaSpace:
+        """The ranges :meth:`sample_theta` draws from."""
+        p = self.p
+        return {"edge": ThetaRange(0.0, float(len(p.edges) - 1), integer=True),
+                "along_m": ThetaRange(*p.along_range_m),
+                "overhang_m": ThetaRange(*p.overhang_m)}
+
     # -- geometry -------------------------------------------------------------------------
 
     def _radius(self) -> float:
         body = self.context.scene.geometry.object_body(self.p.object)
         if body.cylinder is None:
-            raise ValueError(f"edge_pick needs a cylinder object; '{self.p.object}' is "
-                             f"a {body.shape_kind}")
+            raise ConfigError(f"edge_pick needs a cylinder object; '{self.p.object}' is "
+                              f"a {body.shape_kind}", code="needs_cylinder")
         return body.cylinder.radius
 
     def island(self, theta: Theta) -> WorldState | str:
@@ -221,9 +231,8 @@ class EdgePick(Generator):
         rollout = self.context.sim.run(state, command,
                                        rules=ContactRules(robot_may_touch=(p.object,)))
         if not rollout.ok:
-            assert rollout.reason is not None
-            return SkillResult.failure(self.name, rollout.reason, rollout.message, state, theta,
-                                       solve_time, rollout, command)
+            return SkillResult.rollout_failed(self.name, state, theta, solve_time, rollout,
+                                              command)
         end = rollout.end
         if end.grasped != p.object:
             return SkillResult.failure(self.name, Reason.OBJECT_DROPPED,

@@ -35,9 +35,18 @@ from mosaic_spec.reasons import Reason
 from mosaic_spec.registry import SKILLS
 from mosaic_spec.scene.compiler import HeldObject, pose_to_rigid_transform, rigid_transform_to_pose
 from mosaic_spec.sim.rollout import ContactRules
-from mosaic_spec.skills._private import CommandBuilder
-from mosaic_spec.skills.base import Connector, Role, SkillParams, SkillResult, Target, Theta
-from mosaic_spec.spec.world import CompiledCondition
+from mosaic_spec.skills.base import (
+    Connector,
+    Role,
+    SkillParams,
+    SkillResult,
+    Target,
+    Theta,
+    ThetaRange,
+    ThetaSpace,
+)
+from mosaic_spec.skills.command_builder import CommandBuilder
+from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState
 
 __all__ = ["Rearrange", "RearrangeParams"]
@@ -61,22 +70,21 @@ class RearrangeParams(SkillParams):
 
 
 @SKILLS.register("rearrange")
-class Rearrange(Connector):
+class Rearrange(Connector[RearrangeParams]):
     """Move movable objects to new poses by top-down pick and place."""
 
     Params: ClassVar[type[SkillParams]] = RearrangeParams
     supported_roles: ClassVar[tuple[Role, ...]] = ("connector",)
 
-    @property
-    def p(self) -> RearrangeParams:
-        """Typed parameters."""
-        assert isinstance(self.params, RearrangeParams)
-        return self.params
-
     def sample_theta(self, rng: np.random.Generator) -> Theta:
         """Where in the parking region an object goes (fractions), for condition targets."""
         return {"u": float(rng.uniform()), "v": float(rng.uniform()),
                 "yaw": float(rng.uniform(-np.pi / 2, np.pi / 2))}
+
+    def theta_space(self) -> ThetaSpace:
+        """The ranges :meth:`sample_theta` draws from."""
+        return {"u": ThetaRange(0.0, 1.0), "v": ThetaRange(0.0, 1.0),
+                "yaw": ThetaRange(-np.pi / 2, np.pi / 2)}
 
     def _movable(self) -> list[str]:
         objects = self.context.scene.loaded.task.scene.objects
@@ -193,9 +201,8 @@ class Rearrange(Connector):
             start, command, rules=ContactRules(robot_may_touch=tuple(goals),
                                                objects_must_stay=tuple(still)))
         if not rollout.ok:
-            assert rollout.reason is not None
-            return SkillResult.failure(self.name, rollout.reason, rollout.message, start, theta,
-                                       solve_time, rollout, command)
+            return SkillResult.rollout_failed(self.name, start, theta, solve_time, rollout,
+                                              command)
         end = rollout.end
         for name, goal in goals.items():
             miss = float(np.linalg.norm(end.position(name) - goal[:3]))

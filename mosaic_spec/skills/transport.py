@@ -32,9 +32,18 @@ from mosaic_spec.reasons import Reason
 from mosaic_spec.registry import SKILLS
 from mosaic_spec.scene.compiler import HeldObject, pose_to_rigid_transform, rigid_transform_to_pose
 from mosaic_spec.sim.rollout import ContactRules
-from mosaic_spec.skills._private import CommandBuilder
-from mosaic_spec.skills.base import Connector, Role, SkillParams, SkillResult, Target, Theta
-from mosaic_spec.spec.world import CompiledCondition
+from mosaic_spec.skills.base import (
+    Connector,
+    Role,
+    SkillParams,
+    SkillResult,
+    Target,
+    Theta,
+    ThetaRange,
+    ThetaSpace,
+)
+from mosaic_spec.skills.command_builder import CommandBuilder
+from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState, state_distance
 
 __all__ = ["Transport", "TransportParams"]
@@ -63,21 +72,19 @@ class TransportParams(SkillParams):
 
 
 @SKILLS.register("transport")
-class Transport(Connector):
+class Transport(Connector[TransportParams]):
     """Carry a held object along a collision-free motion and release it at a target."""
 
     Params: ClassVar[type[SkillParams]] = TransportParams
     supported_roles: ClassVar[tuple[Role, ...]] = ("connector",)
 
-    @property
-    def p(self) -> TransportParams:
-        """Typed parameters."""
-        assert isinstance(self.params, TransportParams)
-        return self.params
-
     def sample_theta(self, rng: np.random.Generator) -> Theta:
         """Height of the release above the region's top, metres."""
         return {"height_m": float(rng.uniform(*self.p.release_above_top_m))}
+
+    def theta_space(self) -> ThetaSpace:
+        """The range :meth:`sample_theta` draws from."""
+        return {"height_m": ThetaRange(*self.p.release_above_top_m)}
 
     def precheck(self, start: WorldState, target: Target) -> tuple[Reason, str] | None:
         """Transport needs the object in the gripper."""
@@ -162,9 +169,8 @@ class Transport(Connector):
         rollout = self.context.sim.run(start, command,
                                        rules=ContactRules(robot_may_touch=(p.object,)))
         if not rollout.ok:
-            assert rollout.reason is not None
-            return SkillResult.failure(self.name, rollout.reason, rollout.message, start, theta,
-                                       solve_time, rollout, command)
+            return SkillResult.rollout_failed(self.name, start, theta, solve_time, rollout,
+                                              command)
         end = rollout.end
         if isinstance(target, CompiledCondition):
             if not target.holds(end):

@@ -1,35 +1,35 @@
 """Translating pydantic's ``ValidationError`` into Issues that point into the YAML.
 
-Pydantic's ``loc`` mixes the YAML path with union bookkeeping: a tagged union
-inserts its tag (``('goal', 'grasped', 'grasped', 'object')``) and a smart
-union the name of the member it tried (``('skills', 'SkillLibrary', ...)``).
-:func:`_walk` follows the model's annotations along the ``loc`` to tell the
-two apart, and learns on the way which model a key was looked up in (for the
-valid keys and the did-you-mean) and which type a value should have had.
+Each error's ``loc`` is first walked along the model's annotations
+(:mod:`mosaic_spec.spec._annotations`) to find where it lands in the YAML;
+smart unions are then settled to the member the author meant, and each
+remaining problem becomes one :class:`~mosaic_spec.errors.Issue` whose message
+shows the value and what was expected (:mod:`mosaic_spec.spec._describe`).
 """
 
 from __future__ import annotations
 
 import difflib
-import inspect
-import re
-import types
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
-from typing import Annotated, Any, Literal, Union, get_args, get_origin
+from dataclasses import dataclass
+from typing import Any, Literal, get_args, get_origin
 
-from pydantic import BaseModel, Tag, ValidationError
+from pydantic import BaseModel, ValidationError
 from pydantic.fields import FieldInfo
 from pydantic_core import ErrorDetails
 
 from mosaic_spec.errors import Issue, Location
+from mosaic_spec.spec._annotations import Walk, is_model, unwrap, valid_keys, walk_loc
+from mosaic_spec.spec._describe import describe_field, describe_type, describe_value, value_at
 from mosaic_spec.spec._yaml import KeyPath, dotted
 from mosaic_spec.spec.conditions import CONDITION_KEYS
+
+__all__ = ["Locator", "describe_value", "issues_from_validation", "valid_keys"]
+
 
 Locator = Callable[[KeyPath], Location | None]
 """Finds the position of a key path (the longest known prefix)."""
 
-_MISSING = object()
 
 # Errors that mean "this member of a union does not even have the right shape here".
 _SHAPE_ERRORS = frozenset(
@@ -47,7 +47,6 @@ _SHAPE_ERRORS = frozenset(
     }
 )
 
-_SENTENCE_END = re.compile(r"\.\s+(?=[A-Z])")
 
 _BOUNDS = {
     "greater_than": ("gt", "greater than"),
@@ -58,228 +57,14 @@ _BOUNDS = {
 
 
 @dataclass
-class _Choice:
-    """A smart union on the way: at ``prefix`` pydantic tried member ``label`` of ``union``."""
-
-    prefix: KeyPath
-    label: str
-    union: Any
-
-
-@dataclass
-class _Walk:
-    """Where one pydantic ``loc`` lands in the YAML, and the types around it."""
-
-    path: KeyPath = ()
-    container: Any = None
-    """Type the last segment of ``path`` was looked up in (a model for a key)."""
-    final: Any = None
-    """Type the value at ``path`` should have; None when unknown."""
-    field_info: FieldInfo | None = None
-    """Model field at ``path``, when ``path`` ends at one."""
-    choices: list[_Choice] = field(default_factory=list)
-
-
-@dataclass
 class _Problem:
-    walk: _Walk
+    walk: Walk
     error: ErrorDetails | None
     """The pydantic error; None for a union no member of which fits (see ``_settle_unions``)."""
 
     @property
     def kind(self) -> str:
         return self.error["type"] if self.error is not None else "union_mismatch"
-
-
-def _unwrap(annotation: Any) -> tuple[Any, list[Any] | None]:
-    """Strips ``Annotated`` and ``Optional``; returns the core type, or the union's members."""
-    while True:
-        origin = get_origin(annotation)
-        if origin is Annotated:
-            annotation = get_args(annotation)[0]
-            continue
-        if origin is Union or origin is types.UnionType:
-            members = [m for m in get_args(annotation) if m is not type(None)]
-            if len(members) == 1:
-                annotation = members[0]
-                continue
-            return annotation, members
-        return annotation, None
-
-
-def _tag(member: Any) -> str | None:
-    if get_origin(member) is Annotated:
-        for meta in get_args(member)[1:]:
-            if isinstance(meta, Tag):
-                return meta.tag
-    return None
-
-
-def _is_model(annotation: Any) -> bool:
-    return inspect.isclass(annotation) and issubclass(annotation, BaseModel)
-
-
-def _label(member: Any) -> str:
-    """The start of the name pydantic gives a smart-union member in a ``loc``."""
-    core, _ = _unwrap(member)
-    origin = get_origin(core)
-    if origin is Literal:
-        return "literal"
-    if origin is not None:
-        return getattr(origin, "__name__", str(origin))
-    return getattr(core, "__name__", str(core))
-
-
-def _pick(members: list[Any], label: str) -> tuple[Any, bool]:
-    """The member a union segment names, and whether the union is tagged."""
-    tags = [_tag(m) for m in members]
-    if any(t is not None for t in tags):
-        return next((m for m, t in zip(members, tags, strict=True) if t == label), None), True
-    for member in members:
-        core, _ = _unwrap(member)
-        if _is_model(core) and core.__name__ == label:
-            return member, False
-    for member in members:
-        if not _is_model(_unwrap(member)[0]) and label.startswith(_label(member)):
-            return member, False
-    return None, False
-
-
-def _model_field(model: type[BaseModel], key: str | int) -> FieldInfo | None:
-    for name, info in model.model_fields.items():
-        if key in (info.alias, name):
-            return info
-    return None
-
-
-def valid_keys(model: type[BaseModel]) -> list[str]:
-    """The keys a model accepts in YAML (aliases where they exist)."""
-    return [info.alias or name for name, info in model.model_fields.items()]
-
-
-def _walk(root: type[BaseModel], loc: Sequence[str | int]) -> _Walk:
-    result = _Walk()
-    path: list[str | int] = []
-    current: Any = root
-    for segment in loc:
-        core, members = _unwrap(current) if current is not None else (None, None)
-        if members is not None:
-            member, tagged = _pick(members, str(segment))
-            if not tagged:
-                result.choices.append(_Choice(tuple(path), str(segment), current))
-            current = member
-            continue
-        result.field_info = None
-        result.container = core
-        if segment == "[key]":
-            continue
-        path.append(segment)
-        origin = get_origin(core)
-        args = get_args(core)
-        if core is not None and _is_model(core):
-            info = _model_field(core, segment)
-            result.field_info = info
-            current = info.annotation if info is not None else None
-        elif origin is dict:
-            current = args[1] if len(args) == 2 else None
-        elif origin is tuple:
-            if len(args) == 2 and args[1] is Ellipsis:
-                current = args[0]
-            elif isinstance(segment, int) and segment < len(args):
-                current = args[segment]
-            else:
-                current = None
-        elif origin in (list, set, frozenset):
-            current = args[0] if args else None
-        else:
-            current = None
-    result.path = tuple(path)
-    result.final = current
-    return result
-
-
-def _value_at(data: Any, path: KeyPath) -> Any:
-    for part in path:
-        in_list = isinstance(data, list) and isinstance(part, int) and 0 <= part < len(data)
-        if not (in_list or (isinstance(data, dict) and part in data)):
-            return _MISSING
-        data = data[part]
-    return data
-
-
-def describe_value(value: Any) -> str:
-    """A value as a message shows it: ``'heavy'``, ``null``, ``a mapping with keys a, b``."""
-    if value is _MISSING:
-        return "nothing"
-    if value is None:
-        return "null"
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, int | float):
-        return repr(value)
-    if isinstance(value, str):
-        return repr(value if len(value) <= 40 else value[:37] + "...")
-    if isinstance(value, dict):
-        if not value:
-            return "an empty mapping"
-        keys = ", ".join(str(k) for k in list(value)[:5]) + (", ..." if len(value) > 5 else "")
-        return f"a mapping with keys {keys}"
-    if isinstance(value, list):
-        if not value:
-            return "an empty list"
-        return f"a list of {len(value)} item{'s' if len(value) != 1 else ''}"
-    return type(value).__name__
-
-
-def _plural(description: str) -> str:
-    for article in ("a ", "an "):
-        if description.startswith(article) and " " not in description[len(article) :]:
-            return description[len(article) :] + "s"
-    return f"items, each {description}"
-
-
-def describe_type(annotation: Any) -> str:
-    """What a value of this type looks like in YAML: ``a list of 3 numbers``."""
-    if annotation is None:
-        return "a valid value"
-    core, members = _unwrap(annotation)
-    if members is not None:
-        tags = {_tag(m) for m in members}
-        if set(CONDITION_KEYS) <= tags:
-            return "a condition"
-        if None not in tags:
-            return "a mapping"
-        descriptions = list(dict.fromkeys(describe_type(m) for m in members))
-        return " or ".join(descriptions)
-    if core is Any:
-        return "any value"
-    simple = {bool: "true or false", int: "an integer", float: "a number", str: "a string"}
-    if core in simple:
-        return simple[core]
-    origin = get_origin(core)
-    args = get_args(core)
-    if origin is Literal:
-        shown = [describe_value(a) for a in args]
-        return shown[0] if len(shown) == 1 else "one of " + ", ".join(shown)
-    if origin is tuple:
-        if len(args) == 2 and args[1] is Ellipsis:
-            return f"a list of {_plural(describe_type(args[0]))}"
-        items = {describe_type(a) for a in args}
-        noun = _plural(items.pop()) if len(items) == 1 else "values"
-        return f"a list of {len(args)} {noun}"
-    if origin in (list, set, frozenset):
-        return f"a list of {_plural(describe_type(args[0]))}" if args else "a list"
-    if origin is dict or core is dict or _is_model(core):
-        return "a mapping"
-    return getattr(core, "__name__", str(core))
-
-
-def _describe_field(info: FieldInfo | None) -> str:
-    """The first sentence of a field's docstring, in parentheses, or nothing."""
-    if info is None or not info.description:
-        return ""
-    text = " ".join(info.description.split())
-    return " (" + _SENTENCE_END.split(text, maxsplit=1)[0].rstrip(".") + ")"
 
 
 def _is_shallow(problem: _Problem, prefix: KeyPath) -> bool:
@@ -318,7 +103,7 @@ def _settle_unions(problems: list[_Problem]) -> list[_Problem]:
             problems = [p for p in problems if all(p is not d for d in dropped)]
         else:
             first = min(problems.index(p) for p in grouped)
-            merged = _Problem(_Walk(path=prefix, final=union), None)
+            merged = _Problem(Walk(path=prefix, final=union), None)
             rest = [p for p in problems if all(p is not g for g in grouped)]
             rest.insert(min(first, len(rest)), merged)
             problems = rest
@@ -346,7 +131,7 @@ class _Translator:
     def issue(self, problem: _Problem) -> Issue:
         walk, error, kind = problem.walk, problem.error, problem.kind
         path = walk.path
-        value = _value_at(self.data, path)
+        value = value_at(self.data, path)
         if error is None:
             return self._wrong_type(path, walk.final, value)
         context = error.get("ctx") or {}
@@ -365,7 +150,7 @@ class _Translator:
             return Issue(
                 "invalid_value",
                 f"{self.where(path)}: must be {words} {context.get(name)}, got "
-                f"{describe_value(value)}{_describe_field(walk.field_info)}",
+                f"{describe_value(value)}{describe_field(walk.field_info)}",
                 self.locate_value(path),
                 path,
             )
@@ -373,7 +158,7 @@ class _Translator:
             return Issue(
                 "invalid_value",
                 f"{self.where(path)}: {describe_value(value)} does not match the pattern "
-                f"{context.get('pattern')}{_describe_field(walk.field_info)}",
+                f"{context.get('pattern')}{describe_field(walk.field_info)}",
                 self.locate_value(path),
                 path,
             )
@@ -398,8 +183,8 @@ class _Translator:
         expected = "a whole number" if kind == "int_from_float" else describe_type(final)
         message = f"{self.where(path)}: expected {expected}, got {describe_value(value)}"
         if field_info is not None:
-            message += _describe_field(field_info)
-        core, _ = _unwrap(final) if final is not None else (None, None)
+            message += describe_field(field_info)
+        core, _ = unwrap(final) if final is not None else (None, None)
         if get_origin(core) is Literal and isinstance(value, str):
             words = [a for a in get_args(core) if isinstance(a, str)]
             close = difflib.get_close_matches(value, words, n=1)
@@ -407,10 +192,10 @@ class _Translator:
                 message += f"; did you mean '{close[0]}'?"
         return Issue("wrong_type", message, self.locate_value(path), path)
 
-    def _unknown_key(self, walk: _Walk) -> Issue:
+    def _unknown_key(self, walk: Walk) -> Issue:
         path = walk.path
         key, parent = str(path[-1]), path[:-1]
-        valid = valid_keys(walk.container) if _is_model(walk.container) else []
+        valid = valid_keys(walk.container) if is_model(walk.container) else []
         if not parent:
             valid += self.root_extra_keys
         message = f"unknown key '{key}' in {self.where(parent)}"
@@ -423,12 +208,12 @@ class _Translator:
             message += "; remove it"
         return Issue("unknown_key", message, self.locate_key(path), path)
 
-    def _missing(self, walk: _Walk) -> Issue:
+    def _missing(self, walk: Walk) -> Issue:
         path = walk.path
         parent = path[:-1]
         if isinstance(path[-1], int):
             # A fixed-length list (a tuple) that is too short reports its first missing item.
-            found = _value_at(self.data, parent)
+            found = value_at(self.data, parent)
             return Issue(
                 "wrong_type",
                 f"{self.where(parent)}: expected {describe_type(walk.container)}, got "
@@ -439,7 +224,7 @@ class _Translator:
         return Issue(
             "missing_field",
             f"missing required key '{path[-1]}' in {self.where(parent)}"
-            f"{_describe_field(walk.field_info)}",
+            f"{describe_field(walk.field_info)}",
             self.locate_key(parent),
             path,
         )
@@ -481,9 +266,9 @@ class _Translator:
                 location = self.locate_key(path)
         return Issue("invalid_value", f"{self.where(path)}: {message}", location, path)
 
-    def _length(self, walk: _Walk, value: Any, context: dict[str, Any], kind: str) -> Issue:
+    def _length(self, walk: Walk, value: Any, context: dict[str, Any], kind: str) -> Issue:
         path = walk.path
-        core, _ = _unwrap(walk.final) if walk.final is not None else (None, None)
+        core, _ = unwrap(walk.final) if walk.final is not None else (None, None)
         if get_origin(core) is tuple:
             return self._wrong_type(path, walk.final, value)
         if kind == "too_short":
@@ -494,7 +279,7 @@ class _Translator:
         return Issue(
             "invalid_value",
             f"{self.where(path)}: needs {words} {bound} {noun}, got "
-            f"{describe_value(value)}{_describe_field(walk.field_info)}",
+            f"{describe_value(value)}{describe_field(walk.field_info)}",
             self.locate_value(path),
             path,
         )
@@ -536,6 +321,6 @@ def issues_from_validation(
     Returns:
         One issue per problem, in pydantic's order.
     """
-    problems = [_Problem(_walk(model, e["loc"]), e) for e in error.errors()]
+    problems = [_Problem(walk_loc(model, e["loc"]), e) for e in error.errors()]
     translator = _Translator(data, locate_value, locate_key, root_name, root_extra_keys)
     return [translator.issue(p) for p in _settle_unions(problems)]

@@ -13,15 +13,15 @@
 Every file a task names resolves relative to the file that names it and must
 stay inside the library root (:func:`find_root`) unless ``allow_outside`` is
 given. All problems of a document are collected and raised as one
-:class:`~mosaic_spec.errors.SpecError`.
+:class:`~mosaic_spec.errors.SpecError`. Reading one document (rendering,
+parsing, ``extends``) is :mod:`mosaic_spec.spec._documents`; this module
+assembles tasks and libraries from documents.
 """
 
 from __future__ import annotations
 
-import dataclasses
-import os
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -29,10 +29,10 @@ from pydantic import ValidationError
 
 from mosaic_spec.errors import Issue, Location, SpecError
 from mosaic_spec.spec import _paths
+from mosaic_spec.spec._documents import EXTENDS, DocumentReader, SourceMap
 from mosaic_spec.spec._paths import resolve_named
-from mosaic_spec.spec._template import render_template
-from mosaic_spec.spec._validation import describe_value, issues_from_validation
-from mosaic_spec.spec._yaml import KeyPath, parse_yaml
+from mosaic_spec.spec._validation import issues_from_validation
+from mosaic_spec.spec._yaml import KeyPath
 from mosaic_spec.spec.models import SkillLibrary, Task
 
 __all__ = [
@@ -44,47 +44,7 @@ __all__ = [
     "parse_set_options",
 ]
 
-_EXTENDS = "extends"
 _LIBRARY_SUFFIXES = (".yaml", ".yml")
-_RENUMBERED_NOTE = " (line numbers refer to the rendered template)"
-
-
-@dataclass(frozen=True)
-class SourceMap:
-    """Where each part of a loaded document was written.
-
-    Attributes:
-        values: Start of every value (mapping, list item, scalar) by key path; the empty path
-            is the document itself. Each location names the file that supplied the value, which
-            differs from the document's own file for values inherited through ``extends``.
-        keys: Start of every mapping key by key path.
-    """
-
-    values: Mapping[KeyPath, Location] = field(default_factory=dict)
-    keys: Mapping[KeyPath, Location] = field(default_factory=dict)
-
-    def locate(self, key_path: Sequence[str | int]) -> Location | None:
-        """Where the value at ``key_path`` starts; the longest known prefix wins.
-
-        Args:
-            key_path: Keys and list indices from the document root, e.g.
-                ``("scene", "objects", "plate", "mass")``.
-
-        Returns:
-            The location, or None when not even the document is known.
-        """
-        path = tuple(key_path)
-        for end in range(len(path), -1, -1):
-            location = self.values.get(path[:end])
-            if location is not None:
-                return location
-        return None
-
-    def locate_key(self, key_path: Sequence[str | int]) -> Location | None:
-        """Where the key of ``key_path`` is written; :meth:`locate` when it has no key."""
-        path = tuple(key_path)
-        location = self.keys.get(path)
-        return location if location is not None else self.locate(path)
 
 
 @dataclass(frozen=True)
@@ -266,218 +226,8 @@ def load_library(
         raise session.finish(error) from error
 
 
-@dataclass
-class _Doc:
-    """One parsed (and possibly merged) document and its positions."""
-
-    data: dict[str, Any]
-    values: dict[KeyPath, Location]
-    keys: dict[KeyPath, Location]
-
-    def source_map(self) -> SourceMap:
-        return SourceMap(self.values, self.keys)
-
-
-def _copy_positions(doc: _Doc, value: Any, path: KeyPath, out: _Doc) -> None:
-    """Copies the positions of ``value`` (at ``path`` in ``doc``) and of everything inside it."""
-    if path in doc.values:
-        out.values[path] = doc.values[path]
-    if isinstance(value, dict):
-        for key, item in value.items():
-            sub = (*path, key)
-            if sub in doc.keys:
-                out.keys[sub] = doc.keys[sub]
-            _copy_positions(doc, item, sub, out)
-    elif isinstance(value, list):
-        for index, item in enumerate(value):
-            _copy_positions(doc, item, (*path, index), out)
-
-
-def _merge_value(
-    base: _Doc, base_value: Any, child: _Doc, child_value: Any, path: KeyPath, out: _Doc
-) -> Any:
-    if not (isinstance(base_value, dict) and isinstance(child_value, dict)):
-        _copy_positions(child, child_value, path, out)
-        return child_value
-    if path in child.values:
-        out.values[path] = child.values[path]
-    merged: dict[str, Any] = {}
-    for key, value in base_value.items():
-        sub = (*path, key)
-        owner = child if key in child_value else base
-        if sub in owner.keys:
-            out.keys[sub] = owner.keys[sub]
-        if key in child_value:
-            merged[key] = _merge_value(base, value, child, child_value[key], sub, out)
-        else:
-            _copy_positions(base, value, sub, out)
-            merged[key] = value
-    for key, value in child_value.items():
-        if key not in base_value:
-            sub = (*path, key)
-            if sub in child.keys:
-                out.keys[sub] = child.keys[sub]
-            _copy_positions(child, value, sub, out)
-            merged[key] = value
-    return merged
-
-
-def _merge(base: _Doc, child: _Doc) -> _Doc:
-    """``child`` over ``base``: mappings merge key by key; lists and scalars replace."""
-    out = _Doc({}, {}, {})
-    out.data = _merge_value(base, base.data, child, child.data, (), out)
-    return out
-
-
-class _Session:
-    """One load: the root, the options, and what the loaded files have in common."""
-
-    def __init__(self, variables: Mapping[str, str], allow_outside: bool) -> None:
-        self.variables = dict(variables)
-        self.allow_outside = allow_outside
-        self.root = Path.cwd()
-        self.rendered_any = False
-        self.renumbered: set[str] = set()
-        self.main_file = ""
-
-    def enter(self, path: Path, root: Path | None, what: str) -> Path:
-        """Checks the file a load starts from and settles the root."""
-        source = Path(os.path.abspath(path))
-        self.main_file = str(source)
-        chosen = Path(root).absolute() if root is not None else find_root(source)
-        if not chosen.is_dir():
-            raise SpecError.single(
-                "bad_root",
-                f"the library root {chosen} is not a directory; pass an existing directory "
-                "that holds the task and the files it names",
-                Location(str(source)),
-            )
-        self.root = chosen.resolve()
-        resolve_named(
-            str(path),
-            base_dir=Path.cwd(),
-            root=self.root,
-            allow_outside=True,
-            what=what,
-            location=None,
-        )
-        if not self.allow_outside and not source.resolve().is_relative_to(self.root):
-            raise SpecError.single(
-                "path_outside_root",
-                f"the {what} {source} is outside the library root {self.root}; pass a root "
-                "that contains it, or --allow-outside",
-                Location(str(source)),
-            )
-        return source
-
-    def finish(self, error: SpecError) -> SpecError:
-        """The final error: issues in file order, one line each, renumbered lines noted."""
-        issues = []
-        for issue in error.issues:
-            message = " ".join(issue.message.split())
-            location = issue.location
-            if (
-                location is not None
-                and location.file in self.renumbered
-                and location.line > 0
-                and not issue.code.startswith("template_")
-            ):
-                message += _RENUMBERED_NOTE
-            issues.append(dataclasses.replace(issue, message=message))
-
-        def order(issue: Issue) -> tuple[int, str, int, int]:
-            location = issue.location
-            if location is None:
-                return (2, "", 0, 0)
-            first = 0 if location.file == self.main_file else 1
-            return (first, location.file, location.line, location.column)
-
-        issues.sort(key=order)
-        return SpecError(issues=issues)
-
-    def _read(self, path: Path) -> str:
-        try:
-            return path.read_text(encoding="utf-8-sig")
-        except UnicodeDecodeError as error:
-            line = path.read_bytes()[: error.start].count(b"\n") + 1
-            raise SpecError.single(
-                "bad_encoding",
-                f"byte {error.object[error.start]:#04x} is not UTF-8; save the file as UTF-8 text",
-                Location(str(path), line, 1),
-            ) from error
-        except OSError as error:
-            raise SpecError.single(
-                "file_not_found",
-                f"cannot read {path}: {error.strerror}; check that it is a readable file",
-                Location(str(path)),
-            ) from error
-
-    def document(self, path: Path, chain: tuple[Path, ...], what: str) -> _Doc:
-        """Reads one file (rendering a template), then merges it over what it extends."""
-        file = str(path)
-        text = self._read(path)
-        if path.name.endswith(".j2"):
-            text, renumbered = render_template(text, file, self.variables)
-            self.rendered_any = True
-            if renumbered:
-                self.renumbered.add(file)
-        data, values, keys = parse_yaml(text, file)
-        if data is None:
-            raise SpecError.single(
-                "empty_document",
-                f"the {what} file is empty; " + _NEEDS[what],
-                Location(file),
-            )
-        if not isinstance(data, dict):
-            raise SpecError.single(
-                "not_a_mapping",
-                f"the top level of a {what} file must be a mapping of keys, got "
-                f"{describe_value(data)}; " + _NEEDS[what],
-                values.get(()),
-            )
-        doc = _Doc(data, values, keys)
-        if _EXTENDS not in data:
-            return doc
-        return self._extend(doc, path, chain, what)
-
-    def _show(self, path: Path) -> str:
-        return str(path.relative_to(self.root)) if path.is_relative_to(self.root) else str(path)
-
-    def _extend(self, doc: _Doc, path: Path, chain: tuple[Path, ...], what: str) -> _Doc:
-        named = doc.data.pop(_EXTENDS)
-        where = doc.values.get((_EXTENDS,))
-        doc.values = {k: v for k, v in doc.values.items() if k[:1] != (_EXTENDS,)}
-        doc.keys = {k: v for k, v in doc.keys.items() if k[:1] != (_EXTENDS,)}
-        if not isinstance(named, str):
-            raise SpecError.single(
-                "wrong_type",
-                f"extends: expected the name of a base {what} file (a string), got "
-                f"{describe_value(named)}",
-                where,
-                (_EXTENDS,),
-            )
-        base_path = resolve_named(
-            named,
-            base_dir=path.parent,
-            root=self.root,
-            allow_outside=self.allow_outside,
-            what=f"base {what}",
-            location=where,
-            key_path=(_EXTENDS,),
-        )
-        visited = (*chain, path.resolve())
-        if base_path in visited:
-            loop = [*visited[visited.index(base_path) :], base_path]
-            raise SpecError.single(
-                "extends_cycle",
-                f"extends makes a cycle: {' -> '.join(self._show(p) for p in loop)}; a file "
-                "cannot extend itself, directly or through others, so remove one of these "
-                "extends",
-                where,
-                (_EXTENDS,),
-            )
-        base = self.document(base_path, visited, what)
-        return _merge(base, doc)
+class _Session(DocumentReader):
+    """One load of a task or a skill library, from the documents the reader reads."""
 
     def load_library(self, path: Path) -> tuple[SkillLibrary, SourceMap]:
         doc = self.document(path, (), "skill library")
@@ -493,7 +243,7 @@ class _Session:
                     locate_value=source_map.locate,
                     locate_key=source_map.locate_key,
                     root_name="the skill library",
-                    root_extra_keys=(_EXTENDS,),
+                    root_extra_keys=(EXTENDS,),
                 )
             ) from error
         return library, source_map
@@ -539,7 +289,7 @@ class _Session:
                     locate_value=source_map.locate,
                     locate_key=source_map.locate_key,
                     root_name="the task",
-                    root_extra_keys=(_EXTENDS,),
+                    root_extra_keys=(EXTENDS,),
                 )
             )
         issues.extend(self._check_files(data, source_map, source))
@@ -602,12 +352,6 @@ class _Session:
             except SpecError as error:
                 issues.extend(error.issues)
         return issues
-
-
-_NEEDS = {
-    "task": "a task needs at least name, scene, goal and skills",
-    "skill library": "a skill library needs library and skills",
-}
 
 
 def _named_in(location: Location | None, default: Path) -> Path:

@@ -34,7 +34,6 @@ __all__ = [
     "ObjectSpec",
     "OnRegion",
     "OpenBox",
-    "OracleConfig",
     "PhysicsConfig",
     "PlannerConfig",
     "Pose",
@@ -275,7 +274,7 @@ class PhysicsConfig(_Spec):
 
     time_step_s: Annotated[float, Field(gt=0, le=0.01)] = 2e-3
     """Discrete plant step. 2e-3 lands a pushed plate within 1-2 mm of 1e-3 at half the cost;
-    5e-3 drifts it 1.8 cm sideways (docs/drake-notes)."""
+    5e-3 drifts it 1.8 cm sideways (measured; see docs/architecture.md)."""
     contact_model: Literal["point", "hydroelastic_with_fallback"] = "point"
     """Drake contact model. Point contact is 10x cheaper here; the jaws carry sphere pads so
     that it still holds a thin plate."""
@@ -318,24 +317,6 @@ class SkillLibrary(_Spec):
     """Skills by the name plans refer to them by."""
 
 
-class OracleConfig(_Spec):
-    """The MOSAIC oracle. The defaults are the paper's and need no per-task tuning."""
-
-    alpha: Annotated[float, Field(ge=0, le=1)] = 0.5
-    """Weight of a skill's success rate against its exploration bonus in U(sigma)."""
-    noise_std: Annotated[float, Field(ge=0)] = 1.0
-    """Standard deviation of the noise n ~ N(0, sigma^2) added to U(sigma); 1 in the paper."""
-    node_edge_ratio: Annotated[float, Field(gt=0)] = 1.0
-    """Above this nodes-to-edges ratio the oracle adds connector edges; below it, generator
-    nodes."""
-    nearest_neighbour_prob: Annotated[float, Field(ge=0, le=1)] = 0.5
-    """Probability of nearest-neighbour (exploitation) rather than random boundary pairing."""
-    pair_failure_penalty: Annotated[float, Field(ge=0)] = 1.0
-    """Added to a pair's pairing distance per previous failure, so repeated failures fade."""
-    max_pair_failures: Annotated[int, Field(ge=1)] = 3
-    """A boundary pair that failed this often is not proposed again."""
-
-
 class PlannerConfig(_Spec):
     """Which planner runs, for how long, and with what seed."""
 
@@ -345,10 +326,10 @@ class PlannerConfig(_Spec):
     """Wall-time budget of one solve, seconds."""
     seed: Annotated[int, Field(ge=0)] = 0
     """Seed of every random choice; the same seed and task give the same graph."""
-    oracle: OracleConfig = OracleConfig()
-    """Oracle settings (MOSAIC only)."""
     options: dict[str, Any] = {}
-    """Planner-specific options, checked against the planner's own `Options` model."""
+    """Planner-specific options, checked against the planner's own `Options` model
+    (each planner's options are listed in docs/spec-reference.md); MOSAIC's oracle
+    settings are `options.oracle`."""
 
 
 class Scene(_Spec):

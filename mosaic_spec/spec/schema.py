@@ -7,7 +7,7 @@ committed copies differ from what the models generate.
 from __future__ import annotations
 
 import json
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -15,9 +15,10 @@ from pydantic import BaseModel
 
 from mosaic_spec.spec.models import SkillLibrary, Task
 
-__all__ = ["SCHEMAS", "render_schemas", "write_schemas"]
+__all__ = ["SCHEMAS", "SCHEMA_BASE_URL", "render_schemas", "write_schemas"]
 
-_BASE_URL = "https://mosaic-spec.dev/schemas"
+SCHEMA_BASE_URL = "https://mosaic-spec.dev/schemas"
+"""Where the schemas' ``$id`` URLs point."""
 
 
 def _schema_of(model: type[BaseModel], file_name: str, title: str) -> Callable[[], dict[str, Any]]:
@@ -37,24 +38,12 @@ def _schema_of(model: type[BaseModel], file_name: str, title: str) -> Callable[[
             schema["else"] = {"required": required}
         return {
             "$schema": "https://json-schema.org/draft/2020-12/schema",
-            "$id": f"{_BASE_URL}/{file_name}",
+            "$id": f"{SCHEMA_BASE_URL}/{file_name}",
             "title": title,
             **schema,
         }
 
     return build
-
-
-def _plan_schema() -> dict[str, Any]:
-    # Imported lazily: the plan model lives with the planners.
-    from mosaic_spec.plan import PlanFile
-
-    return {
-        "$schema": "https://json-schema.org/draft/2020-12/schema",
-        "$id": f"{_BASE_URL}/plan.schema.json",
-        "title": "mosaic-spec plan",
-        **PlanFile.model_json_schema(),
-    }
 
 
 SCHEMAS: dict[str, Callable[[], dict[str, Any]]] = {
@@ -66,18 +55,23 @@ SCHEMAS: dict[str, Callable[[], dict[str, Any]]] = {
 """Schema file name -> function building its content."""
 
 
-def render_schemas() -> dict[str, str]:
-    """Every schema as the exact text that is committed (sorted keys, 2-space indent)."""
-    out = {name: build() for name, build in SCHEMAS.items()}
-    out["plan.schema.json"] = _plan_schema()
+def render_schemas(extra: Mapping[str, Callable[[], dict[str, Any]]] | None = None
+                   ) -> dict[str, str]:
+    """Every schema as the exact text that is committed (sorted keys, 2-space indent).
+
+    Args:
+        extra: Schemas of files defined downstream of ``spec`` (the plan file), by name.
+    """
+    out = {name: build() for name, build in {**SCHEMAS, **(extra or {})}.items()}
     return {name: json.dumps(s, indent=2, sort_keys=True) + "\n" for name, s in out.items()}
 
 
-def write_schemas(out_dir: Path) -> list[Path]:
+def write_schemas(out_dir: Path,
+                  extra: Mapping[str, Callable[[], dict[str, Any]]] | None = None) -> list[Path]:
     """Write every schema into a directory; returns the paths written."""
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
-    for name, text in render_schemas().items():
+    for name, text in render_schemas(extra).items():
         path = out_dir / name
         path.write_text(text, encoding="utf-8")
         written.append(path)

@@ -1,4 +1,4 @@
-"""A drawing of the mosaic graph: nodes by skill, connector edges, the solution path."""
+"""A drawing of a planner's skill graph: nodes by skill, connector edges, the solution path."""
 
 from __future__ import annotations
 
@@ -11,21 +11,29 @@ matplotlib.use("Agg")  # files only; no display here or in CI
 import matplotlib.pyplot as plt
 import networkx as nx
 
-from mosaic_spec.planners.mosaic.graph import GOAL, START, GraphEdge, MosaicGraph
+from mosaic_spec.planners.graph import GOAL, START, SkillGraph
 
 __all__ = ["draw_graph"]
 
 
-def draw_graph(graph: MosaicGraph, path: Path, title: str = "") -> None:
+def _networkx(graph: SkillGraph) -> nx.MultiDiGraph:
+    g = nx.MultiDiGraph()
+    g.add_nodes_from([*graph.nodes, GOAL])
+    for edge in graph.edges():
+        g.add_edge(edge.source, edge.target, edge=edge)
+    return g
+
+
+def draw_graph(graph: SkillGraph, path: Path, title: str = "") -> None:
     """Write a PNG of the graph; the best start-to-goal path, if any, is drawn thick and red."""
-    g = graph.g
+    g = _networkx(graph)
     skills = sorted({n.skill for n in graph.generator_nodes() if n.skill})
     palette = plt.get_cmap("tab10")
     colour = {s: palette(i % 10) for i, s in enumerate(skills)}
     pos: dict[str, Any] = nx.spring_layout(nx.Graph(g), seed=0, k=0.8)
     fig, ax = plt.subplots(figsize=(9, 7), dpi=110)
-    chain = graph.best_path() or []
-    on_path = {(e.source, e.target) for e in chain if isinstance(e, GraphEdge)}
+    chain = graph.cheapest_chain() or []
+    on_path = {(e.source, e.target) for e in chain}
     edge_list = list(g.edges(data=True))
     plain = [(u, v) for u, v, _ in edge_list if (u, v) not in on_path]
     nx.draw_networkx_edges(g, pos, edgelist=plain, ax=ax, edge_color="0.6", arrows=True,

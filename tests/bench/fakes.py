@@ -22,8 +22,10 @@ def fake_trial(spec: TrialSpec) -> dict[str, Any]:
     """One trial on the fake world, recorded like a real one."""
     t0 = time.perf_counter()
     cls: Any = PLANNERS.get(spec.planner)
-    planner = cls(cls.Options(), None)
-    result = planner.solve(FakeEvaluator(), Budget(spec.time_limit_s, spec.max_evaluations),
+    planner = cls(cls.Options())
+    evaluator = FakeEvaluator()
+    result = planner.solve(evaluator.problem, evaluator,
+                           Budget(spec.time_limit_s, spec.max_evaluations),
                            np.random.default_rng(spec.seed))
     return trial_record(spec, result, time.perf_counter() - t0)
 

@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 
 from mosaic_spec.bench.sweep import SweepSettings, plan_trials, record_key, run_sweep
-from mosaic_spec.planners.evaluator import InlineExecutor, ProcessExecutor
-from mosaic_spec.planners.problem import TaskRef
+from mosaic_spec.runtime.executors import InlineExecutor, ProcessExecutor
+from mosaic_spec.runtime.task import TaskRef
 
 from ..conftest import REPO
 from .fakes import fake_name, fake_trial

@@ -24,9 +24,10 @@ from mosaic_spec.bench.sweep import (
     record_key,
     run_sweep,
 )
-from mosaic_spec.cli import app, bench
-from mosaic_spec.planners.evaluator import InlineExecutor, ProcessExecutor
-from mosaic_spec.planners.problem import TaskRef
+from mosaic_spec.cli import app
+from mosaic_spec.cli.bench import bench
+from mosaic_spec.runtime.executors import InlineExecutor, ProcessExecutor
+from mosaic_spec.runtime.task import TaskRef
 
 from ..conftest import TASKS
 from .fakes import fake_name, fake_trial

@@ -18,8 +18,8 @@ from pathlib import Path
 
 import numpy as np
 
-from mosaic_spec.planners.problem import TaskRef
-from mosaic_spec.solving import SolveSettings, make_executor, solve
+from mosaic_spec.runtime.solve import SolveSettings, make_executor, solve
+from mosaic_spec.runtime.task import TaskRef
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -27,10 +27,11 @@ REPO = Path(__file__).resolve().parents[2]
 def fixed_batch(ref: TaskRef, calls: int, seed: int) -> None:
     """The same list of generator calls (every generator of the library in turn, seeded
     thetas) through the evaluator with 1 and with 2 workers: a like-for-like rate."""
-    from mosaic_spec.planners.evaluator import Evaluator, SkillCall
-    from mosaic_spec.planners.problem import open_world
+    from mosaic_spec.planners.base import SkillCall
+    from mosaic_spec.runtime.evaluator import TaskEvaluator
+    from mosaic_spec.runtime.task import open_task
 
-    world = open_world(ref)
+    world = open_task(ref)
     rng = np.random.default_rng(seed)
     names = [n for n, s in world.skills.items() if "generator" in s.roles]
     batch = [SkillCall(names[i % len(names)], "generator", None, None,
@@ -40,7 +41,7 @@ def fixed_batch(ref: TaskRef, calls: int, seed: int) -> None:
     for workers in (1, 2):
         executor = make_executor(ref, workers)
         try:
-            evaluator = Evaluator(ref, executor)
+            evaluator = TaskEvaluator(ref, executor)
             t0 = time.perf_counter()
             for k in range(0, calls, workers):
                 evaluator.evaluate(batch[k:k + workers])

@@ -1,4 +1,4 @@
-"""A fake world on a line, for planner tests without Drake.
+"""A fake problem on a line, for planner tests without Drake.
 
 The plate sits at x = 0. It can be picked only at x >= 1 ("the edge"), and
 the goal is the plate at x >= 5, not held. Push moves it along the table up to
@@ -13,11 +13,11 @@ from typing import Any
 
 import numpy as np
 
-from mosaic_spec.planners.base import Verification
-from mosaic_spec.planners.evaluator import SkillCall, Stats
+from mosaic_spec.planners.base import SkillCall, Verification
+from mosaic_spec.planners.stats import Stats
 from mosaic_spec.reasons import Reason
-from mosaic_spec.skills.base import SkillResult
-from mosaic_spec.spec.world import CompiledCondition
+from mosaic_spec.skills.base import SkillResult, ThetaRange, ThetaSpace
+from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState
 from mosaic_spec.trajectory import JointTrajectory
 
@@ -48,6 +48,9 @@ class FakeSkill:
 
     def sample_theta(self, rng: np.random.Generator) -> dict[str, float]:
         return {"x": float(rng.uniform(0.8, 1.2))}
+
+    def theta_space(self) -> ThetaSpace:
+        return {"x": ThetaRange(0.8, 1.2)}
 
     def precheck(self, start: WorldState, target: Any) -> tuple[Reason, str] | None:
         held = start.grasped is not None
@@ -83,7 +86,7 @@ def run(call: SkillCall, start_state: WorldState) -> SkillResult:
 
 
 @dataclass
-class FakeWorld:
+class FakeProblem:
     skills: dict[str, FakeSkill] = field(default_factory=lambda: {
         "push": FakeSkill("push", ("connector",)),
         "pick": FakeSkill("pick", ("generator",)),
@@ -98,31 +101,29 @@ class FakeWorld:
 
 @dataclass
 class FakeEvaluator:
-    """The evaluator interface planners use: world, evaluate, verify, stats, workers."""
+    """The evaluator interface planners use: evaluate, verify, stats, workers; ``problem``
+    is the fake problem it evaluates calls of."""
 
     workers: int = 1
     interrupt_after: int | None = None
     stats: Stats = field(default_factory=Stats)
     calls: list[SkillCall] = field(default_factory=list)
-    _world: FakeWorld = field(default_factory=FakeWorld)
-
-    def world(self) -> FakeWorld:
-        return self._world
+    problem: FakeProblem = field(default_factory=FakeProblem)
 
     def evaluate(self, calls: list[SkillCall]) -> list[SkillResult]:
         if self.interrupt_after is not None and len(self.calls) >= self.interrupt_after:
             raise KeyboardInterrupt
         self.calls.extend(calls)
-        results = [run(c, self._world.start) for c in calls]
+        results = [run(c, self.problem.start) for c in calls]
         for r in results:
             self.stats.record(r)
         return results
 
     def verify(self, steps: list[Any]) -> Verification:
         self.stats.verifications += 1
-        s = self._world.start
+        s = self.problem.start
         for step in steps:
             s = step.result.end
-        holds = self._world.goal.holds(s)
+        holds = self.problem.goal.holds(s)
         return Verification(holds, "" if holds else "goal fails", s,
-                            self._world.goal.distance(s))
+                            self.problem.goal.distance(s))

@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 from pydantic import ValidationError
 
-from mosaic_spec.planners._chains import ExactRoadmap, same_state
 from mosaic_spec.planners.base import Budget, Verification
+from mosaic_spec.planners.graph import SkillGraph, same_state
 from mosaic_spec.registry import PLANNERS
 
-from .fakes import FakeEvaluator, FakeWorld, state
+from .fakes import FakeEvaluator, FakeProblem, state
 
 BASELINES = ["roadmap", "incremental_roadmap", "options", "cem"]
 
@@ -22,8 +22,9 @@ def solve(name: str, seed: int = 0, budget: Budget | None = None, options: dict 
           evaluator: FakeEvaluator | None = None):
     cls = PLANNERS.get(name)
     evaluator = evaluator or FakeEvaluator()
-    planner = cls(cls.Options.model_validate(options or {}), None)
-    result = planner.solve(evaluator, budget or Budget(30.0, max_evaluations=300),
+    planner = cls(cls.Options.model_validate(options or {}))
+    result = planner.solve(evaluator.problem, evaluator,
+                           budget or Budget(30.0, max_evaluations=300),
                            np.random.default_rng(seed))
     return result, evaluator
 
@@ -50,7 +51,7 @@ def test_baselines_solve_the_push_first_world_with_an_exact_verified_chain(name,
     assert result.verification is not None and result.verification.ok
     assert evaluator.stats.verifications >= 1
     # Exact chaining: each step starts where the previous one ended, the first at the start.
-    previous = FakeWorld().start
+    previous = FakeProblem().start
     for step in result.steps:
         assert same_state(step.result.start, previous), (name, step.skill)
         previous = step.result.end
@@ -124,7 +125,7 @@ def test_the_batch_roadmap_samples_its_whole_batch_before_searching():
     assert len(islands) == 4  # one batch sufficed, and all of it was sampled
     first_connector = next(i for i, c in enumerate(evaluator.calls) if c.role == "connector")
     assert first_connector == 4
-    assert isinstance(result.graph, ExactRoadmap)
+    assert isinstance(result.graph, SkillGraph)
     assert result.graph.to_json()["nodes"][0]["key"] == "start"
 
 
@@ -143,15 +144,15 @@ def test_cem_keeps_parameters_inside_the_skills_ranges():
 
 
 def test_options_reports_a_library_with_nothing_applicable():
-    world = FakeWorld()
+    world = FakeProblem()
     del world.skills["pick"]  # no generator, and transport cannot start without a grasp
-    result, evaluator = solve("options", evaluator=FakeEvaluator(_world=world))
+    result, evaluator = solve("options", evaluator=FakeEvaluator(problem=world))
     assert not result.solved and result.message == "no option is applicable at the start"
     assert evaluator.calls == []
 
 
 def test_a_start_that_already_satisfies_the_goal_is_an_empty_plan():
     for name in BASELINES:
-        world = FakeWorld(start=state(6.0))
-        result, evaluator = solve(name, evaluator=FakeEvaluator(_world=world))
+        world = FakeProblem(start=state(6.0))
+        result, evaluator = solve(name, evaluator=FakeEvaluator(problem=world))
         assert result.solved and result.steps == [] and evaluator.calls == []

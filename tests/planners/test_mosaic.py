@@ -10,16 +10,15 @@ import pytest
 from mosaic_spec.planners.base import Budget
 from mosaic_spec.planners.mosaic import Mosaic, MosaicOptions, ucb_score
 from mosaic_spec.planners.mosaic.graph import MosaicGraph
-from mosaic_spec.planners.mosaic.oracle import Arm, Oracle
-from mosaic_spec.spec.models import OracleConfig
+from mosaic_spec.planners.mosaic.oracle import Arm, Oracle, OracleConfig
 
 from .fakes import FakeEvaluator, ok, state
 
 
 def solve(seed: int = 0, **kw):
     evaluator = FakeEvaluator(**kw)
-    planner = Mosaic(MosaicOptions(), OracleConfig())
-    result = planner.solve(evaluator, Budget(30.0, max_evaluations=300),
+    planner = Mosaic(MosaicOptions())
+    result = planner.solve(evaluator.problem, evaluator, Budget(30.0, max_evaluations=300),
                            np.random.default_rng(seed))
     return result, evaluator
 
@@ -34,10 +33,10 @@ def test_oracle_prefers_connectors_when_nodes_outnumber_edges():
     oracle = Oracle(OracleConfig(), [Arm("g", "generator"), Arm("c", "connector")],
                     lambda s: 0.0)
     graph = MosaicGraph(state(0.0))
-    graph.add_node(ok("g", state(1.0), state(1.0, True), {}))
+    graph.add_node(ok("g", state(1.0), state(1.0, True), {}), island=True)
     assert oracle.choose_kind(graph) == "connector"
     graph.add_edge("start", "n0", ok("c", state(0.0), state(1.0), {}))
-    graph.add_node(ok("g", state(2.0), state(2.0, True), {}))
+    graph.add_node(ok("g", state(2.0), state(2.0, True), {}), island=True)
     graph.add_edge("n0", "n1", ok("c", state(1.0), state(2.0), {}))
     graph.add_edge("n1", "goal", ok("c", state(1.0), state(2.0), {}))
     assert oracle.choose_kind(graph) == "generator"
@@ -46,7 +45,7 @@ def test_oracle_prefers_connectors_when_nodes_outnumber_edges():
 def test_failed_pairs_are_penalised_then_dropped():
     oracle = Oracle(OracleConfig(max_pair_failures=2), [Arm("c", "connector")], lambda s: 1.0)
     graph = MosaicGraph(state(0.0))
-    graph.add_node(ok("g", state(1.0), state(1.0, True), {}))
+    graph.add_node(ok("g", state(1.0), state(1.0, True), {}), island=True)
     pairs = oracle.candidate_pairs(graph, lambda p: True)
     base = {p: oracle.pair_distance(graph, p) for p in pairs}
     graph.record_pair_failure("start", "n0")
@@ -90,10 +89,11 @@ def test_revalidated_nodes_do_not_count_as_islands():
     oracle = Oracle(OracleConfig(), [Arm("g", "generator"), Arm("c", "connector")],
                     lambda s: 0.0)
     graph = MosaicGraph(state(0.0))
-    graph.add_node(ok("g", state(1.0), state(1.0, True), {}))
+    graph.add_node(ok("g", state(1.0), state(1.0, True), {}), island=True)
     graph.add_edge("start", "n0", ok("c", state(0.0), state(1.0), {}))
     for _ in range(3):  # each connection brings a re-validated copy of its target
-        key = graph.add_node(ok("g", state(1.0), state(1.0, True), {}), validates="n0")
+        key = graph.add_node(ok("g", state(1.0), state(1.0, True), {}), island=False,
+                             validates="n0")
         graph.add_edge("start", key, ok("c", state(0.0), state(1.0), {}))
     assert graph.node_count == 5 and graph.island_count == 2
     assert oracle.choose_kind(graph) == "generator"

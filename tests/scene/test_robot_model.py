@@ -84,7 +84,7 @@ def build(robot: RobotModel, *, with_pd: bool, command: PiecewisePolynomial | No
     """
     builder = DiagramBuilder()
     scene_graph_config = SceneGraphConfig()
-    # drake-notes pitfall 1: the default dissipation lets resting objects sink at 2e-3 s.
+    # Drake's default dissipation lets resting objects sink at a 2e-3 s step (measured).
     scene_graph_config.default_proximity_properties.hunt_crossley_dissipation = 5.0
     plant, scene_graph = AddMultibodyPlant(
         plant_config=MultibodyPlantConfig(time_step=TIME_STEP),
@@ -322,7 +322,7 @@ def worst_tracking_error(robot: RobotModel, knots_t: list[float], knots_q: np.nd
     B = kinematic.plant.MakeActuationMatrix()
 
     def gravity_feedforward(q: np.ndarray) -> np.ndarray:
-        # -B^T g(q_d): drake-notes pitfall 2 (without it the tip sags 7 mm).
+        # -B^T g(q_d): without it the tip sags 7 mm (measured).
         kinematic.plant.SetPositions(scratch, q)
         return -B.T @ kinematic.plant.CalcGravityGeneralizedForces(scratch)
 

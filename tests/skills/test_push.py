@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 import torch
 
+from mosaic_spec.errors import CheckpointError
 from mosaic_spec.skills.push.expert import ContactAngleMpc, ExpertConfig, ScriptedExpert
 from mosaic_spec.skills.push.policy import (
     DiffusionPolicy,
@@ -131,7 +132,7 @@ def test_checkpoint_loads_with_weights_only(tmp_path):
 def test_load_policy_rejects_other_files(tmp_path):
     path = tmp_path / "other.pt"
     torch.save({"weights": torch.zeros(2)}, path)
-    with pytest.raises(ValueError, match="not a push-policy checkpoint"):
+    with pytest.raises(CheckpointError, match="not a push-policy checkpoint"):
         load_policy(path)
 
 
@@ -223,8 +224,8 @@ def test_push_refuses_a_target_off_the_table(skill, plate_scene):
 
 def test_push_refuses_a_condition_no_table_pose_satisfies(skill, plate_scene, plate_task):
     from mosaic_spec.reasons import Reason
+    from mosaic_spec.spec.compile_conditions import compile_condition
     from mosaic_spec.spec.conditions import ObjectInRegion
-    from mosaic_spec.spec.world import compile_condition
 
     in_bin = compile_condition(ObjectInRegion.model_validate(
         {"object_in_region": {"object": "plate", "region": "bin_interior"}}),
@@ -278,19 +279,19 @@ def test_push_misses_the_target_when_the_step_budget_runs_out(skill_context, pla
 def test_cli_defaults_match_the_library():
     import inspect
 
-    from mosaic_spec import cli
+    from mosaic_spec.cli.learn import eval_push_command, train_push_command
     from mosaic_spec.skills.push.dataset import DatasetConfig
     from mosaic_spec.skills.push.evaluate import EvalConfig
     from mosaic_spec.skills.push.train import TrainConfig, TrainPushOptions
 
-    train = inspect.signature(cli.train_push_command).parameters
+    train = inspect.signature(train_push_command).parameters
     assert train["episodes"].default == DatasetConfig().episodes
     assert train["steps"].default == TrainConfig().steps
     assert train["data_dir"].default == TrainPushOptions().data_dir
     assert train["checkpoint"].default == TrainPushOptions().checkpoint
     assert train["eval_pairs"].default == TrainPushOptions().eval_pairs
     assert str(train["task"].default) == DatasetConfig().task
-    evaluate = inspect.signature(cli.eval_push_command).parameters
+    evaluate = inspect.signature(eval_push_command).parameters
     assert evaluate["pairs"].default == EvalConfig().pairs
     assert evaluate["approach"].default == EvalConfig().approach
 

@@ -9,7 +9,7 @@ from mosaic_spec.reasons import Reason
 from mosaic_spec.skills.pick import EdgePick, EdgePickParams
 from mosaic_spec.skills.rearrange import Rearrange, RearrangeParams
 from mosaic_spec.skills.transport import Transport, TransportParams
-from mosaic_spec.spec.world import compile_condition
+from mosaic_spec.spec.compile_conditions import compile_condition
 
 pytestmark = pytest.mark.slow
 

@@ -18,15 +18,36 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Annotated, Literal
 
 import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
 
 from mosaic_spec.planners.mosaic.graph import GOAL, START, MosaicGraph
-from mosaic_spec.spec.models import OracleConfig
 from mosaic_spec.state import WorldState, state_distance
 
-__all__ = ["Arm", "BoundaryPair", "Oracle", "ucb_score"]
+__all__ = ["Arm", "BoundaryPair", "Oracle", "OracleConfig", "ucb_score"]
+
+
+class OracleConfig(BaseModel):
+    """The MOSAIC oracle (``planner.options.oracle``). The defaults are the paper's and
+    need no per-task tuning."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, use_attribute_docstrings=True)
+
+    alpha: Annotated[float, Field(ge=0, le=1)] = 0.5
+    """Weight of a skill's success rate against its exploration bonus in U(sigma)."""
+    noise_std: Annotated[float, Field(ge=0)] = 1.0
+    """Standard deviation of the noise n ~ N(0, sigma^2) added to U(sigma); 1 in the paper."""
+    node_edge_ratio: Annotated[float, Field(gt=0)] = 1.0
+    """Above this nodes-to-edges ratio the oracle adds connector edges; below it, generator
+    nodes."""
+    nearest_neighbour_prob: Annotated[float, Field(ge=0, le=1)] = 0.5
+    """Probability of nearest-neighbour (exploitation) rather than random boundary pairing."""
+    pair_failure_penalty: Annotated[float, Field(ge=0)] = 1.0
+    """Added to a pair's pairing distance per previous failure, so repeated failures fade."""
+    max_pair_failures: Annotated[int, Field(ge=1)] = 3
+    """A boundary pair that failed this often is not proposed again."""
 
 Kind = Literal["generator", "connector"]
 
@@ -146,7 +167,7 @@ class Oracle:
                    if n.validates is None and n.key not in reached] + [GOAL]
         pairs = []
         for source in graph.nodes:
-            if graph.g.has_edge(source, GOAL):
+            if graph.has_edge(source, GOAL):
                 continue  # already at the goal
             for target in targets:
                 if target in (source, START):
@@ -154,7 +175,7 @@ class Oracle:
                 pair = BoundaryPair(source, target)
                 if graph.pair_failures[(source, target)] >= limit:
                     continue
-                if graph.g.has_edge(source, target):
+                if graph.has_edge(source, target):
                     continue
                 if admissible(pair):
                     pairs.append(pair)

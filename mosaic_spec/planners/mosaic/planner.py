@@ -15,28 +15,33 @@ whatever the timing.
 
 from __future__ import annotations
 
-import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import ClassVar
 
 import numpy as np
 from pydantic import Field
 
+from mosaic_spec.errors import ConfigError
 from mosaic_spec.planners.base import (
     Budget,
+    Evaluator,
     Planner,
     PlannerOptions,
     PlanResult,
     PlanStep,
+    Problem,
     Progress,
     ProgressCallback,
+    SkillCall,
 )
-from mosaic_spec.planners.evaluator import Evaluator, SkillCall
-from mosaic_spec.planners.mosaic.graph import GOAL, GraphEdge, GraphNode, MosaicGraph
-from mosaic_spec.planners.mosaic.oracle import Arm, BoundaryPair, Oracle
+from mosaic_spec.planners.budget import Clock, finish
+from mosaic_spec.planners.graph import GraphEdge, GraphNode
+from mosaic_spec.planners.mosaic.graph import GOAL, START, MosaicGraph
+from mosaic_spec.planners.mosaic.oracle import Arm, BoundaryPair, Oracle, OracleConfig
 from mosaic_spec.registry import PLANNERS
 from mosaic_spec.skills.base import SkillResult
-from mosaic_spec.spec.models import OracleConfig
+from mosaic_spec.verification import Verification
 
 __all__ = ["Mosaic", "MosaicOptions"]
 
@@ -46,6 +51,8 @@ class MosaicOptions(PlannerOptions):
 
     max_verifications: int = Field(5, ge=1)
     """Give up re-simulating candidate paths after this many fail."""
+    oracle: OracleConfig = OracleConfig()
+    """The oracle's settings; the defaults are the paper's and need no per-task tuning."""
 
 
 @dataclass
@@ -59,69 +66,55 @@ class _Proposal:
 
 
 @PLANNERS.register("mosaic")
-class Mosaic(Planner):
+class Mosaic(Planner[MosaicOptions]):
     """The MOSAIC planner: oracle-guided growth of a multigraph of skill trajectories."""
 
     Options: ClassVar[type[PlannerOptions]] = MosaicOptions
 
-    def solve(self, evaluator: Evaluator, budget: Budget, rng: np.random.Generator,
+    def solve(self, problem: Problem, evaluator: Evaluator, budget: Budget,
+              rng: np.random.Generator,
               progress: ProgressCallback | None = None) -> PlanResult:
         """Run Algorithm 1 until a verified path exists or the budget is spent."""
-        t_start = time.perf_counter()
-        deadline = budget.started()
-        world = evaluator.world()
-        config = self.oracle_config or OracleConfig()
-        arms = [Arm(name, kind) for name, skill in world.skills.items()
+        clock = Clock(evaluator, budget)
+        arms = [Arm(name, kind) for name, skill in problem.skills.items()
                 for kind in skill.roles]
-        oracle = Oracle(config, arms, world.goal.distance)
-        graph = MosaicGraph(world.start)
-        if world.goal.holds(world.start):
-            graph.add_goal_join("start")
-        state = _SolveState(world, evaluator, oracle, graph, rng)
-        interrupted = False
+        oracle = Oracle(self.options.oracle, arms, problem.goal.distance)
+        graph = MosaicGraph(problem.start)
+        if problem.goal.holds(problem.start):
+            graph.join_goal(START)
+        state = _SolveState(problem, evaluator, oracle, graph, rng)
         message = "time limit reached"
         try:
             state.seed_generators()
-            while True:
-                if time.perf_counter() > deadline:
-                    break
-                if (budget.max_evaluations is not None
-                        and evaluator.stats.evaluations >= budget.max_evaluations):
-                    message = "evaluation budget spent"
-                    break
+            while (spent := clock.spent()) is None:
                 if graph.has_path():
                     verified = state.verify_best()
                     if verified is not None:
-                        return self._result(evaluator, t_start, graph, verified, True,
-                                            "solved", False)
-                    if len(evaluator.stats.verification_failures) >= (
-                            self.options.max_verifications  # type: ignore[attr-defined]
-                    ):
+                        steps, verification = verified
+                        return finish(evaluator, clock, solved=True, message="solved",
+                                      steps=steps, verification=verification, graph=graph)
+                    failures = len(evaluator.stats.verification_failures)
+                    if failures >= self.options.max_verifications:
                         message = "too many candidate paths failed the end-to-end replay"
                         break
                     continue
                 state.step()
                 if progress is not None:
-                    progress(state.progress(t_start))
+                    progress(state.progress(clock.elapsed()))
+            else:
+                message = spent
         except KeyboardInterrupt:
-            interrupted, message = True, "interrupted"
-        return self._result(evaluator, t_start, graph, None, False, message, interrupted)
-
-    def _result(self, evaluator: Evaluator, t_start: float, graph: MosaicGraph,
-                verified: tuple[list[PlanStep], Any] | None, solved: bool, message: str,
-                interrupted: bool) -> PlanResult:
-        evaluator.stats.wall_time_s = time.perf_counter() - t_start
-        steps, verification = verified if verified is not None else ([], None)
-        return PlanResult(solved, steps, evaluator.stats, message, verification, graph,
-                          interrupted)
+            return finish(evaluator, clock, solved=False, message="interrupted", graph=graph,
+                          interrupted=True)
+        return finish(evaluator, clock, solved=False, message=message, graph=graph)
 
 
 class _SolveState:
     """The mutable state of one solve, kept out of the planner object."""
 
-    def __init__(self, world: Any, evaluator: Evaluator, oracle: Oracle, graph: MosaicGraph,
-                 rng: np.random.Generator) -> None:
-        self.world = world
+    def __init__(self, problem: Problem, evaluator: Evaluator, oracle: Oracle,
+                 graph: MosaicGraph, rng: np.random.Generator) -> None:
+        self.problem = problem
         self.evaluator = evaluator
         self.oracle = oracle
         self.graph = graph
@@ -134,7 +127,7 @@ class _SolveState:
         return int(self.rng.integers(2**31 - 1))
 
     def _generator_call(self, name: str) -> _Proposal:
-        skill = self.world.skills[name]
+        skill = self.problem.skills[name]
         theta = skill.sample_theta(self.rng)
         return _Proposal(SkillCall(name, "generator", None, None, theta, self._seed()),
                          "generator", None)
@@ -145,9 +138,9 @@ class _SolveState:
                      if a.kind == "generator"]
         self._run(proposals)
 
-    def _admissible(self, skill_name: str) -> Any:
-        skill = self.world.skills[skill_name]
-        graph, goal = self.graph, self.world.goal
+    def _admissible(self, skill_name: str) -> Callable[[BoundaryPair], bool]:
+        skill = self.problem.skills[skill_name]
+        graph, goal = self.graph, self.problem.goal
 
         def admissible(pair: BoundaryPair) -> bool:
             source = graph.nodes[pair.source].end
@@ -171,7 +164,7 @@ class _SolveState:
                     taken.add(pair)
                     source = self.graph.nodes[pair.source].end
                     target = None if pair.target == GOAL else self.graph.nodes[pair.target].start
-                    theta = self.world.skills[arm.skill].sample_theta(self.rng)
+                    theta = self.problem.skills[arm.skill].sample_theta(self.rng)
                     call = SkillCall(arm.skill, "connector", source, target, theta,
                                      self._seed())
                     return _Proposal(call, "connector", pair)
@@ -190,7 +183,8 @@ class _SolveState:
                 break
             proposals.append(proposal)
         if not proposals:
-            raise RuntimeError("the skill library has no generator and no admissible pair")
+            raise ConfigError("the skill library has no generator and no admissible pair",
+                              code="no_generator")
         self._run(proposals)
 
     def _run(self, proposals: list[_Proposal]) -> None:
@@ -206,7 +200,7 @@ class _SolveState:
             assert proposal.pair is not None
             self.oracle.record(call.skill, "generator", result.ok)
             if result.ok:
-                key = graph.add_node(result, validates=proposal.validates.key)
+                key = graph.add_node(result, island=False, validates=proposal.validates.key)
                 self._join_goal(key)
                 assert proposal.edge_result is not None
                 graph.add_edge(proposal.pair.source, key, proposal.edge_result)
@@ -216,7 +210,7 @@ class _SolveState:
         self.oracle.record(call.skill, proposal.kind, result.ok)  # type: ignore[arg-type]
         if proposal.kind == "generator":
             if result.ok:
-                self._join_goal(graph.add_node(result))
+                self._join_goal(graph.add_node(result, island=True))
             return
         assert proposal.pair is not None
         if not result.ok:
@@ -233,46 +227,49 @@ class _SolveState:
                                     edge_result=result))
 
     def _join_goal(self, key: str) -> None:
-        if self.world.goal.holds(self.graph.nodes[key].end):
-            self.graph.add_goal_join(key)
+        if self.problem.goal.holds(self.graph.nodes[key].end):
+            self.graph.join_goal(key)
 
-    def verify_best(self) -> tuple[list[PlanStep], Any] | None:
+    def verify_best(self) -> tuple[list[PlanStep], Verification] | None:
         """Re-simulate the best path; on failure drop its weak link and return None."""
-        chain = self.graph.best_path()
+        chain = self.graph.cheapest_chain()
         assert chain is not None
-        steps: list[PlanStep] = []
-        links: list[GraphNode | GraphEdge] = []
-        for item in chain:
-            if isinstance(item, GraphEdge) and item.result is not None:
-                steps.append(PlanStep(item.skill or "", "connector", item.result))
-                links.append(item)
-            elif isinstance(item, GraphNode) and item.result is not None:
-                steps.append(PlanStep(item.skill or "", "generator", item.result))
-                links.append(item)
+        steps, links = self.graph.steps_of(chain)
         stats = self.evaluator.stats
         verification = self.evaluator.verify(steps)
         if verification.ok:
             return steps, verification
         stats.verification_failures.append(verification.message)
         weak = links[verification.weak_link or 0] if links else None
-        edges = [e for e in chain if isinstance(e, GraphEdge)]
         if isinstance(weak, GraphEdge):
             self.graph.remove_edge(weak)
             self.graph.record_pair_failure(weak.source, weak.target)
         else:
             # A weak node: drop the edge into it, so that the path through it is gone.
-            into = next((e for e in edges if weak is not None and e.target == weak.key),
-                        edges[0])
+            into = next((e for e in chain if isinstance(weak, GraphNode)
+                         and e.target == weak.key), chain[0])
             self.graph.remove_edge(into)
             self.graph.record_pair_failure(into.source, into.target)
         return None
 
-    def progress(self, t_start: float) -> Progress:
+    def progress(self, elapsed_s: float) -> Progress:
         """A snapshot for the live display."""
-        chain = self.graph.best_path()
+        chain = self.graph.cheapest_chain()
         best = None if chain is None else [
-            item.skill for item in chain if item.skill is not None]
+            name for _, name in _chain_skills(self.graph, chain)]
         rates = {f"{a.skill}/{a.kind[:3]}": a.success_rate for a in self.oracle.arms}
-        return Progress(time.perf_counter() - t_start, self.graph.node_count,
+        return Progress(elapsed_s, self.graph.node_count,
                         self.graph.connector_edge_count, self.evaluator.stats.evaluations,
                         rates, best)
+
+
+def _chain_skills(graph: MosaicGraph, chain: list[GraphEdge]) -> list[tuple[str, str]]:
+    """(kind, skill) of every edge and node along a chain that a skill made."""
+    out: list[tuple[str, str]] = []
+    for edge in chain:
+        if edge.skill is not None:
+            out.append(("connector", edge.skill))
+        node = graph.nodes.get(edge.target)
+        if node is not None and node.skill is not None:
+            out.append(("generator", node.skill))
+    return out

@@ -55,10 +55,12 @@ from mosaic_spec.skills.base import (
     SkillResult,
     Target,
     Theta,
+    ThetaRange,
+    ThetaSpace,
 )
-from mosaic_spec.skills.push._executor import PushExecutor
 from mosaic_spec.skills.push._private import PushController, PushSettings, target_box
-from mosaic_spec.spec.world import CompiledCondition
+from mosaic_spec.skills.push.executor import PushExecutor
+from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState
 
 __all__ = ["Push", "PushParams"]
@@ -93,7 +95,7 @@ class PushParams(SkillParams):
 
 
 @SKILLS.register("push")
-class Push(Generator, Connector):
+class Push(Generator[PushParams], Connector[PushParams]):
     """Push a plate on the table with the closed gripper, by diffusion policy or MPC expert."""
 
     Params: ClassVar[type[SkillParams]] = PushParams
@@ -101,12 +103,6 @@ class Push(Generator, Connector):
 
     _executor: PushExecutor | None = None
     _controller: PushController | None = None
-
-    @property
-    def p(self) -> PushParams:
-        """Typed parameters."""
-        assert isinstance(self.params, PushParams)
-        return self.params
 
     @property
     def executor(self) -> PushExecutor:
@@ -147,6 +143,11 @@ class Push(Generator, Connector):
         """A target on the table as fractions of the target region, and a yaw."""
         return {"u": float(rng.uniform()), "v": float(rng.uniform()),
                 "yaw": float(rng.uniform(-math.pi, math.pi))}
+
+    def theta_space(self) -> ThetaSpace:
+        """The ranges :meth:`sample_theta` draws from."""
+        return {"u": ThetaRange(0.0, 1.0), "v": ThetaRange(0.0, 1.0),
+                "yaw": ThetaRange(-math.pi, math.pi)}
 
     # -- checks ---------------------------------------------------------------------------
 
@@ -247,9 +248,8 @@ class Push(Generator, Connector):
             return SkillResult.failure(self.name, out.reason, out.message, start, theta,
                                        time.perf_counter() - t0)
         if not rollout.ok:
-            assert rollout.reason is not None
-            return SkillResult.failure(self.name, rollout.reason, rollout.message, start, theta,
-                                       solve, rollout, command)
+            return SkillResult.rollout_failed(self.name, start, theta, solve, rollout,
+                                              command)
         if out.reason is not None:
             return SkillResult.failure(self.name, out.reason, out.message, start, theta, solve,
                                        rollout, command)

@@ -2,7 +2,7 @@
 
 A *controller* (the scripted expert or the diffusion policy) sees the table plane
 only: each control tick it gets the last two observations and names pusher
-positions; ``_executor.PushExecutor`` turns those into arm commands.
+positions; ``executor.PushExecutor`` turns those into arm commands.
 
 Observation, shape (10,), world frame, metres: plate x, y, cos yaw, sin yaw; target
 x, y, cos yaw, sin yaw; pusher (fingertip centre) x, y.
@@ -13,7 +13,6 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Protocol
 
 import numpy as np
@@ -22,12 +21,11 @@ from pydrake.math import RotationMatrix
 from mosaic_spec.geometry import FloatArray, yaw_of
 from mosaic_spec.reasons import Reason
 from mosaic_spec.sim.rollout import Rollout
-from mosaic_spec.skills.base import SkillContext
-from mosaic_spec.spec.world import TopFace
+from mosaic_spec.spec.task_geometry import TopFace
 from mosaic_spec.state import WorldState
 
 __all__ = ["OBS_DIM", "PushController", "PushOutcome", "PushSettings", "face_yaw",
-           "make_context", "observation", "target_box", "tool_down", "unit"]
+           "observation", "target_box", "tool_down", "unit"]
 
 OBS_DIM = 10
 
@@ -117,18 +115,6 @@ def observation(plate: FloatArray, target: FloatArray, pusher_xy: FloatArray) ->
     yaw = yaw_of(plate[3:])
     return np.array([plate[0], plate[1], math.cos(yaw), math.sin(yaw), target[0], target[1],
                      math.cos(target[2]), math.sin(target[2]), pusher_xy[0], pusher_xy[1]])
-
-
-def make_context(task: Path) -> SkillContext:
-    """Compile a task file and build the skill services on it (demonstrations, evaluation)."""
-    from mosaic_spec.motion.planner import MotionPlanner
-    from mosaic_spec.scene.compiler import compile_scene
-    from mosaic_spec.sim.rollout import Simulation
-    from mosaic_spec.spec.loader import load_task
-
-    loaded = load_task(task)
-    scene = compile_scene(loaded)
-    return SkillContext(scene, Simulation(scene), MotionPlanner(loaded, scene.geometry))
 
 
 def target_box(face: TopFace, radius: float, overhang_edges: Sequence[str],

@@ -29,10 +29,12 @@ import numpy as np
 
 from mosaic_spec.errors import MosaicError
 from mosaic_spec.geometry import FloatArray, quat_from_rpy
-from mosaic_spec.skills.push._executor import PushExecutor
-from mosaic_spec.skills.push._private import PushSettings, make_context, target_box
+from mosaic_spec.skills.base import SkillContext
+from mosaic_spec.skills.push._private import PushSettings, target_box
+from mosaic_spec.skills.push.executor import PushExecutor
 from mosaic_spec.skills.push.expert import ExpertConfig, ScriptedExpert
-from mosaic_spec.spec.world import TopFace
+from mosaic_spec.spec.loader import load_task
+from mosaic_spec.spec.task_geometry import TopFace
 
 __all__ = ["DatasetConfig", "PairDistribution", "arrays_hash", "generate", "load_dataset"]
 
@@ -188,7 +190,7 @@ def generate(config: DatasetConfig, out_dir: Path, *, progress: Progress | None 
             for key in ("starts", "targets", "final_error_m"):
                 rec[key].append(arrays[key][i])
         kept = len(arrays["episode_ends"])
-    context = make_context(Path(config.task))
+    context = SkillContext.for_task(load_task(config.task))
     executor = PushExecutor(context, config.object, config.fixture, config.settings)
     expert = ScriptedExpert(config.expert, executor.contact_distance)
     base = context.scene.start_state()

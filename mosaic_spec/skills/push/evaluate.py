@@ -20,19 +20,23 @@ import time
 from collections import Counter
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
 from mosaic_spec.geometry import quat_from_rpy, rotation_from_quat, yaw_of
 from mosaic_spec.skills.base import SkillContext
-from mosaic_spec.skills.push._executor import PushExecutor
-from mosaic_spec.skills.push._private import PushController, make_context
+from mosaic_spec.skills.push._private import PushController
 from mosaic_spec.skills.push.dataset import DatasetConfig, Progress
+from mosaic_spec.skills.push.executor import PushExecutor
+from mosaic_spec.spec.loader import load_task
 
-__all__ = ["EvalConfig", "EvalRunner", "summarise"]
+__all__ = ["EvalConfig", "EvalRunner", "PolicyKind", "evaluate_push", "summarise"]
 
 _EVAL_STREAM = 0xE7A1
+
+PolicyKind = Literal["diffusion", "scripted"]
+"""Who pushes: the learned diffusion policy or the scripted MPC expert."""
 
 
 @dataclass(frozen=True)
@@ -76,7 +80,7 @@ class EvalRunner:
 
     def __init__(self, config: EvalConfig, context: SkillContext | None = None) -> None:
         self.config = config
-        self.context = context or make_context(Path(config.data.task))
+        self.context = context or SkillContext.for_task(load_task(config.data.task))
         d = config.data
         self.executor = PushExecutor(self.context, d.object, d.fixture, d.settings)
 
@@ -124,6 +128,41 @@ class EvalRunner:
                 done = sum(p["success"] for p in pushes)
                 progress(i + 1, c.pairs, f"{done} of {i + 1} within tolerance")
         return summarise(pushes, c)
+
+
+def evaluate_push(config: EvalConfig, policy: PolicyKind = "diffusion",
+                  checkpoint: Path = Path("skills/push_policy.pt"), *, threads: int = 1,
+                  progress: Progress | None = None) -> dict[str, Any]:
+    """Evaluate a push controller on held-out pairs (``mosaic eval push``).
+
+    Args:
+        config: What to run.
+        policy: The learned policy (loaded from ``checkpoint``) or the scripted expert.
+        checkpoint: The diffusion policy's checkpoint.
+        threads: torch CPU threads (diffusion only).
+        progress: Called after each push.
+
+    Returns:
+        The metrics of :func:`summarise`, with ``policy`` first.
+
+    Raises:
+        MosaicError: If the task's scene does not build or the checkpoint is not a
+            push-policy checkpoint.
+    """
+    runner = EvalRunner(config)
+    controller: PushController
+    if policy == "scripted":
+        from mosaic_spec.skills.push.expert import ScriptedExpert
+
+        controller = ScriptedExpert(config.data.expert, runner.executor.contact_distance)
+    else:
+        import torch
+
+        from mosaic_spec.skills.push.policy import DiffusionController, load_policy
+
+        torch.set_num_threads(threads)
+        controller = DiffusionController(load_policy(checkpoint))
+    return {"policy": policy, **runner.run(controller, progress=progress)}
 
 
 def summarise(pushes: list[dict[str, Any]], config: EvalConfig) -> dict[str, Any]:

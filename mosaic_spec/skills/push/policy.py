@@ -33,6 +33,7 @@ import numpy as np
 import torch
 from torch import Tensor, nn
 
+from mosaic_spec.errors import CheckpointError, Location
 from mosaic_spec.geometry import FloatArray
 
 __all__ = ["DiffusionController", "DiffusionPolicy", "Normalizer", "PolicyConfig",
@@ -269,11 +270,12 @@ def load_policy(path: Path) -> DiffusionPolicy:
     """Read a checkpoint written by :func:`save_policy` (tensors and plain data only).
 
     Raises:
-        ValueError: The file is not a push-policy checkpoint of a known format.
+        CheckpointError: The file is not a push-policy checkpoint of a known format.
     """
     data = torch.load(path, map_location="cpu", weights_only=True)
     if not isinstance(data, dict) or data.get("format") != CHECKPOINT_FORMAT:
-        raise ValueError(f"{path} is not a push-policy checkpoint of format {CHECKPOINT_FORMAT}")
+        raise CheckpointError(f"not a push-policy checkpoint of format {CHECKPOINT_FORMAT}",
+                              code="unknown_checkpoint_format", location=Location(str(path)))
     policy = DiffusionPolicy(PolicyConfig(**data["config"]))
     policy.load_state_dict(data["state_dict"])
     policy.eval()

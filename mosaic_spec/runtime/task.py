@@ -1,9 +1,9 @@
-"""What a planner works on: a task compiled once per process, with its skills bound to it.
+"""A task compiled in this process: its Drake scene, its skills bound to it, its goal.
 
 A :class:`TaskRef` is the picklable name of a task (its path and template
-variables); :func:`open_world` turns it into a :class:`SkillWorld` (scene,
-simulation, motion planner, skills, compiled goal), cached per process, so a
-worker builds its Drake scene exactly once.
+variables); :func:`open_task` turns it into a :class:`CompiledTask`, cached per
+process, so that a worker builds its Drake scene exactly once. A compiled task
+is what planners see as their :class:`~mosaic_spec.planners.base.Problem`.
 """
 
 from __future__ import annotations
@@ -11,14 +11,18 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 from mosaic_spec.errors import PluginError, SpecError
+from mosaic_spec.spec.compile_conditions import CompiledCondition, compile_condition
 from mosaic_spec.spec.loader import LoadedTask, load_task
-from mosaic_spec.spec.world import CompiledCondition, compile_condition
 from mosaic_spec.state import WorldState
 
-__all__ = ["SkillWorld", "TaskRef", "build_skills", "open_world"]
+if TYPE_CHECKING:
+    from mosaic_spec.scene.compiler import CompiledScene
+    from mosaic_spec.skills.base import Skill, SkillContext
+
+__all__ = ["CompiledTask", "TaskRef", "build_skills", "open_task"]
 
 
 @dataclass(frozen=True)
@@ -48,14 +52,15 @@ class TaskRef:
                          allow_outside=self.allow_outside)
 
 
-@dataclass
-class SkillWorld:
-    """A task compiled in this process, with its services and skills.
+@dataclass(frozen=True)
+class CompiledTask:
+    """A task compiled in this process, with its skills; a planner's ``Problem``.
 
     Attributes:
         ref: The task it was built from.
         loaded: The loaded task.
         scene: The compiled Drake scene.
+        context: The skill services (simulation, motion) on that scene.
         skills: The library's enabled skills, by name, bound to this scene.
         goal: The compiled goal condition.
         start: The start state.
@@ -63,13 +68,14 @@ class SkillWorld:
 
     ref: TaskRef
     loaded: LoadedTask
-    scene: Any
-    skills: dict[str, Any]
+    scene: CompiledScene
+    context: SkillContext
+    skills: dict[str, Skill]
     goal: CompiledCondition
     start: WorldState
 
 
-def build_skills(loaded: LoadedTask, context: Any) -> dict[str, Any]:
+def build_skills(loaded: LoadedTask, context: SkillContext) -> dict[str, Skill]:
     """Instantiate every enabled skill of a task's library on a skill context.
 
     Raises:
@@ -80,11 +86,11 @@ def build_skills(loaded: LoadedTask, context: Any) -> dict[str, Any]:
 
     from mosaic_spec.registry import SKILLS
 
-    skills: dict[str, Any] = {}
+    skills: dict[str, Skill] = {}
     for name, spec in loaded.task.library().skills.items():
         if not spec.enabled:
             continue
-        cls: Any = SKILLS.get(spec.type)
+        cls = SKILLS.get(spec.type)
         try:
             params = cls.Params.model_validate(spec.params)
         except ValidationError as exc:
@@ -101,16 +107,14 @@ def build_skills(loaded: LoadedTask, context: Any) -> dict[str, Any]:
 
 
 @lru_cache(maxsize=4)
-def open_world(ref: TaskRef) -> SkillWorld:
-    """The compiled world of a task in this process, built on first use and then reused."""
-    from mosaic_spec.motion.planner import MotionPlanner
+def open_task(ref: TaskRef) -> CompiledTask:
+    """The compiled task in this process, built on first use and then reused."""
     from mosaic_spec.scene.compiler import compile_scene
-    from mosaic_spec.sim.rollout import Simulation
     from mosaic_spec.skills.base import SkillContext
 
     loaded = ref.load()
     scene = compile_scene(loaded)
-    context = SkillContext(scene, Simulation(scene), MotionPlanner(loaded, scene.geometry))
+    context = SkillContext.for_scene(loaded, scene)
     skills = build_skills(loaded, context)
     goal = compile_condition(loaded.task.goal, scene.geometry)
-    return SkillWorld(ref, loaded, scene, skills, goal, scene.start_state())
+    return CompiledTask(ref, loaded, scene, context, skills, goal, scene.start_state())

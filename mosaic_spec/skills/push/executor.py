@@ -20,11 +20,12 @@ import numpy as np
 from pydrake.geometry import Box, Sphere
 from pydrake.math import RigidTransform
 
+from mosaic_spec.errors import ConfigError
 from mosaic_spec.geometry import FloatArray
 from mosaic_spec.reasons import Reason
 from mosaic_spec.sim.rollout import ContactRules
-from mosaic_spec.skills._private import CommandBuilder
 from mosaic_spec.skills.base import SkillContext
+from mosaic_spec.skills.command_builder import CommandBuilder
 from mosaic_spec.skills.push._private import (
     OBS_DIM,
     PushController,
@@ -58,7 +59,8 @@ class PushExecutor:
         scene = context.scene
         body = scene.geometry.object_body(object_name)
         if body.cylinder is None:
-            raise ValueError(f"push needs a cylinder object; '{object_name}' is not one")
+            raise ConfigError(f"push needs a cylinder object; '{object_name}' is not one",
+                              code="needs_cylinder")
         self.radius = body.cylinder.radius
         self.face = scene.geometry.top_faces[fixture]
         self.tip_offset, self.half_width = self._pusher_geometry()
@@ -139,7 +141,8 @@ class PushExecutor:
             seed = np.asarray(self.context.scene.start_state().q_arm)
             q = self._ik(world, centre, self.push_z + 0.1, 0.0, seed, rng, collision_free=True)
             if q is None:
-                raise RuntimeError("no IK for the tool above the table centre")
+                raise ConfigError("no IK for the tool above the table centre",
+                                  code="fixture_unreachable")
             self._nominal = q
         return self._nominal
 

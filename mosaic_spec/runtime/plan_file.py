@@ -1,22 +1,33 @@
-"""The plan file: a solved (or partial) plan as JSON, with its own JSON Schema.
+"""The plan file, written and read here only: a solved (or partial) plan as JSON.
 
 It holds the skill sequence with parameters, the commanded joint trajectories,
 the expected states, the verification outcome and the planner's statistics;
-a partial result (timeout, Ctrl-C) also carries the graph's summary.
+a partial result (timeout, Ctrl-C) also carries the graph's summary. The file has
+its own JSON Schema (``mosaic schema``). :func:`plan_file_from` writes a
+``PlanResult`` into the record, :func:`load_plan` reads a file back, and
+:func:`plan_steps` turns the record into planner steps for a replay. States go
+through one codec, :meth:`StateRecord.of` and :meth:`StateRecord.to_state`.
 """
 
 from __future__ import annotations
 
 import json
 import os
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from mosaic_spec.errors import PlanFileError
+from mosaic_spec.planners.base import PlanResult, PlanStep
+from mosaic_spec.skills.base import SkillResult
+from mosaic_spec.spec.schema import SCHEMA_BASE_URL
+from mosaic_spec.state import WorldState
+from mosaic_spec.trajectory import JointTrajectory
 
-__all__ = ["PlanFile", "PlanStepRecord", "TrajectoryRecord", "load_plan", "plan_file_from"]
+__all__ = ["PLAN_SCHEMAS", "PlanFile", "PlanStepRecord", "StateRecord", "TrajectoryRecord",
+           "load_plan", "plan_file_from", "plan_steps"]
 
 
 class _Record(BaseModel):
@@ -45,6 +56,15 @@ class StateRecord(_Record):
     """Object poses [x, y, z, qw, qx, qy, qz] in the world."""
     grasped: str | None
     """The held object, if any."""
+
+    @classmethod
+    def of(cls, state: WorldState) -> StateRecord:
+        """The record of a state."""
+        return cls(**state.to_json())
+
+    def to_state(self) -> WorldState:
+        """The state a record holds."""
+        return WorldState.from_json(self.model_dump())
 
 
 class PlanStepRecord(_Record):
@@ -99,7 +119,7 @@ class PlanFile(_Record):
     """Summary of the final mosaic graph (nodes, edges, failed pairs)."""
 
 
-def plan_file_from(result: Any, *, task_path: Path, task_name: str, planner: str, seed: int,
+def plan_file_from(result: PlanResult, *, task_path: Path, task_name: str, planner: str, seed: int,
                    variables: dict[str, str] | None = None,
                    relative_to: Path | None = None) -> PlanFile:
     """Build the file record of a ``PlanResult``."""
@@ -109,10 +129,13 @@ def plan_file_from(result: Any, *, task_path: Path, task_name: str, planner: str
     steps = []
     for step in result.steps:
         r = step.result
+        if r.trajectory is None or r.end is None:
+            raise PlanFileError(f"step '{step.skill}' of a plan has no trajectory or end state",
+                                code="incomplete_step")
         steps.append(PlanStepRecord(
             skill=step.skill, role=step.role, theta=dict(r.theta), cost=float(r.cost),
             trajectory=TrajectoryRecord(**r.trajectory.to_json()),
-            start=StateRecord(**r.start.to_json()), expected_end=StateRecord(**r.end.to_json())))
+            start=StateRecord.of(r.start), expected_end=StateRecord.of(r.end)))
     verification = None
     if result.verification is not None:
         v = result.verification
@@ -144,3 +167,29 @@ def load_plan(path: Path) -> PlanFile:
         first = exc.errors()[0]
         where = ".".join(str(p) for p in first["loc"])
         raise PlanFileError(f"{path}: not a mosaic-spec plan: {where}: {first['msg']}") from exc
+
+
+def plan_steps(plan: PlanFile) -> list[PlanStep]:
+    """The steps of a plan file as planner steps (for replay and verification)."""
+    steps = []
+    for record in plan.steps:
+        result = SkillResult(
+            record.skill, True, None, "", record.start.to_state(),
+            record.expected_end.to_state(),
+            JointTrajectory.from_json(record.trajectory.model_dump()), cost=record.cost,
+            theta=dict(record.theta))
+        steps.append(PlanStep(record.skill, record.role, result))
+    return steps
+
+
+def _plan_schema() -> dict[str, Any]:
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": f"{SCHEMA_BASE_URL}/plan.schema.json",
+        "title": "mosaic-spec plan",
+        **PlanFile.model_json_schema(),
+    }
+
+
+PLAN_SCHEMAS: dict[str, Callable[[], dict[str, Any]]] = {"plan.schema.json": _plan_schema}
+"""The plan file's schema, by file name, for ``mosaic schema`` (``render_schemas(extra=)``)."""

@@ -1,0 +1,53 @@
+"""The ``mosaic`` command line: a thin shell over the library.
+
+Each command parses its arguments, calls one library function, renders the
+result and turns a ``MosaicError`` into a message and an exit code:
+0 ok, 1 invalid or unsolved, 2 usage error. Drake and torch are imported inside
+the commands that need them, so ``--help`` stays fast.
+
+One module per command group:
+
+* :mod:`~mosaic_spec.cli.spec`: ``validate``, ``schema``, ``show``, ``render``;
+* :mod:`~mosaic_spec.cli.solve`: ``solve``, ``verify``, ``replay``;
+* :mod:`~mosaic_spec.cli.bench`: ``bench``;
+* :mod:`~mosaic_spec.cli.skills`: ``skills list``, ``skills bench``;
+* :mod:`~mosaic_spec.cli.learn`: ``train push``, ``eval push``;
+* :mod:`~mosaic_spec.cli._common`: the consoles, shared options and error rendering.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import typer
+
+from mosaic_spec.cli import bench, learn, skills, solve, spec
+from mosaic_spec.cli._common import fail, say
+from mosaic_spec.errors import MosaicError
+
+__all__ = ["app", "main"]
+
+app = typer.Typer(
+    name="mosaic",
+    help="Skill-centric manipulation planning (MOSAIC) from YAML task specs, on Drake physics.",
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    add_completion=False,
+)
+for command in (spec.validate, spec.schema, spec.show, spec.render,
+                solve.solve, solve.verify, solve.replay, bench.bench):
+    app.command()(command)
+app.add_typer(skills.app, name="skills")
+app.add_typer(learn.train_app, name="train")
+app.add_typer(learn.eval_app, name="eval")
+
+
+def main() -> None:
+    """Console-script entry point."""
+    try:
+        app()
+    except MosaicError as exc:  # a library error that a command did not translate
+        sys.exit(fail(exc).exit_code)
+    except KeyboardInterrupt:
+        say("interrupted", error=True)
+        sys.exit(130)

@@ -1,0 +1,95 @@
+"""``mosaic skills list`` and ``mosaic skills bench``: what is registered, and how it does."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from mosaic_spec.cli._common import (
+    AllowOutside,
+    FormatOption,
+    OutputFormat,
+    SetOption,
+    err,
+    fail,
+    load,
+    out,
+    print_json,
+    variables,
+)
+from mosaic_spec.errors import MosaicError
+
+__all__ = ["app", "skills_bench", "skills_list"]
+
+app = typer.Typer(help="Inspect and benchmark skills.", no_args_is_help=True)
+
+
+@app.command("list")
+def skills_list(output: FormatOption = OutputFormat.text) -> None:
+    """List the registered skill types, their roles and where they come from."""
+    from mosaic_spec.registry import skill_types
+
+    try:
+        rows = skill_types()
+    except MosaicError as exc:
+        raise fail(exc) from None
+    if output is OutputFormat.json:
+        print_json(rows)
+        return
+    from rich.table import Table
+
+    table = Table("type", "roles", "from", "summary")
+    for row in rows:
+        table.add_row(str(row["type"]), ", ".join(row["roles"]), str(row["origin"]),
+                      str(row["summary"]))
+    out.print(table)
+
+
+def _median_p90(figures: dict[str, Any]) -> str:
+    return f"{figures['median']} / {figures['p90']}"
+
+
+@app.command("bench")
+def skills_bench(
+    task: Annotated[Path, typer.Argument(help="A task file whose library is benchmarked.")],
+    samples: Annotated[int, typer.Option("--samples", help="Calls per skill and role.",
+                                         min=1)] = 10,
+    seed: Annotated[int, typer.Option(help="Seed of every random choice.")] = 0,
+    output: FormatOption = OutputFormat.text,
+    set_: SetOption = None,
+    allow_outside: AllowOutside = False,
+) -> None:
+    """Success rate, failure reasons and wall time per call of every skill, on real physics."""
+    from rich.progress import Progress, TaskID
+
+    from mosaic_spec.bench.skills import bench_task_skills
+    from mosaic_spec.runtime.task import TaskRef
+
+    load(task, set_, allow_outside)  # errors name the task as given, not its absolute path
+    jobs: list[TaskID] = []
+    try:
+        with Progress(console=err, transient=True) as bar:
+            rows = bench_task_skills(
+                TaskRef.of(task, variables(set_), allow_outside), samples, seed,
+                on_start=lambda total: jobs.append(bar.add_task("skill calls", total=total)),
+                on_call=lambda name: bar.update(jobs[0], advance=1, description=name))
+    except MosaicError as exc:
+        raise fail(exc) from None
+    data = [r.to_json() for r in rows]
+    if output is OutputFormat.json:
+        print_json({"task": str(task), "samples": samples, "seed": seed, "skills": data})
+        return
+    from rich.table import Table
+
+    table = Table("skill", "role", "calls", "success", "wall median / p90 s",
+                  "solve median / p90 s", "sim median / p90 s", "sim s per wall s",
+                  "failure reasons", title=f"{task} ({samples} samples, seed {seed})")
+    for r in data:
+        table.add_row(r["skill"], r["role"], str(r["calls"]),
+                      f"{r['success_rate']:.0%}" if r["success_rate"] is not None else "-",
+                      _median_p90(r["wall_s"]), _median_p90(r["solve_s"]),
+                      _median_p90(r["sim_s"]), str(r["real_time_factor"]),
+                      ", ".join(f"{k} {v}" for k, v in r["failure_reasons"].items()) or "-")
+    out.print(table)

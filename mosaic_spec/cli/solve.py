@@ -1,0 +1,166 @@
+"""``mosaic solve``, ``verify`` and ``replay``: plans, their files and their replays."""
+
+from __future__ import annotations
+
+import signal
+import threading
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from mosaic_spec.cli._common import AllowOutside, SetOption, err, fail, load, say, variables
+from mosaic_spec.errors import MosaicError
+
+__all__ = ["replay", "solve", "verify"]
+
+
+def _progress_table(snapshot: Any, time_limit: float) -> Any:
+    from rich.table import Table
+
+    table = Table.grid(padding=(0, 2))
+    table.add_row("elapsed", f"{snapshot.elapsed_s:6.1f} s of {time_limit:.0f} s")
+    table.add_row("graph", f"{snapshot.nodes} nodes, {snapshot.edges} connector edges, "
+                  f"{snapshot.evaluations} evaluations")
+    rates = ", ".join(f"{k} {v:.0%}" for k, v in snapshot.success_rates.items())
+    table.add_row("success", rates)
+    best = " -> ".join(snapshot.best_path) if snapshot.best_path else "none yet"
+    table.add_row("best path", best)
+    return table
+
+
+def solve(
+    task: Annotated[Path, typer.Argument(help="A task file.")],
+    seed: Annotated[int | None, typer.Option(help="Planner seed (default: the task's).")] = None,
+    time_limit: Annotated[
+        float | None, typer.Option("--time-limit", help="Wall-time limit, seconds.")] = None,
+    workers: Annotated[int, typer.Option(help="Skill evaluations run at once.", min=1)] = 1,
+    planner: Annotated[
+        str | None, typer.Option("--planner", help="Planner algorithm (default: the task's).")
+    ] = None,
+    out: Annotated[Path | None, typer.Option("--out", help="Plan file (JSON).")] = None,
+    html: Annotated[
+        Path | None, typer.Option("--html", help="Also write a Meshcat animation.")] = None,
+    graph: Annotated[
+        Path | None, typer.Option("--graph", help="Also draw the mosaic graph (PNG).")] = None,
+    set_: SetOption = None,
+    allow_outside: AllowOutside = False,
+    quiet: Annotated[bool, typer.Option("--quiet", help="No live progress.")] = False,
+) -> None:
+    """Plan a task with MOSAIC (or another planner) and write the verified plan."""
+    from rich.live import Live
+
+    from mosaic_spec.runtime.plan_file import plan_file_from
+    from mosaic_spec.runtime.solve import SolveSettings
+    from mosaic_spec.runtime.solve import solve as run_solve
+    from mosaic_spec.runtime.task import TaskRef
+
+    loaded = load(task, set_, allow_outside)
+    values = variables(set_)
+    ref = TaskRef.of(task, values, allow_outside)
+    limit = time_limit or loaded.task.planner.time_limit_s
+    out = out or Path("out") / f"{loaded.task.name}.plan.json"
+    settings = SolveSettings(planner=planner, seed=seed, time_limit_s=time_limit,
+                             workers=workers)
+    live = None if quiet else Live(console=err, refresh_per_second=4, transient=False)
+
+    # Ctrl-C only sets a flag that the planner sees between skill calls: raised inside a
+    # Drake simulation, the interrupt came back as a RuntimeError, which the rollout
+    # reports as a diverged simulation, and the solve went on. A second Ctrl-C stops at once.
+    stop = threading.Event()
+
+    def on_interrupt(signum: int, frame: Any) -> None:
+        if stop.is_set():
+            raise KeyboardInterrupt
+        stop.set()
+
+    def show(snapshot: Any) -> None:
+        if live is not None:
+            live.update(_progress_table(snapshot, limit))
+        if stop.is_set():
+            raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGINT, on_interrupt)
+    try:
+        if live is not None:
+            live.start()
+        result, used = run_solve(ref, settings, progress=show)
+    except MosaicError as exc:
+        raise fail(exc) from None
+    finally:
+        signal.signal(signal.SIGINT, previous)
+        if live is not None:
+            live.stop()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    plan = plan_file_from(result, task_path=task, task_name=loaded.task.name,
+                          planner=used["planner"], seed=used["seed"], variables=values,
+                          relative_to=out.parent)
+    out.write_text(plan.model_dump_json(indent=1), encoding="utf-8")
+    stats = result.stats
+    say(f"{'solved' if result.solved else 'not solved'} ({result.message}) in "
+        f"{stats.wall_time_s:.1f} s, {stats.evaluations} evaluations; wrote {out}")
+    if result.solved:
+        say("plan: " + " -> ".join(s.skill for s in result.steps) +
+            f"  (cost {result.cost:.1f})")
+    if graph is not None:
+        from mosaic_spec.planners.graph import SkillGraph
+
+        if isinstance(result.graph, SkillGraph):
+            from mosaic_spec.viz.graph import draw_graph
+
+            draw_graph(result.graph, graph, title=f"{loaded.task.name}, seed {used['seed']}")
+            say(f"wrote {graph}")
+        else:
+            # CEM and skills-as-options search over sequences, not a graph of skills.
+            say(f"--graph: planner '{used['planner']}' builds no skill graph; nothing drawn",
+                error=True)
+    if html is not None and result.solved and result.verification is not None:
+        from mosaic_spec.viz.meshcat import animate_states_html
+
+        v = result.verification
+        html.write_text(animate_states_html(loaded, v.times, v.states), encoding="utf-8")
+        say(f"wrote {html}")
+    raise typer.Exit(0 if result.solved else 1)
+
+
+def verify(plan: Annotated[Path, typer.Argument(help="A plan file from mosaic solve.")]) -> None:
+    """Replay a plan open loop in a fresh simulation; exit 0 if the goal holds, 1 if not."""
+    from mosaic_spec.runtime.solve import verify_plan
+
+    try:
+        record, verification = verify_plan(plan)
+    except MosaicError as exc:
+        raise fail(exc) from None
+    if not record.steps:
+        say(f"{plan}: the plan has no steps (solved: {record.solved}, {record.message})",
+            error=True)
+        raise typer.Exit(1)
+    if verification.ok:
+        say(f"ok: the goal holds after replaying {len(record.steps)} steps "
+            f"({' -> '.join(s.skill for s in record.steps)})")
+        raise typer.Exit(0)
+    say(f"failed: {verification.message}", error=True)
+    raise typer.Exit(1)
+
+
+def replay(
+    plan: Annotated[Path, typer.Argument(help="A plan file from mosaic solve.")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="HTML file to write.")] = Path(
+        "plan.html"),
+) -> None:
+    """Write a standalone Meshcat animation of a plan, simulated from its start state."""
+    from mosaic_spec.runtime.solve import verify_plan
+    from mosaic_spec.viz.meshcat import animate_states_html
+
+    try:
+        record, verification = verify_plan(plan)
+        from mosaic_spec.runtime.solve import task_of_plan
+        from mosaic_spec.runtime.task import open_task
+
+        loaded = open_task(task_of_plan(plan, record)).loaded
+    except MosaicError as exc:
+        raise fail(exc) from None
+    html = animate_states_html(loaded, verification.times, verification.states)
+    output.write_text(html, encoding="utf-8")
+    say(f"wrote {output} ({len(verification.states)} frames; goal "
+        f"{'holds' if verification.ok else 'does not hold'})")

@@ -1,0 +1,142 @@
+"""``mosaic validate``, ``schema``, ``show`` and ``render``: the spec and its scene."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from mosaic_spec.cli._common import (
+    AllowOutside,
+    FormatOption,
+    OutputFormat,
+    SetOption,
+    fail,
+    load,
+    print_json,
+    say,
+    variables,
+)
+from mosaic_spec.errors import MosaicError
+
+__all__ = ["render", "schema", "show", "validate"]
+
+
+def validate(
+    paths: Annotated[list[Path], typer.Argument(help="Task or library files, or folders.")],
+    set_: SetOption = None,
+    allow_outside: AllowOutside = False,
+    output: FormatOption = OutputFormat.text,
+    no_scene: Annotated[
+        bool, typer.Option("--no-scene", help="Only the schema checks; skip Drake.")
+    ] = False,
+) -> None:
+    """Check task and skill-library files: schema first, then the compiled scene."""
+    from mosaic_spec.validation import collect_task_files, validate_file
+
+    missing = [p for p in paths if not p.exists()]
+    if missing:
+        say(f"no such file or folder: {', '.join(map(str, missing))}", error=True)
+        raise typer.Exit(2)
+    try:
+        values = variables(set_)
+    except MosaicError as exc:
+        raise fail(exc, 2) from None
+    files = collect_task_files(paths)
+    if not files:
+        say("no *.yaml, *.yml or *.yaml.j2 files found", error=True)
+        raise typer.Exit(2)
+    reports = [validate_file(f, variables=values, allow_outside=allow_outside,
+                             scene_checks=not no_scene) for f in files]
+    if output is OutputFormat.json:
+        print_json({"ok": all(r.ok for r in reports), "files": [r.to_json() for r in reports]})
+    else:
+        for report in reports:
+            if report.ok:
+                say(f"ok       {report.path} ({report.kind})")
+            for issue in report.issues:
+                say(str(issue), error=True)
+        bad = sum(not r.ok for r in reports)
+        say(f"{len(reports) - bad} valid, {bad} invalid", error=bool(bad))
+    raise typer.Exit(0 if all(r.ok for r in reports) else 1)
+
+
+def schema(
+    out: Annotated[Path, typer.Option("--out", help="Folder to write the schemas into.")] = Path(
+        "schemas"),
+    check: Annotated[bool, typer.Option("--check", help="Fail if the files are stale.")] = False,
+    reference: Annotated[
+        Path | None, typer.Option("--reference", help="Also write the Markdown spec reference.")
+    ] = None,
+) -> None:
+    """Write the JSON Schemas of tasks, skill libraries and plans."""
+    from mosaic_spec.runtime.plan_file import PLAN_SCHEMAS
+    from mosaic_spec.spec.reference import render_reference
+    from mosaic_spec.spec.schema import render_schemas, write_schemas
+
+    if check:
+        wanted = {out / name: text for name, text in render_schemas(PLAN_SCHEMAS).items()}
+        if reference is not None:
+            wanted[reference] = render_reference()
+        stale = [str(path) for path, text in wanted.items()
+                 if not path.exists() or path.read_text() != text]
+        if stale:
+            say(f"stale: {', '.join(stale)}; run `mosaic schema --out {out}"
+                f"{' --reference ' + str(reference) if reference else ''}`", error=True)
+            raise typer.Exit(1)
+        say(f"schemas in {out} are up to date")
+        return
+    for path in write_schemas(out, PLAN_SCHEMAS):
+        say(f"wrote {path}")
+    if reference is not None:
+        reference.write_text(render_reference(), encoding="utf-8")
+        say(f"wrote {reference}")
+
+
+def show(
+    task: Annotated[Path, typer.Argument(help="A task file.")],
+    set_: SetOption = None,
+    allow_outside: AllowOutside = False,
+    timing: Annotated[
+        bool, typer.Option("--timing", help="Print how long loading and compiling take.")
+    ] = False,
+) -> None:
+    """Print the compiled scene: bodies, joints, objects, regions and the goal."""
+    t_start = time.perf_counter()
+    loaded = load(task, set_, allow_outside)
+    t_loaded = time.perf_counter()
+    from mosaic_spec.scene.compiler import compile_scene
+    from mosaic_spec.scene.describe import describe_scene
+
+    t_import = time.perf_counter()
+    try:
+        scene = compile_scene(loaded)
+    except MosaicError as exc:
+        raise fail(exc) from None
+    t_compiled = time.perf_counter()
+    say(describe_scene(scene))
+    if timing:
+        say(f"timing: load {t_loaded - t_start:.3f} s, import pydrake "
+            f"{t_import - t_loaded:.3f} s, compile {t_compiled - t_import:.3f} s, "
+            f"total {t_compiled - t_start:.3f} s")
+
+
+def render(
+    task: Annotated[Path, typer.Argument(help="A task file.")],
+    output: Annotated[Path, typer.Option("-o", "--output", help="HTML file to write.")] = Path(
+        "scene.html"),
+    set_: SetOption = None,
+    allow_outside: AllowOutside = False,
+) -> None:
+    """Write a standalone Meshcat HTML page of the start scene."""
+    loaded = load(task, set_, allow_outside)
+    from mosaic_spec.viz.meshcat import render_start_html
+
+    try:
+        html = render_start_html(loaded)
+    except MosaicError as exc:
+        raise fail(exc) from None
+    output.write_text(html, encoding="utf-8")
+    say(f"wrote {output}")

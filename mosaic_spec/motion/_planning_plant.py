@@ -1,0 +1,97 @@
+"""Small planning plants: the task's plant with the objects welded where a state puts them.
+
+A plant whose positions are exactly the robot's joints is what IK and
+trajectory optimisation need; the object poses come from a ``WorldState``
+and are welded (rebuilt when they change, ~20 ms), and a held object is
+welded to the tool frame and carried along.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.systems.framework import Context, Diagram
+
+from mosaic_spec.geometry import FloatArray
+from mosaic_spec.scene.compiler import HeldObject, PlantParts, build_planning_plant
+from mosaic_spec.spec.loader import LoadedTask
+from mosaic_spec.spec.task_geometry import TaskGeometry
+from mosaic_spec.state import WorldState
+
+__all__ = ["PlanningPlant", "PlanningPlantCache"]
+
+
+@dataclass
+class PlanningPlant:
+    """A planning plant with a context of its own."""
+
+    diagram: Diagram
+    parts: PlantParts
+    context: Context
+
+    @property
+    def plant(self) -> MultibodyPlant:
+        """The multibody plant."""
+        return self.parts.plant
+
+    @property
+    def plant_context(self) -> Context:
+        """The plant's sub-context of :attr:`context`."""
+        return self.parts.plant.GetMyMutableContextFromRoot(self.context)
+
+    def q_full(self, q_arm: FloatArray, q_gripper: FloatArray) -> FloatArray:
+        """The plant's position vector of the robot command ``[arm..., gripper...]``."""
+        robot = self.parts.robot
+        plant, inst = self.plant, self.parts.robot_instance
+        q = np.zeros(plant.num_positions())
+        for name, value in zip((*robot.arm_joints, *robot.gripper_joints),
+                               np.concatenate([q_arm, q_gripper]), strict=True):
+            q[plant.GetJointByName(name, inst).position_start()] = value
+        return q
+
+    def arm_indices(self) -> np.ndarray:
+        """Indices of the arm joints in the plant's position vector."""
+        plant, inst = self.plant, self.parts.robot_instance
+        return np.array([plant.GetJointByName(n, inst).position_start()
+                         for n in self.parts.robot.arm_joints])
+
+
+class PlanningPlantCache:
+    """The planning plants of the most recent object poses, least recently used dropped.
+
+    Args:
+        loaded: The task.
+        geometry: Its resolved geometry.
+        capacity: How many plants to keep.
+    """
+
+    def __init__(self, loaded: LoadedTask, geometry: TaskGeometry, capacity: int = 16) -> None:
+        self.loaded = loaded
+        self.geometry = geometry
+        self.capacity = capacity
+        self._plants: OrderedDict[tuple[object, ...], PlanningPlant] = OrderedDict()
+
+    def get(self, state: WorldState, held: HeldObject | None) -> PlanningPlant:
+        """The plant with every object but ``held`` welded where ``state`` puts it.
+
+        Poses are compared rounded to 0.1 mm (and 1e-4 in quaternion components).
+        """
+        poses = {n: X for n, X in state.X_WO.items() if held is None or n != held.name}
+        key = (tuple((n, tuple(np.round(X, 4))) for n, X in sorted(poses.items())),
+               None if held is None else (held.name, tuple(np.round(held.X_TO, 4))))
+        planning = self._plants.get(key)
+        if planning is None:
+            diagram, parts = build_planning_plant(self.loaded, self.geometry, poses, held=held)
+            planning = PlanningPlant(diagram, parts, diagram.CreateDefaultContext())
+            self._plants[key] = planning
+            if len(self._plants) > self.capacity:
+                self._plants.popitem(last=False)
+        self._plants.move_to_end(key)
+        return planning
+
+    def any(self) -> PlanningPlant | None:
+        """The least recently used plant, or None before the first query."""
+        return next(iter(self._plants.values()), None)

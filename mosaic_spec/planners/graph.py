@@ -1,0 +1,249 @@
+"""The skill graph every planner grows: exact skill results between the start and the goal.
+
+Nodes are generator results ("islands of competence") plus the start state; each
+node has the world it starts from and the world it ends in. Edges are connector
+results from one node's end to another node's start, or to the goal. Edges are
+exact: a connector starts from its source's end, and a target node is re-run
+from the state the connector actually reached before the edge is added (the
+re-run is a node that ``validates`` the island). Identity edges (cost 0, no
+trajectory) join a node whose start *is* another node's end.
+
+MOSAIC (:class:`~mosaic_spec.planners.mosaic.graph.MosaicGraph`) extends this graph
+with counts of failed boundary pairs; the baselines use it as it is.
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from mosaic_spec.planners.base import PlanStep
+from mosaic_spec.skills.base import SkillResult
+from mosaic_spec.state import WorldState, state_distance
+
+__all__ = ["GOAL", "START", "GraphEdge", "GraphNode", "SkillGraph", "same_state"]
+
+START = "start"
+GOAL = "goal"
+
+# Two states this close (state_distance) are the same world: a generator run from a
+# state starts exactly there, so the distance is 0 up to float noise.
+_SAME_STATE_DISTANCE = 1e-9
+
+
+def same_state(a: WorldState, b: WorldState) -> bool:
+    """Whether two states are the same world (an identity join needs no trajectory)."""
+    return state_distance(a, b) < _SAME_STATE_DISTANCE
+
+
+@dataclass
+class GraphNode:
+    """A node: the start state, or a generator result.
+
+    Attributes:
+        key: ``START`` or the graph's prefix and a counter (``"n0"``, ``"n1"``, ...).
+        skill: The generator's name (None for the start).
+        start: World the trajectory starts from.
+        end: World it ends in.
+        result: The generator's result (None for the start).
+        island: Whether the generator chose its own start (``start=None``), so that the
+            node is a target for connectors; a node re-run from a reached state is not.
+        validates: Key of the island this node re-runs from a reached state, if any.
+    """
+
+    key: str
+    skill: str | None
+    start: WorldState
+    end: WorldState
+    result: SkillResult | None = None
+    island: bool = False
+    validates: str | None = None
+
+
+@dataclass
+class GraphEdge:
+    """An edge: a connector result, or an identity join (``result`` None, cost 0)."""
+
+    source: str
+    target: str
+    skill: str | None
+    result: SkillResult | None
+
+    @property
+    def cost(self) -> float:
+        """Trajectory cost; 0 for identity joins."""
+        return 0.0 if self.result is None else float(self.result.cost)
+
+
+GraphLink = GraphNode | GraphEdge
+"""A node or an edge of a chain: each stands for one plan step when it has a result."""
+
+
+class SkillGraph:
+    """A directed multigraph of exact skill results, searched from the start to the goal.
+
+    Args:
+        start: The task's start state.
+        key_prefix: Prefix of generated node keys.
+    """
+
+    def __init__(self, start: WorldState, key_prefix: str = "n") -> None:
+        self.nodes: dict[str, GraphNode] = {START: GraphNode(START, None, start, start)}
+        self.out_edges: dict[str, list[GraphEdge]] = {START: []}
+        self._prefix = key_prefix
+        self._counter = itertools.count()
+
+    # -- growth ---------------------------------------------------------------------------
+
+    def add_node(self, result: SkillResult, *, island: bool,
+                 validates: str | None = None) -> str:
+        """Add a successful generator result; join it to every node whose end it starts in.
+
+        Raises:
+            ValueError: If the result failed (a planner bug: only successes become nodes).
+        """
+        if not result.ok or result.end is None:
+            raise ValueError(f"only successful results become nodes ({result.skill}: "
+                             f"{result.message})")
+        key = f"{self._prefix}{next(self._counter)}"
+        node = GraphNode(key, result.skill, result.start, result.end, result, island,
+                         validates)
+        self.nodes[key] = node
+        self.out_edges[key] = []
+        for other in list(self.nodes.values()):
+            if other.key != key and same_state(other.end, node.start):
+                self.out_edges[other.key].append(GraphEdge(other.key, key, None, None))
+        return key
+
+    def add_edge(self, source: str, target: str, result: SkillResult) -> None:
+        """Add a successful connector result from ``source``'s end to ``target`` or GOAL."""
+        self.out_edges[source].append(GraphEdge(source, target, result.skill, result))
+
+    def join_goal(self, key: str) -> None:
+        """Mark a node whose end satisfies the goal (an identity edge to GOAL)."""
+        if not self.has_edge(key, GOAL):
+            self.out_edges[key].append(GraphEdge(key, GOAL, None, None))
+
+    def remove_edge(self, edge: GraphEdge) -> None:
+        """Drop an edge (it failed the end-to-end replay)."""
+        self.out_edges[edge.source] = [e for e in self.out_edges[edge.source] if e is not edge]
+
+    def remove_node(self, key: str) -> None:
+        """Drop a node and every edge into or out of it (it failed the replay)."""
+        self.nodes.pop(key, None)
+        self.out_edges.pop(key, None)
+        for source, edges in self.out_edges.items():
+            self.out_edges[source] = [e for e in edges if e.target != key]
+
+    # -- queries --------------------------------------------------------------------------
+
+    def has_edge(self, source: str, target: str) -> bool:
+        """Whether any edge joins ``source`` to ``target``."""
+        return any(e.target == target for e in self.out_edges.get(source, []))
+
+    def edges_from(self, key: str) -> Iterator[GraphEdge]:
+        """The edges out of a node, grouped by target in the order each target was first
+        joined (parallel edges stay in insertion order)."""
+        edges = self.out_edges.get(key, [])
+        targets = dict.fromkeys(e.target for e in edges)
+        for target in targets:
+            yield from (e for e in edges if e.target == target)
+
+    def edges(self) -> Iterator[GraphEdge]:
+        """Every edge, by source in node order."""
+        for key in self.nodes:
+            yield from self.edges_from(key)
+
+    @property
+    def node_count(self) -> int:
+        """Nodes, the start included."""
+        return len(self.nodes)
+
+    @property
+    def connector_edge_count(self) -> int:
+        """Edges made by connectors (identity joins excluded)."""
+        return sum(1 for e in self.edges() if e.result is not None)
+
+    def islands(self) -> list[GraphNode]:
+        """Generator nodes proposed with ``start=None``: connector targets."""
+        return [n for n in self.nodes.values() if n.island]
+
+    def generator_nodes(self) -> Iterator[GraphNode]:
+        """Every node but the start."""
+        return (n for n in self.nodes.values() if n.key != START)
+
+    def reachable(self) -> list[str]:
+        """Keys of nodes reachable from the start (the start included), in node order."""
+        seen = {START}
+        stack = [START]
+        while stack:
+            for edge in self.out_edges.get(stack.pop(), []):
+                if edge.target != GOAL and edge.target not in seen:
+                    seen.add(edge.target)
+                    stack.append(edge.target)
+        return [k for k in self.nodes if k in seen]
+
+    def has_path(self) -> bool:
+        """Whether the goal is reachable from the start."""
+        return any(self.has_edge(key, GOAL) for key in self.reachable())
+
+    def cheapest_chain(self) -> list[GraphEdge] | None:
+        """The minimum-cost edges from the start to the goal (Dijkstra), or None.
+
+        Ties go to the path found first: edges are relaxed in :meth:`edges_from` order,
+        and a later path replaces an earlier one only when it is strictly cheaper.
+        """
+        best: dict[str, float] = {START: 0.0}
+        via: dict[str, GraphEdge] = {}
+        tie = itertools.count()  # keeps the heap order deterministic for equal costs
+        heap: list[tuple[float, int, str]] = [(0.0, next(tie), START)]
+        done: set[str] = set()
+        while heap:
+            cost, _, key = heapq.heappop(heap)
+            if key in done:
+                continue
+            done.add(key)
+            if key == GOAL:
+                break
+            for edge in self.edges_from(key):
+                total = cost + edge.cost
+                if edge.target not in done and total < best.get(edge.target, float("inf")):
+                    best[edge.target] = total
+                    via[edge.target] = edge
+                    heapq.heappush(heap, (total, next(tie), edge.target))
+        if GOAL not in via:
+            return None
+        chain = []
+        key = GOAL
+        while key != START:
+            chain.append(via[key])
+            key = via[key].source
+        return chain[::-1]
+
+    def steps_of(self, chain: Sequence[GraphEdge]) -> tuple[list[PlanStep], list[GraphLink]]:
+        """The plan steps of a chain, and for each step the edge or node it came from."""
+        steps: list[PlanStep] = []
+        links: list[GraphLink] = []
+        for edge in chain:
+            if edge.result is not None:
+                steps.append(PlanStep(edge.skill or "", "connector", edge.result))
+                links.append(edge)
+            node = self.nodes.get(edge.target)
+            if node is not None and node.result is not None:
+                steps.append(PlanStep(node.skill or "", "generator", node.result))
+                links.append(node)
+        return steps, links
+
+    def to_json(self) -> dict[str, Any]:
+        """A JSON summary (nodes and edges), as plan files store it."""
+        return {
+            "nodes": [{"key": n.key, "skill": n.skill, "validates": n.validates,
+                       "island": n.island,
+                       "cost": None if n.result is None else n.result.cost}
+                      for n in self.nodes.values()],
+            "edges": [{"source": e.source, "target": e.target, "skill": e.skill,
+                       "cost": e.cost} for e in self.edges()],
+        }

@@ -1,0 +1,103 @@
+"""The concrete evaluator: skill calls of a compiled task, run on an executor and counted.
+
+Planners decide *what* to try as :class:`~mosaic_spec.planners.base.SkillCall`
+values; a :class:`TaskEvaluator` runs them through :func:`run_call` on an
+:class:`~mosaic_spec.runtime.executors.Executor` and keeps the statistics. A call
+that raises inside a worker comes back as a ``Reason.INTERNAL`` result with the
+traceback, so that one bug cannot end a sweep.
+"""
+
+from __future__ import annotations
+
+import time
+import traceback
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from mosaic_spec.planners.base import PlanStep, SkillCall
+from mosaic_spec.planners.stats import Stats
+from mosaic_spec.reasons import Reason
+from mosaic_spec.runtime.executors import Executor, InlineExecutor
+from mosaic_spec.runtime.task import CompiledTask, TaskRef, open_task
+from mosaic_spec.skills.base import Connector, Generator, SkillResult
+from mosaic_spec.verification import Verification
+
+__all__ = ["TaskEvaluator", "run_call", "verify_steps"]
+
+
+def run_call(ref: TaskRef, call: SkillCall) -> SkillResult:
+    """Run one call in this process's compiled task; never raises."""
+    task = open_task(ref)
+    rng = np.random.default_rng(call.seed)
+    start = call.start if call.start is not None else task.start
+    try:
+        skill = task.skills[call.skill]
+        if call.role == "generator" and isinstance(skill, Generator):
+            return skill.generate(call.start, call.theta, rng)
+        if call.role == "connector" and isinstance(skill, Connector):
+            target = task.goal if call.target is None else call.target
+            return skill.connect(start, target, call.theta, rng)
+        return SkillResult.failure(call.skill, Reason.INTERNAL,
+                                   f"skill '{call.skill}' has no {call.role} role", start,
+                                   call.theta)
+    except Exception:  # the sweep must survive a skill bug; the tests expect none
+        return SkillResult.failure(call.skill, Reason.INTERNAL, traceback.format_exc(), start,
+                                   call.theta)
+
+
+def verify_steps(task: CompiledTask, steps: Sequence[PlanStep]) -> Verification:
+    """Replay a chain of plan steps open loop in a fresh simulation of the task."""
+    from mosaic_spec.sim.rollout import Simulation
+    from mosaic_spec.sim.verify import verify_chain
+
+    chain = [(s.result.trajectory, s.result.end) for s in steps]
+    return verify_chain(Simulation(task.scene), task.start, task.goal, chain)
+
+
+class TaskEvaluator:
+    """Runs skill calls of one task for a planner and counts them.
+
+    Args:
+        ref: The task.
+        executor: Where calls run; in this process when omitted.
+    """
+
+    def __init__(self, ref: TaskRef, executor: Executor | None = None) -> None:
+        self.ref = ref
+        self.executor = executor or InlineExecutor()
+        self.stats = Stats()
+
+    @property
+    def workers(self) -> int:
+        """How many calls run at once."""
+        return self.executor.workers
+
+    def task(self) -> CompiledTask:
+        """This process's compiled task (the planner's problem)."""
+        return open_task(self.ref)
+
+    def verify(self, steps: Sequence[PlanStep]) -> Verification:
+        """Re-simulate a chain of steps end to end in a fresh simulation."""
+        self.stats.verifications += 1
+        return verify_steps(self.task(), steps)
+
+    def evaluate(self, calls: Sequence[SkillCall]) -> list[SkillResult]:
+        """Run calls (in parallel where the executor allows) and count the results."""
+        t0 = time.perf_counter()
+        results = self.executor.map(_CallRunner(self.ref), list(calls))
+        self.stats.evaluation_wall_s += time.perf_counter() - t0
+        for result in results:
+            self.stats.record(result)
+        return results
+
+
+@dataclass(frozen=True)
+class _CallRunner:
+    """A picklable ``run_call`` bound to its task."""
+
+    ref: TaskRef
+
+    def __call__(self, call: SkillCall) -> SkillResult:
+        return run_call(self.ref, call)

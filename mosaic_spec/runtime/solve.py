@@ -1,0 +1,124 @@
+"""Library entry points behind ``mosaic solve``, ``verify`` and ``replay``: the wiring.
+
+This is the one place where a task, its compiled scene and skills, a planner and
+an evaluator meet: :func:`solve` compiles the task (once per process), builds
+the planner from the task's options, and hands it the compiled task as its
+``Problem`` and a :class:`~mosaic_spec.runtime.evaluator.TaskEvaluator`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from pydantic import ValidationError
+
+from mosaic_spec.errors import PlanFileError, SpecError
+from mosaic_spec.planners.base import Budget, Planner, PlanResult, ProgressCallback
+from mosaic_spec.registry import PLANNERS
+from mosaic_spec.runtime.evaluator import TaskEvaluator, verify_steps
+from mosaic_spec.runtime.executors import Executor, InlineExecutor, ProcessExecutor
+from mosaic_spec.runtime.plan_file import PlanFile, load_plan, plan_steps
+from mosaic_spec.runtime.task import CompiledTask, TaskRef, open_task
+from mosaic_spec.verification import Verification
+
+__all__ = ["SolveSettings", "make_executor", "make_planner", "solve", "task_of_plan",
+           "verify_plan"]
+
+
+@dataclass(frozen=True)
+class SolveSettings:
+    """Overrides of the task's planner settings (None keeps the task's value)."""
+
+    planner: str | None = None
+    seed: int | None = None
+    time_limit_s: float | None = None
+    max_evaluations: int | None = None
+    workers: int = 1
+
+
+def make_executor(ref: TaskRef, workers: int) -> Executor:
+    """In-process for one worker, a spawned process pool (each compiling once) for more."""
+    return InlineExecutor() if workers <= 1 else ProcessExecutor(workers, warm=[ref])
+
+
+def make_planner(task: CompiledTask, name: str) -> Planner[Any]:
+    """The registered planner ``name``, built from the task's options for it.
+
+    The task's options belong to its own algorithm; another planner picked with
+    ``--planner`` (or by a sweep) runs with its defaults rather than failing on them.
+
+    Raises:
+        PluginError: If the planner is not registered.
+        SpecError: If the task's options do not fit the planner.
+    """
+    config = task.loaded.task.planner
+    cls = PLANNERS.get(name)
+    raw_options = config.options if name == config.algorithm else {}
+    try:
+        options = cls.Options.model_validate(raw_options)
+    except ValidationError as exc:
+        raise SpecError.single("invalid_options", f"planner.options: {exc.errors()[0]['msg']}",
+                               task.loaded.locate(("planner", "options"))) from exc
+    planner: Planner[Any] = cls(options)
+    return planner
+
+
+def solve(ref: TaskRef, settings: SolveSettings = SolveSettings(),
+          progress: ProgressCallback | None = None,
+          executor: Executor | None = None) -> tuple[PlanResult, dict[str, Any]]:
+    """Plan a task.
+
+    Returns:
+        The result and what was actually used (planner, seed, time limit).
+
+    Raises:
+        SpecError: If the task or the planner options are invalid.
+        PluginError: If the planner is not registered.
+    """
+    task = open_task(ref)
+    config = task.loaded.task.planner
+    name = settings.planner or config.algorithm
+    planner = make_planner(task, name)
+    seed = config.seed if settings.seed is None else settings.seed
+    budget = Budget(settings.time_limit_s or config.time_limit_s, settings.max_evaluations)
+    own = executor is None
+    executor = executor or make_executor(ref, settings.workers)
+    try:
+        evaluator = TaskEvaluator(ref, executor)
+        result = planner.solve(task, evaluator, budget, np.random.default_rng(seed), progress)
+    finally:
+        if own:
+            executor.close()
+    return result, {"planner": name, "seed": seed, "time_limit_s": budget.time_limit_s}
+
+
+def task_of_plan(plan_path: Path, plan: PlanFile) -> TaskRef:
+    """The task a plan belongs to (its path is relative to the plan file when relative).
+
+    Raises:
+        PlanFileError: If the task file does not exist.
+    """
+    task = Path(plan.task)
+    if not task.is_absolute():
+        task = (plan_path.parent / task).resolve()
+    if not task.exists():
+        raise PlanFileError(f"{plan_path}: its task {plan.task} does not exist (looked for "
+                            f"{task})")
+    return TaskRef.of(task, plan.variables)
+
+
+def verify_plan(plan_path: Path) -> tuple[PlanFile, Verification]:
+    """Replay a plan open loop in a fresh simulation of its task and test the goal.
+
+    Raises:
+        PlanFileError: If the plan or its task cannot be read.
+    """
+    plan = load_plan(plan_path)
+    task = open_task(task_of_plan(plan_path, plan))
+    if plan.task_name != task.loaded.task.name:
+        raise PlanFileError(f"{plan_path}: the plan is for task '{plan.task_name}', but "
+                            f"{plan.task} is task '{task.loaded.task.name}'")
+    return plan, verify_steps(task, plan_steps(plan))

@@ -1,0 +1,256 @@
+"""The task's multibody plant: the robot, the fixtures and objects, PD gains, filters.
+
+:func:`populate_plant` adds the plant and scene graph of a task to a builder;
+the simulation diagram (:mod:`mosaic_spec.scene.compiler`) and the small
+planning plants of :func:`build_planning_plant` share it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+import yaml
+from pydrake.geometry import (
+    CollisionFilterDeclaration,
+    GeometryId,
+    GeometrySet,
+    SceneGraph,
+    SceneGraphConfig,
+)
+from pydrake.math import RigidTransform
+from pydrake.multibody.parsing import LoadModelDirectivesFromString, Parser, ProcessModelDirectives
+from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlant, MultibodyPlantConfig
+from pydrake.multibody.tree import (
+    JointActuatorIndex,
+    ModelInstanceIndex,
+    PdControllerGains,
+    RigidBody,
+)
+from pydrake.systems.framework import Diagram, DiagramBuilder
+
+from mosaic_spec.errors import SceneError
+from mosaic_spec.geometry import FloatArray
+from mosaic_spec.scene._bodies import proximity, register_body, spatial_inertia, support_spheres
+from mosaic_spec.scene.robots import RobotModel, get_model
+from mosaic_spec.spec.loader import LoadedTask
+from mosaic_spec.spec.task_geometry import TaskGeometry, pose_vector
+
+__all__ = [
+    "HeldObject",
+    "PlantParts",
+    "build_planning_plant",
+    "populate_plant",
+    "pose_to_rigid_transform",
+    "rigid_transform_to_pose",
+]
+
+
+def pose_to_rigid_transform(X: FloatArray) -> RigidTransform:
+    """Drake transform of a 7-vector ``[x, y, z, qw, qx, qy, qz]``."""
+    from pydrake.common.eigen_geometry import Quaternion
+
+    q = np.asarray(X[3:], dtype=float)
+    return RigidTransform(Quaternion(q / np.linalg.norm(q)), np.asarray(X[:3], dtype=float))
+
+
+
+def rigid_transform_to_pose(X: RigidTransform) -> FloatArray:
+    """7-vector ``[x, y, z, qw, qx, qy, qz]`` of a Drake transform, with ``qw >= 0``."""
+    q = X.rotation().ToQuaternion().wxyz()
+    if q[0] < 0:
+        q = -q
+    return np.concatenate([X.translation(), q])
+
+
+
+@dataclass(frozen=True)
+class HeldObject:
+    """An object welded to the gripper's tool frame in a planning plant.
+
+    Attributes:
+        name: The object's name.
+        X_TO: Pose of the object in the tool (tcp) frame, 7-vector.
+    """
+
+    name: str
+    X_TO: FloatArray
+
+
+
+@dataclass
+class PlantParts:
+    """What :func:`populate_plant` added to a builder."""
+
+    plant: MultibodyPlant
+    scene_graph: SceneGraph
+    robot: RobotModel
+    robot_instance: ModelInstanceIndex
+    object_bodies: dict[str, RigidBody]
+    # GeometryId -> owner name: "robot", a fixture name, or an object name.
+    geometry_owner: dict[GeometryId, str] = field(default_factory=dict)
+
+
+
+def populate_plant(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGeometry, *,
+                   held: HeldObject | None = None,
+                   weld_objects_at: Mapping[str, FloatArray] | None = None) -> PlantParts:
+    """Add the task's plant and scene graph to a builder; the plant is finalised.
+
+    Args:
+        builder: The builder.
+        loaded: The task.
+        geometry: Its resolved geometry.
+        held: An object to weld to the tool frame instead of leaving it free.
+        weld_objects_at: Weld the other objects to the world at these poses (planning
+            plants, whose positions must be the robot's joints only).
+    """
+    task = loaded.task
+    physics = task.scene.physics
+    plant_config = MultibodyPlantConfig(
+        time_step=physics.time_step_s,
+        contact_model=physics.contact_model,
+        discrete_contact_approximation="lagged",
+    )
+    sg_config = SceneGraphConfig()
+    # Drake's default dissipation lets a resting plate sink at a 2e-3 s step (measured; see
+    # docs/architecture.md, Physics decisions).
+    sg_config.default_proximity_properties.hunt_crossley_dissipation = (
+        physics.hunt_crossley_dissipation
+    )
+    plant, scene_graph = AddMultibodyPlant(plant_config=plant_config,
+                                           scene_graph_config=sg_config, builder=builder)
+    parser = Parser(plant)
+
+    robot_spec = task.scene.robot
+    robot = get_model(robot_spec.model or "ur10e_gripper")
+    robot_file = loaded.resolve(robot_spec.file, key_path=("scene", "robot", "file")) \
+        if robot_spec.file else robot.file
+    try:
+        (robot_instance,) = parser.AddModels(str(robot_file))
+    except (RuntimeError, ValueError) as exc:
+        where = loaded.locate(("scene", "robot", "file")) if robot_spec.file else None
+        raise SceneError(f"{robot_file}: Drake cannot parse the robot model: {exc}",
+                         code="robot_model_rejected", location=where) from exc
+    X_WBase = pose_to_rigid_transform(_base_pose(geometry))
+    plant.WeldFrames(plant.world_frame(),
+                     plant.GetFrameByName(robot.base_link, robot_instance), X_WBase)
+
+    owner: dict[GeometryId, str] = {}
+    # Fixtures are registered on the world body: they never move, and welding
+    # dozens of bodies would only add joints for Drake to skip.
+    for name, fixture in task.scene.fixtures.items():
+        register_body(plant, plant.world_body(), pose_to_rigid_transform(geometry.X_WF[name]),
+                      name, fixture, physics, loaded, owner, ("scene", "fixtures", name))
+
+    object_bodies: dict[str, RigidBody] = {}
+    for name, obj in task.scene.objects.items():
+        instance = plant.AddModelInstance(f"object_{name}")
+        rb = plant.AddRigidBody(name, instance, spatial_inertia(obj))
+        register_body(plant, rb, RigidTransform(), name, obj, physics, loaded, owner,
+                      ("scene", "objects", name))
+        for k, (X_BG, sphere) in enumerate(support_spheres(obj)):
+            gid = plant.RegisterCollisionGeometry(rb, X_BG, sphere, f"{name}::support{k}",
+                                                  proximity(obj.friction, physics))
+            owner[gid] = name
+        object_bodies[name] = rb
+        if held is not None and held.name == name:
+            plant.WeldFrames(plant.GetFrameByName(robot.tcp_frame, robot_instance),
+                             rb.body_frame(), pose_to_rigid_transform(held.X_TO))
+        elif weld_objects_at is not None:
+            plant.WeldFrames(plant.world_frame(), rb.body_frame(),
+                             pose_to_rigid_transform(weld_objects_at[name]))
+        else:
+            plant.SetDefaultFloatingBaseBodyPose(
+                rb, pose_to_rigid_transform(geometry.X_WO_start[name]))
+
+    if task.scene.directives:
+        text = yaml.safe_dump({"directives": list(task.scene.directives)})
+        try:
+            directives = LoadModelDirectivesFromString(text)
+            ProcessModelDirectives(directives, plant, parser)
+        except (RuntimeError, ValueError) as exc:
+            raise SceneError(f"scene.directives: Drake rejected the model directives: {exc}",
+                             code="directives_rejected",
+                             location=loaded.locate(("scene", "directives"))) from exc
+
+    _set_pd_gains(plant, robot, robot_instance)
+    plant.Finalize()
+
+    parts = PlantParts(plant, scene_graph, robot, robot_instance, object_bodies, owner)
+    for body_index in plant.GetBodyIndices(robot_instance):
+        for gid in plant.GetCollisionGeometriesForBody(plant.get_body(body_index)):
+            owner[gid] = "robot"
+    world_geoms = [gid for gid, name in owner.items() if name in task.scene.fixtures]
+    _filter_base_contacts(plant, scene_graph, robot, robot_instance, world_geoms)
+    return parts
+
+
+
+def _base_pose(geometry: TaskGeometry) -> FloatArray:
+    frames = {"world": np.array([0.0, 0, 0, 1, 0, 0, 0]), **geometry.X_WF}
+    return pose_vector(geometry.task.scene.robot.base, frames)
+
+
+
+def _set_pd_gains(plant: MultibodyPlant, robot: RobotModel, instance: ModelInstanceIndex) -> None:
+    # On a discrete plant the PD gains must be set before Finalize.
+    gains = dict(zip(robot.arm_joints, zip(robot.arm_kp, robot.arm_kd, strict=True), strict=True))
+    for joint_name in robot.gripper_joints:
+        gains[joint_name] = (robot.gripper_kp, robot.gripper_kd)
+    # GetJointActuatorIndices(instance) is empty before Finalize, so walk them all.
+    for i in range(plant.num_actuators()):
+        actuator = plant.get_joint_actuator(JointActuatorIndex(i))
+        if actuator.model_instance() != instance:
+            continue
+        kp, kd = gains[actuator.joint().name()]
+        actuator.set_controller_gains(PdControllerGains(p=kp, d=kd))
+
+
+
+def _filter_base_contacts(plant: MultibodyPlant, scene_graph: SceneGraph, robot: RobotModel,
+                          instance: ModelInstanceIndex, world_geoms: list[GeometryId]) -> None:
+    """The base and shoulder sit on whatever the robot is mounted on; ignore those contacts."""
+    if not world_geoms:
+        return
+    near_base = GeometrySet()
+    base = plant.GetBodyByName(robot.base_link, instance)
+    shoulder = plant.GetJointByName(robot.arm_joints[0], instance).child_body()
+    for body in (base, shoulder):
+        for gid in plant.GetCollisionGeometriesForBody(body):
+            near_base.Add(gid)
+    scene_graph.collision_filter_manager().Apply(
+        CollisionFilterDeclaration().ExcludeBetween(near_base, GeometrySet(world_geoms))
+    )
+
+
+
+def build_planning_plant(loaded: LoadedTask, geometry: TaskGeometry,
+                         object_poses: Mapping[str, FloatArray], *,
+                         held: HeldObject | None = None) -> tuple[Diagram, PlantParts]:
+    """A plant for IK and trajectory optimisation whose positions are the robot's joints only.
+
+    Objects are welded where ``object_poses`` puts them, and ``held`` is welded to the tool
+    frame so that it is carried along. Only pairs that involve the robot or the held object
+    are checked for collision: objects resting on the table touch it by design.
+
+    Args:
+        loaded: The task.
+        geometry: Its resolved geometry.
+        object_poses: World pose of every object that is not held.
+        held: The object in the gripper, if any.
+    """
+    builder = DiagramBuilder()
+    parts = populate_plant(builder, loaded, geometry, held=held, weld_objects_at=object_poses)
+    moving = {"robot"} | ({held.name} if held is not None else set())
+    still = GeometrySet([g for g, owner in parts.geometry_owner.items() if owner not in moving])
+    robot = GeometrySet([g for g, owner in parts.geometry_owner.items() if owner == "robot"])
+    manager = parts.scene_graph.collision_filter_manager()
+    manager.Apply(CollisionFilterDeclaration().ExcludeWithin(still))
+    if held is not None:
+        carried = GeometrySet([g for g, o in parts.geometry_owner.items() if o == held.name])
+        # The held object touches the jaws by design.
+        manager.Apply(CollisionFilterDeclaration().ExcludeBetween(carried, robot))
+    diagram = builder.Build()
+    return diagram, parts
