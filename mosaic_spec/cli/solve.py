@@ -97,6 +97,10 @@ def solve(
                           relative_to=out.parent)
     out.write_text(plan.model_dump_json(indent=1), encoding="utf-8")
     stats = result.stats
+    for line in stats.failure_summary():
+        say(f"  {line}")
+    if result.error is not None:
+        say(f"stopped: {result.message}; the traceback is in {out}", error=True)
     say(f"{'solved' if result.solved else 'not solved'} ({result.message}) in "
         f"{stats.wall_time_s:.1f} s, {stats.evaluations} evaluations; wrote {out}")
     if result.solved:

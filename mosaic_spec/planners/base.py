@@ -45,6 +45,7 @@ __all__ = [
     "Progress",
     "ProgressCallback",
     "SkillCall",
+    "SolveStopped",
     "Verification",
 ]
 
@@ -133,8 +134,29 @@ class PlanStep:
     result: SkillResult
 
 
+class SolveStopped(Exception):
+    """Raised by an evaluator to end a solve at once, because going on would only repeat a
+    failure that no search gets around: a skill that keeps raising the same exception, or a
+    skill that is misconfigured. Planners catch it as they catch an interrupt and return
+    what they have found so far.
+
+    Args:
+        message: One line naming the skill, its params and what it raised.
+        details: The same as data (skill, params, exception, where, traceback), for the
+            plan file.
+    """
+
+    def __init__(self, message: str, details: Mapping[str, object] | None = None) -> None:
+        super().__init__(message)
+        self.message = message
+        self.details = dict(details or {})
+
+
 class Evaluator(Protocol):
-    """Runs skill calls for a planner and counts them."""
+    """Runs skill calls for a planner and counts them.
+
+    ``evaluate`` may raise :class:`SolveStopped`; every planner ends its search then.
+    """
 
     @property
     def workers(self) -> int:
@@ -203,6 +225,8 @@ class PlanResult:
     verification: Verification | None = None
     graph: GraphSummary | None = None
     interrupted: bool = False
+    error: dict[str, object] | None = None
+    """Why the solve was stopped (:class:`SolveStopped` details), if it was."""
 
     @property
     def cost(self) -> float:

@@ -19,11 +19,12 @@ from mosaic_spec.planners.base import (
     PlanResult,
     PlanStep,
     SkillCall,
+    SolveStopped,
 )
 from mosaic_spec.skills.base import SkillResult
 from mosaic_spec.verification import Verification
 
-__all__ = ["Clock", "finish"]
+__all__ = ["Clock", "finish", "finish_stopped"]
 
 
 class Clock:
@@ -79,3 +80,14 @@ def finish(evaluator: Evaluator, clock: Clock, *, solved: bool, message: str,
     evaluator.stats.wall_time_s = time.perf_counter() - clock.t_start
     return PlanResult(solved, list(steps or []) if solved else [], evaluator.stats, message,
                       verification, graph, interrupted)
+
+
+def finish_stopped(evaluator: Evaluator, clock: Clock, stop: KeyboardInterrupt | SolveStopped,
+                   graph: GraphSummary | None = None) -> PlanResult:
+    """The partial result of a solve that an interrupt or a :class:`SolveStopped` ended."""
+    if isinstance(stop, SolveStopped):
+        result = finish(evaluator, clock, solved=False, message=stop.message, graph=graph)
+        result.error = stop.details
+        return result
+    return finish(evaluator, clock, solved=False, message="interrupted", graph=graph,
+                  interrupted=True)

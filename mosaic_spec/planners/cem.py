@@ -50,8 +50,9 @@ from mosaic_spec.planners.base import (
     Progress,
     ProgressCallback,
     SkillCall,
+    SolveStopped,
 )
-from mosaic_spec.planners.budget import Clock, finish
+from mosaic_spec.planners.budget import Clock, finish, finish_stopped
 from mosaic_spec.registry import PLANNERS
 from mosaic_spec.skills.base import SkillResult, Target
 from mosaic_spec.state import WorldState
@@ -157,9 +158,8 @@ class Cem(Planner[CemOptions]):
         search = _Cem(problem, self.options, evaluator, clock, rng, progress)
         try:
             return search.run()
-        except KeyboardInterrupt:
-            return finish(evaluator, clock, solved=False, message="interrupted",
-                          interrupted=True)
+        except (KeyboardInterrupt, SolveStopped) as stop:
+            return finish_stopped(evaluator, clock, stop)
 
 
 class _Cem:

@@ -42,8 +42,9 @@ from mosaic_spec.planners.base import (
     Progress,
     ProgressCallback,
     SkillCall,
+    SolveStopped,
 )
-from mosaic_spec.planners.budget import Clock, finish
+from mosaic_spec.planners.budget import Clock, finish, finish_stopped
 from mosaic_spec.planners.graph import same_state
 from mosaic_spec.registry import PLANNERS
 from mosaic_spec.skills.base import SkillResult, Target
@@ -159,9 +160,8 @@ class SkillsAsOptions(Planner[SkillsAsOptionsOptions]):
                     progress(Progress(clock.elapsed(), len(search.subgoals), 0,
                                       evaluator.stats.evaluations, search.success_rates(),
                                       None))
-        except KeyboardInterrupt:
-            return finish(evaluator, clock, solved=False, message="interrupted",
-                          interrupted=True)
+        except (KeyboardInterrupt, SolveStopped) as stop:
+            return finish_stopped(evaluator, clock, stop)
         return finish(evaluator, clock, solved=False, message=message)
 
 

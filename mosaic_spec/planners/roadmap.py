@@ -46,8 +46,9 @@ from mosaic_spec.planners.base import (
     Progress,
     ProgressCallback,
     SkillCall,
+    SolveStopped,
 )
-from mosaic_spec.planners.budget import Clock, finish
+from mosaic_spec.planners.budget import Clock, finish, finish_stopped
 from mosaic_spec.planners.graph import (
     GOAL,
     START,
@@ -118,9 +119,8 @@ class Roadmap(Planner[RoadmapOptions]):
                 outcome = builder.batch()
                 if outcome is not None:
                     return outcome
-        except KeyboardInterrupt:
-            return finish(evaluator, clock, solved=False, message="interrupted", graph=graph,
-                          interrupted=True)
+        except (KeyboardInterrupt, SolveStopped) as stop:
+            return finish_stopped(evaluator, clock, stop, graph)
 
 
 def _distinct(nodes: list[GraphNode],

@@ -67,6 +67,16 @@ class Stats:
         stats.sim_time_s += result.sim_time_s
         stats.simulated_s += result.simulated_s
 
+    def failure_summary(self) -> list[str]:
+        """One line per skill: calls, successes and failure reasons, most frequent first."""
+        lines = []
+        for name, skill in self.per_skill.items():
+            reasons = ", ".join(f"{count} {reason}" for reason, count in
+                                skill.reasons.most_common())
+            lines.append(f"{name}: {skill.successes}/{skill.calls} ok"
+                         + (f"; failed: {reasons}" if reasons else ""))
+        return lines
+
     def to_json(self) -> dict[str, Any]:
         """JSON-ready dict, as written into plan files."""
         solve = sum(s.solve_time_s for s in self.per_skill.values())

@@ -9,22 +9,27 @@ traceback, so that one bug cannot end a sweep.
 
 from __future__ import annotations
 
+import logging
 import time
 import traceback
+from collections import Counter
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from mosaic_spec.planners.base import PlanStep, SkillCall
+from mosaic_spec.errors import MosaicError
+from mosaic_spec.planners.base import PlanStep, SkillCall, SolveStopped
 from mosaic_spec.planners.stats import Stats
 from mosaic_spec.reasons import Reason
 from mosaic_spec.runtime.executors import Executor, InlineExecutor
 from mosaic_spec.runtime.task import CompiledTask, TaskRef, open_task
-from mosaic_spec.skills.base import Connector, Generator, SkillResult
+from mosaic_spec.skills.base import Connector, Generator, SkillCrash, SkillResult
 from mosaic_spec.verification import Verification
 
 __all__ = ["TaskEvaluator", "run_call", "verify_steps"]
+
+_log = logging.getLogger(__name__)
 
 
 def run_call(ref: TaskRef, call: SkillCall) -> SkillResult:
@@ -42,9 +47,18 @@ def run_call(ref: TaskRef, call: SkillCall) -> SkillResult:
         return SkillResult.failure(call.skill, Reason.INTERNAL,
                                    f"skill '{call.skill}' has no {call.role} role", start,
                                    call.theta)
-    except Exception:  # the sweep must survive a skill bug; the tests expect none
-        return SkillResult.failure(call.skill, Reason.INTERNAL, traceback.format_exc(), start,
-                                   call.theta)
+    except Exception as exc:  # a bug must come back as data, so that its solve can report it
+        result = SkillResult.failure(call.skill, Reason.INTERNAL,
+                                     f"{type(exc).__name__}: {exc}", start, call.theta)
+        result.crash = _crash_of(exc)
+        return result
+
+
+def _crash_of(exc: Exception) -> SkillCrash:
+    frames = traceback.extract_tb(exc.__traceback__)
+    where = f"{frames[-1].filename}:{frames[-1].lineno}" if frames else "?"
+    return SkillCrash(type(exc).__name__, str(exc), where,
+                      "".join(traceback.format_exception(exc)), isinstance(exc, MosaicError))
 
 
 def verify_steps(task: CompiledTask, steps: Sequence[PlanStep]) -> Verification:
@@ -59,15 +73,26 @@ def verify_steps(task: CompiledTask, steps: Sequence[PlanStep]) -> Verification:
 class TaskEvaluator:
     """Runs skill calls of one task for a planner and counts them.
 
+    A skill that raises is a bug report, not a failed exploration: a ``MosaicError``
+    (a configuration mistake) stops the solve at once, and any other exception stops it
+    when it repeats ``max_same_crash`` times (same type, raised at the same place). A
+    search cannot get around either, and going on would spend the whole budget on calls
+    that fail the same way.
+
     Args:
         ref: The task.
         executor: Where calls run; in this process when omitted.
+        max_same_crash: Repeats of one crash that stop the solve.
     """
 
-    def __init__(self, ref: TaskRef, executor: Executor | None = None) -> None:
+    def __init__(self, ref: TaskRef, executor: Executor | None = None,
+                 max_same_crash: int = 3) -> None:
         self.ref = ref
         self.executor = executor or InlineExecutor()
         self.stats = Stats()
+        self.max_same_crash = max_same_crash
+        self.crashes: Counter[tuple[str, str, str]] = Counter()
+        """Crashes so far, by (skill, exception type, where raised)."""
 
     @property
     def workers(self) -> int:
@@ -90,7 +115,30 @@ class TaskEvaluator:
         self.stats.evaluation_wall_s += time.perf_counter() - t0
         for result in results:
             self.stats.record(result)
+        for result in results:
+            if result.crash is not None:
+                self._check_crash(result.skill, result.crash)
         return results
+
+    def _check_crash(self, skill: str, crash: SkillCrash) -> None:
+        """Log a skill's crash the first time; stop the solve when it must not go on."""
+        key = (skill, *crash.signature)
+        self.crashes[key] += 1
+        count = self.crashes[key]
+        if count == 1:
+            _log.warning("skill '%s' raised %s at %s:\n%s", skill, crash.error_type,
+                         crash.where, crash.traceback)
+        if not crash.mistake and count < self.max_same_crash:
+            return
+        params = self.task().loaded.task.library().skills[skill].params
+        what = "is misconfigured" if crash.mistake else (
+            f"raised the same exception {count} times")
+        message = (f"skill '{skill}' {what}: {crash.error_type}: {crash.message} (at "
+                   f"{crash.where}; params {params})")
+        raise SolveStopped(message, {"skill": skill, "params": dict(params),
+                                     "exception": f"{crash.error_type}: {crash.message}",
+                                     "where": crash.where, "repeats": count,
+                                     "traceback": crash.traceback})
 
 
 @dataclass(frozen=True)

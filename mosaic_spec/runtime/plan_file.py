@@ -117,6 +117,9 @@ class PlanFile(_Record):
     """Evaluations per skill, failure reasons, wall-time split."""
     graph: dict[str, Any] | None = None
     """Summary of the final mosaic graph (nodes, edges, failed pairs)."""
+    error: dict[str, Any] | None = None
+    """Why the solve was stopped early, if it was: the skill, its params, the exception,
+    where it was raised, how often, and the traceback."""
 
 
 def plan_file_from(result: PlanResult, *, task_path: Path, task_name: str, planner: str, seed: int,
@@ -146,7 +149,8 @@ def plan_file_from(result: PlanResult, *, task_path: Path, task_name: str, plann
                     planner=planner, seed=seed, solved=result.solved, message=result.message,
                     interrupted=result.interrupted,
                     cost=float(result.cost) if result.solved else None, steps=steps,
-                    verification=verification, stats=result.stats.to_json(), graph=graph)
+                    verification=verification, stats=result.stats.to_json(), graph=graph,
+                    error=result.error)
 
 
 def load_plan(path: Path) -> PlanFile:

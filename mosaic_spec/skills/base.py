@@ -38,6 +38,7 @@ __all__ = [
     "Role",
     "Skill",
     "SkillContext",
+    "SkillCrash",
     "SkillParams",
     "SkillResult",
     "Target",
@@ -82,6 +83,33 @@ ParamsT = TypeVar("ParamsT", bound=SkillParams)
 """A skill type's ``Params`` model, so that ``self.p`` is typed as it."""
 
 
+@dataclass(frozen=True)
+class SkillCrash:
+    """What a skill call raised instead of returning a result: a bug or a configuration
+    mistake, never an outcome of the physics.
+
+    Attributes:
+        error_type: The exception's class name, e.g. ``KeyError``.
+        message: The exception's message.
+        where: ``file:line`` of the innermost frame that raised it.
+        traceback: The whole formatted traceback.
+        mistake: Whether it is a ``MosaicError`` (a configuration mistake the user can
+            fix); anything else is a bug.
+    """
+
+    error_type: str
+    message: str
+    where: str
+    traceback: str
+    mistake: bool = False
+
+    @property
+    def signature(self) -> tuple[str, str]:
+        """What makes two crashes "the same": the exception type and where it was raised
+        (the message may carry numbers that change from call to call)."""
+        return self.error_type, self.where
+
+
 @dataclass
 class SkillResult:
     """The outcome of one skill call, successful or not.
@@ -101,6 +129,7 @@ class SkillResult:
         solve_time_s: Wall time spent in IK and trajectory optimisation.
         sim_time_s: Wall time spent simulating.
         simulated_s: Simulated seconds.
+        crash: What the call raised, when ``reason`` is ``internal``.
     """
 
     skill: str
@@ -117,6 +146,7 @@ class SkillResult:
     solve_time_s: float = 0.0
     sim_time_s: float = 0.0
     simulated_s: float = 0.0
+    crash: SkillCrash | None = None
 
     @classmethod
     def failure(cls, skill: str, reason: Reason, message: str, start: WorldState,

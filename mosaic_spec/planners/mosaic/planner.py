@@ -34,8 +34,9 @@ from mosaic_spec.planners.base import (
     Progress,
     ProgressCallback,
     SkillCall,
+    SolveStopped,
 )
-from mosaic_spec.planners.budget import Clock, finish
+from mosaic_spec.planners.budget import Clock, finish, finish_stopped
 from mosaic_spec.planners.graph import GraphEdge, GraphNode
 from mosaic_spec.planners.mosaic.graph import GOAL, START, MosaicGraph
 from mosaic_spec.planners.mosaic.oracle import Arm, BoundaryPair, Oracle, OracleConfig
@@ -103,9 +104,8 @@ class Mosaic(Planner[MosaicOptions]):
                     progress(state.progress(clock.elapsed()))
             else:
                 message = spent
-        except KeyboardInterrupt:
-            return finish(evaluator, clock, solved=False, message="interrupted", graph=graph,
-                          interrupted=True)
+        except (KeyboardInterrupt, SolveStopped) as stop:
+            return finish_stopped(evaluator, clock, stop, graph)
         return finish(evaluator, clock, solved=False, message=message, graph=graph)
 
 

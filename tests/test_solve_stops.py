@@ -1,0 +1,96 @@
+"""A skill that raises is a bug report: the solve stops within seconds and says which skill.
+
+The skills here are plug-ins of the test's own, registered like a third-party skill, on
+the real scene of a small task: one raises ``KeyError`` on every call (a bug), one
+raises a ``ConfigError`` (a configuration mistake).
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+from typing import ClassVar
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from mosaic_spec.cli import app
+from mosaic_spec.errors import ConfigError
+from mosaic_spec.registry import SKILLS
+from mosaic_spec.skills import Generator, Role, SkillParams, SkillResult, Theta, ThetaSpace
+from mosaic_spec.state import WorldState
+
+from .conftest import REPO
+
+pytestmark = pytest.mark.slow
+runner = CliRunner()
+
+
+class _CrashParams(SkillParams):
+    table_name: str = "table"
+
+
+class _AlwaysKeyError(Generator[_CrashParams]):
+    Params: ClassVar[type[SkillParams]] = _CrashParams
+    supported_roles: ClassVar[tuple[Role, ...]] = ("generator",)
+
+    def sample_theta(self, rng: np.random.Generator) -> Theta:
+        return {}
+
+    def theta_space(self) -> ThetaSpace:
+        return {}
+
+    def generate(self, state: WorldState | None, theta: Theta,
+                 rng: np.random.Generator) -> SkillResult:
+        return {"plate": 1}["the_plate"]  # type: ignore[return-value]
+
+
+class _Misconfigured(_AlwaysKeyError):
+    def generate(self, state: WorldState | None, theta: Theta,
+                 rng: np.random.Generator) -> SkillResult:
+        raise ConfigError("this skill needs a cylinder object", code="needs_cylinder")
+
+
+SKILLS.register("test_always_key_error")(_AlwaysKeyError)
+SKILLS.register("test_misconfigured")(_Misconfigured)
+
+
+def _task(tmp_path: Path, skill_type: str) -> Path:
+    base = REPO / "tests" / "data" / "plate_at_edge.yaml"
+    task = tmp_path / "crashing.yaml"
+    task.write_text(f"""
+extends: {base}
+name: crashing
+skills:
+  library: crashing
+  skills:
+    broken:
+      type: {skill_type}
+      roles: [generator]
+      params: {{table_name: tabel}}
+    pick: {{type: edge_pick, roles: [generator], enabled: false}}
+    transport: {{type: transport, roles: [connector], enabled: false}}
+""")
+    return task
+
+
+@pytest.mark.parametrize(("skill_type", "repeats", "said"), [
+    ("test_always_key_error", 3, "raised the same exception 3 times: KeyError"),
+    ("test_misconfigured", 1, "is misconfigured: ConfigError"),
+])
+def test_a_raising_skill_stops_the_solve_and_names_itself(tmp_path, skill_type, repeats, said):
+    plan = tmp_path / "plan.json"
+    t0 = time.perf_counter()
+    result = runner.invoke(app, ["solve", str(_task(tmp_path, skill_type)), "--quiet",
+                                 "--allow-outside", "--out", str(plan), "--time-limit", "120"])
+    elapsed = time.perf_counter() - t0
+    assert result.exit_code == 1, result.output
+    assert elapsed < 60, f"the solve ran {elapsed:.0f} s instead of stopping"
+    assert f"skill 'broken' {said}" in result.output
+    assert "tabel" in result.output  # the params are named
+    data = json.loads(plan.read_text())
+    assert not data["solved"] and data["stats"]["evaluations"] == repeats
+    assert data["error"]["skill"] == "broken" and data["error"]["repeats"] == repeats
+    assert "Traceback (most recent call last)" in data["error"]["traceback"]
