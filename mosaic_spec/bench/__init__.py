@@ -5,7 +5,7 @@
 * :mod:`~mosaic_spec.bench.sweep`: the trials, resumable ``raw.jsonl``, the executors;
 * :mod:`~mosaic_spec.bench.report`: Table 1 (Markdown, CSV) and the success plots;
 * :mod:`~mosaic_spec.bench.skills`: per-skill figures (``mosaic skills bench``);
-* :mod:`~mosaic_spec.bench.ray_executor`: trials on a Ray cluster (optional ``ray``).
+* trials on a Ray cluster use :mod:`~mosaic_spec.runtime.ray_executor` (optional ``ray``).
 
 The names below are imported from their submodule on first use, so that importing one
 submodule (the report, say) does not import the planners.

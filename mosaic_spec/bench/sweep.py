@@ -29,6 +29,7 @@ from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import BrokenExecutor
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -198,8 +199,13 @@ def task_name(ref: TaskRef) -> str:
 
     Raises:
         SpecError: If the task does not load.
+        CheckpointError: If a skill's checkpoint is bad (every call of every trial would fail).
     """
-    name = ref.load().task.name
+    from mosaic_spec.skills.checkpoints import check_checkpoints
+
+    loaded = ref.load()
+    check_checkpoints(loaded)
+    name = loaded.task.name
     if ref.variables:
         name += "[" + ",".join(f"{k}={v}" for k, v in ref.variables) + "]"
     return name
@@ -273,7 +279,7 @@ def make_sweep_executor(kind: str, workers: int | None, address: str | None,
         PluginError: For ``ray`` when Ray is not installed.
     """
     if kind == "ray":
-        from mosaic_spec.bench.ray_executor import RayExecutor
+        from mosaic_spec.runtime.ray_executor import RayExecutor
 
         return RayExecutor(workers, address, warm)
     from mosaic_spec.runtime.executors import ProcessExecutor
@@ -310,6 +316,11 @@ class _Trial:
             return self.fn(spec)
         finally:
             _running_trial = False
+
+
+def _lost_record(spec: TrialSpec, why: str, *, started_at: float) -> dict[str, Any]:
+    """The record of a trial whose worker died twice: crashed, and the sweep goes on."""
+    return error_record(spec, f"crashed: {why}", time.perf_counter() - started_at)
 
 
 @dataclass
@@ -359,7 +370,8 @@ def run_sweep(settings: SweepSettings, executor: Executor, *,
     summary = SweepSummary(len(planned), len(planned) - len(todo))
     try:
         with raw.open("a", encoding="utf-8") as sink:
-            for _, record in executor.as_completed(_Trial(trial_fn), todo):
+            lost = partial(_lost_record, started_at=time.perf_counter())
+            for _, record in executor.as_completed(_Trial(trial_fn), todo, on_lost=lost):
                 if record.get("interrupted"):
                     # Ctrl-C reached the worker too; the trial is redone on resume.
                     summary.interrupted = True
@@ -375,7 +387,7 @@ def run_sweep(settings: SweepSettings, executor: Executor, *,
     except KeyboardInterrupt:
         summary.interrupted = True
     except BrokenExecutor as exc:
-        # A worker died (a crash in native code, or killed): what finished is saved.
+        # Only an executor that cannot replace its workers gets here.
         summary.interrupted = True
         summary.stopped = f"a worker process died ({exc})"
     summary.wall_s = time.perf_counter() - t0

@@ -35,6 +35,13 @@ def solve(
     time_limit: Annotated[
         float | None, typer.Option("--time-limit", help="Wall-time limit, seconds.")] = None,
     workers: Annotated[int, typer.Option(help="Skill evaluations run at once.", min=1)] = 1,
+    executor: Annotated[
+        str, typer.Option(help="Where skill calls run: local (this machine) or ray.")
+    ] = "local",
+    address: Annotated[
+        str | None,
+        typer.Option(help="With --executor ray: the cluster (e.g. auto); a local Ray is "
+                          "started without it.")] = None,
     planner: Annotated[
         str | None, typer.Option("--planner", help="Planner algorithm (default: the task's).")
     ] = None,
@@ -60,8 +67,12 @@ def solve(
     ref = TaskRef.of(task, values, allow_outside)
     limit = time_limit or loaded.task.planner.time_limit_s
     out = out or Path("out") / f"{loaded.task.name}.plan.json"
+    if executor not in ("local", "ray"):
+        say(f"--executor: '{executor}' is not an executor; valid: local, ray", error=True)
+        raise typer.Exit(2)
     settings = SolveSettings(planner=planner, seed=seed, time_limit_s=time_limit,
-                             workers=workers)
+                             workers=workers, executor="ray" if executor == "ray" else "local",
+                             address=address)
     live = None if quiet else Live(console=err, refresh_per_second=4, transient=False)
 
     # Ctrl-C only sets a flag that the planner sees between skill calls: raised inside a

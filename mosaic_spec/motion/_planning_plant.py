@@ -59,6 +59,13 @@ class PlanningPlant:
                          for n in self.parts.robot.arm_joints])
 
 
+def _rounded(X: FloatArray) -> FloatArray:
+    """A pose 7-vector rounded to 0.1 mm and 1e-4 in quaternion components (renormalised)."""
+    X = np.round(np.asarray(X, dtype=float), 4)
+    X[3:] /= np.linalg.norm(X[3:])
+    return X
+
+
 class PlanningPlantCache:
     """The planning plants of the most recent object poses, least recently used dropped.
 
@@ -79,9 +86,15 @@ class PlanningPlantCache:
 
         Poses are compared rounded to 0.1 mm (and 1e-4 in quaternion components).
         """
-        poses = {n: X for n, X in state.X_WO.items() if held is None or n != held.name}
-        key = (tuple((n, tuple(np.round(X, 4))) for n, X in sorted(poses.items())),
-               None if held is None else (held.name, tuple(np.round(held.X_TO, 4))))
+        # The plant is built from the rounded poses, not from the first state that maps to
+        # the key: otherwise a call's answer would depend on which calls its process ran
+        # before (states that differ by micrometres, an object that settled on the table,
+        # share a key), and two workers would not reproduce one solve.
+        poses = {n: _rounded(X) for n, X in state.X_WO.items()
+                 if held is None or n != held.name}
+        held = None if held is None else HeldObject(held.name, _rounded(held.X_TO))
+        key = (tuple((n, tuple(X)) for n, X in sorted(poses.items())),
+               None if held is None else (held.name, tuple(held.X_TO)))
         planning = self._plants.get(key)
         if planning is None:
             diagram, parts = build_planning_plant(self.loaded, self.geometry, poses, held=held)

@@ -169,7 +169,27 @@ class Evaluator(Protocol):
         ...
 
     def evaluate(self, calls: Sequence[SkillCall]) -> list[SkillResult]:
-        """Run calls (in parallel where possible) and count the results, in call order."""
+        """Run a known list of calls (in parallel where possible) and count the results,
+        in call order."""
+        ...
+
+    @property
+    def in_flight(self) -> int:
+        """Calls submitted whose results have not been taken yet."""
+        ...
+
+    def submit(self, call: SkillCall) -> None:
+        """Start one call; at most ``workers`` are in flight at once."""
+        ...
+
+    def next_result(self, deadline: float | None = None
+                    ) -> tuple[SkillCall, SkillResult] | None:
+        """The oldest call in flight with its result, counted; None if it is not done by
+        ``deadline`` (``time.perf_counter`` seconds)."""
+        ...
+
+    def abandon(self) -> None:
+        """Give up every call in flight."""
         ...
 
     def verify(self, steps: Sequence[PlanStep]) -> Verification:

@@ -54,22 +54,41 @@ class Clock:
             return "evaluation budget spent"
         return None
 
+    def can_submit(self) -> bool:
+        """Whether one more call may start: a worker is free, the deadline has not passed,
+        and the calls made and in flight leave room in the evaluation budget."""
+        evaluator = self.evaluator
+        limit = self.budget.max_evaluations
+        room = limit is None or evaluator.stats.evaluations + evaluator.in_flight < limit
+        return (evaluator.in_flight < max(1, evaluator.workers) and room
+                and time.perf_counter() <= self.deadline)
+
+    def next_result(self) -> tuple[SkillCall, SkillResult] | None:
+        """The oldest call in flight and its result; None when the deadline passes first,
+        and then every call in flight is abandoned, so that the solve ends on time."""
+        got = self.evaluator.next_result(self.deadline)
+        if got is None:
+            self.evaluator.abandon()
+        return got
+
     def run(self, calls: Sequence[SkillCall]) -> list[SkillResult]:
-        """Evaluate calls in order, ``workers`` at a time, while the budget lasts.
+        """Evaluate calls in order, ``workers`` in flight, while the budget lasts.
 
         Returns:
             The results of a prefix of ``calls``: all of them, or fewer when the budget ran
             out. A caller treats calls past the prefix as never made.
         """
         results: list[SkillResult] = []
-        chunk = max(1, self.evaluator.workers)
-        while len(results) < len(calls) and self.spent() is None:
-            size = chunk
-            limit = self.budget.max_evaluations
-            if limit is not None:
-                size = min(size, limit - self.evaluator.stats.evaluations)
-            part = calls[len(results):len(results) + size]
-            results.extend(self.evaluator.evaluate(list(part)))
+        queue = list(calls)
+        while queue or self.evaluator.in_flight:
+            while queue and self.can_submit():
+                self.evaluator.submit(queue.pop(0))
+            if not self.evaluator.in_flight:
+                break
+            got = self.next_result()
+            if got is None:
+                break
+            results.append(got[1])
         return results
 
 

@@ -12,7 +12,7 @@ from __future__ import annotations
 import logging
 import time
 import traceback
-from collections import Counter
+from collections import Counter, deque
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -22,7 +22,7 @@ from mosaic_spec.errors import MosaicError
 from mosaic_spec.planners.base import PlanStep, SkillCall, SolveStopped
 from mosaic_spec.planners.stats import Stats
 from mosaic_spec.reasons import Reason
-from mosaic_spec.runtime.executors import Executor, InlineExecutor
+from mosaic_spec.runtime.executors import Executor, InlineExecutor, Pending
 from mosaic_spec.runtime.task import CompiledTask, TaskRef, open_task
 from mosaic_spec.skills.base import Connector, Generator, SkillCrash, SkillResult
 from mosaic_spec.verification import Verification
@@ -93,6 +93,7 @@ class TaskEvaluator:
         self.max_same_crash = max_same_crash
         self.crashes: Counter[tuple[str, str, str]] = Counter()
         """Crashes so far, by (skill, exception type, where raised)."""
+        self._window: deque[tuple[SkillCall, Pending[SkillResult]]] = deque()
 
     @property
     def workers(self) -> int:
@@ -109,16 +110,67 @@ class TaskEvaluator:
         return verify_steps(self.task(), steps)
 
     def evaluate(self, calls: Sequence[SkillCall]) -> list[SkillResult]:
-        """Run calls (in parallel where the executor allows) and count the results."""
+        """Run a known list of calls, a new one starting as soon as any worker is free, and
+        count the results (in call order)."""
         t0 = time.perf_counter()
-        results = self.executor.map(_CallRunner(self.ref), list(calls))
+        results: list[SkillResult | None] = [None] * len(calls)
+        for index, result in self.executor.as_completed(_CallRunner(self.ref), list(calls)):
+            results[index] = result
         self.stats.evaluation_wall_s += time.perf_counter() - t0
+        done = [r for r in results if r is not None]
+        self._count(done)
+        return done
+
+    # -- the sliding window -----------------------------------------------------------------
+
+    @property
+    def in_flight(self) -> int:
+        """Calls submitted whose results have not been taken yet."""
+        return len(self._window)
+
+    def submit(self, call: SkillCall) -> None:
+        """Start a call; at most ``workers`` may be in flight.
+
+        Raises:
+            ValueError: If ``workers`` calls are in flight already (a planner bug).
+        """
+        if len(self._window) >= self.workers:
+            raise ValueError(f"{self.workers} calls are in flight already")
+        self._window.append((call, self.executor.start(_CallRunner(self.ref), call)))
+
+    def next_result(self, deadline: float | None = None
+                    ) -> tuple[SkillCall, SkillResult] | None:
+        """The oldest call in flight and its result, counted; None if it is not done by
+        ``deadline`` (``time.perf_counter`` seconds). Taking results oldest first is what
+        makes a solve with N workers fold them in proposal order, whatever the timing."""
+        call, pending = self._window[0]
+        t0 = time.perf_counter()
+        timeout = None if deadline is None else max(0.0, deadline - t0)
+        try:
+            result = pending.result(timeout)
+        except TimeoutError:
+            return None
+        finally:
+            self.stats.evaluation_wall_s += time.perf_counter() - t0
+        self._window.popleft()
+        self._count([result])
+        return call, result
+
+    def abandon(self) -> None:
+        """Give up every call in flight (the solve is over); running ones are stopped."""
+        running = any(not pending.done() for _, pending in self._window)
+        for _, pending in self._window:
+            pending.abandon()
+        self._window.clear()
+        if running:
+            self.executor.stop_running()
+
+    def _count(self, results: Sequence[SkillResult]) -> None:
         for result in results:
             self.stats.record(result)
         for result in results:
             if result.crash is not None:
                 self._check_crash(result.skill, result.crash)
-        return results
 
     def _check_crash(self, skill: str, crash: SkillCrash) -> None:
         """Log a skill's crash the first time; stop the solve when it must not go on."""

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 from pydantic import ValidationError
@@ -37,10 +37,27 @@ class SolveSettings:
     time_limit_s: float | None = None
     max_evaluations: int | None = None
     workers: int = 1
+    executor: Literal["local", "ray"] = "local"
+    """Where skill calls run: this machine (in-process, or a process pool for several
+    workers), or Ray actors, each holding the compiled task."""
+    address: str | None = None
+    """With ``executor="ray"``: the cluster to join; a local Ray is started without it."""
 
 
-def make_executor(ref: TaskRef, workers: int) -> Executor:
-    """In-process for one worker, a spawned process pool (each compiling once) for more."""
+def make_executor(ref: TaskRef, workers: int, kind: Literal["local", "ray"] = "local",
+                  address: str | None = None) -> Executor:
+    """The executor of a solve, with every worker's task compiled before the clock starts.
+
+    ``local`` runs in this process for one worker and in a spawned process pool for more;
+    ``ray`` runs on ``workers`` Ray actors.
+
+    Raises:
+        PluginError: If Ray is asked for and not installed.
+    """
+    if kind == "ray":
+        from mosaic_spec.runtime.ray_executor import RayExecutor
+
+        return RayExecutor(workers, address=address, warm=[ref])
     return InlineExecutor() if workers <= 1 else ProcessExecutor(workers, warm=[ref])
 
 
@@ -85,7 +102,8 @@ def solve(ref: TaskRef, settings: SolveSettings = SolveSettings(),
     seed = config.seed if settings.seed is None else settings.seed
     budget = Budget(settings.time_limit_s or config.time_limit_s, settings.max_evaluations)
     own = executor is None
-    executor = executor or make_executor(ref, settings.workers)
+    executor = executor or make_executor(ref, settings.workers, settings.executor,
+                                         settings.address)
     try:
         evaluator = TaskEvaluator(ref, executor)
         result = planner.solve(task, evaluator, budget, np.random.default_rng(seed), progress)

@@ -33,3 +33,16 @@ def fake_trial(spec: TrialSpec) -> dict[str, Any]:
 def fake_name(ref: Any) -> str:
     """The task name of a fake trial: the file's stem (the file need not exist)."""
     return Path(ref.path).stem
+
+
+def killing_trial(spec: TrialSpec) -> dict[str, Any]:
+    """A fake trial whose worker process is killed (SIGKILL): always for seed 1, and the
+    first time only for seed 2 (a marker file beside the task says it happened)."""
+    import os
+    import signal
+
+    marker = Path(spec.task.path).with_suffix(f".killed-{spec.planner}-{spec.seed}")
+    if spec.seed == 1 or (spec.seed == 2 and not marker.exists()):
+        marker.touch()
+        os.kill(os.getpid(), signal.SIGKILL)
+    return fake_trial(spec)

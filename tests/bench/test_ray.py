@@ -16,7 +16,7 @@ from .fakes import fake_name, fake_trial
 
 ray = pytest.importorskip("ray")
 
-from mosaic_spec.bench.ray_executor import RayExecutor  # noqa: E402 - after the skip
+from mosaic_spec.runtime.ray_executor import RayExecutor  # noqa: E402 - after the skip
 
 
 @pytest.fixture(scope="module")

@@ -4,8 +4,11 @@ Both runs use the same task, seed and a fixed number of evaluations (the
 planner stops when it is spent, or when it solves), and exclude the one-off
 start-up of the worker processes. The rate is counted over the time spent
 evaluating skills (the final end-to-end verification runs in the main process
-either way), and the whole solve's rate is printed too. On a 2-core machine
-the target is a 1.6x speed-up.
+either way), and the whole solve's rate is printed too.
+
+``--fixed-batch N`` also times a fixed workload: N generator calls, the same list with 1
+and with 2 workers, run through the evaluator with a new call starting as soon as a
+worker is free. On a 2-core machine with the other core idle the target is 1.8x.
 
     python tests/perf/bench_workers.py [TASK] [--evaluations N] [--fixed-batch N]
 """
@@ -43,8 +46,7 @@ def fixed_batch(ref: TaskRef, calls: int, seed: int) -> None:
         try:
             evaluator = TaskEvaluator(ref, executor)
             t0 = time.perf_counter()
-            for k in range(0, calls, workers):
-                evaluator.evaluate(batch[k:k + workers])
+            evaluator.evaluate(batch)
             wall = time.perf_counter() - t0
         finally:
             executor.close()

@@ -109,6 +109,7 @@ class FakeEvaluator:
     stats: Stats = field(default_factory=Stats)
     calls: list[SkillCall] = field(default_factory=list)
     problem: FakeProblem = field(default_factory=FakeProblem)
+    window: list[SkillCall] = field(default_factory=list)
 
     def evaluate(self, calls: list[SkillCall]) -> list[SkillResult]:
         if self.interrupt_after is not None and len(self.calls) >= self.interrupt_after:
@@ -118,6 +119,21 @@ class FakeEvaluator:
         for r in results:
             self.stats.record(r)
         return results
+
+    @property
+    def in_flight(self) -> int:
+        return len(self.window)
+
+    def submit(self, call: SkillCall) -> None:
+        assert len(self.window) < self.workers, "a planner overfilled the window"
+        self.window.append(call)
+
+    def next_result(self, deadline: float | None = None) -> tuple[SkillCall, SkillResult]:
+        call = self.window.pop(0)
+        return call, self.evaluate([call])[0]
+
+    def abandon(self) -> None:
+        self.window.clear()
 
     def verify(self, steps: list[Any]) -> Verification:
         self.stats.verifications += 1

@@ -8,13 +8,15 @@
 3. The shortest path is re-simulated end to end; if that fails, its weak link
    is removed and penalised and the search goes on.
 
-With ``workers > 1``, that many proposals are drawn and evaluated at once and
-folded into the graph in proposal order, so a seed gives the same graph
+With ``workers > 1``, that many calls are kept in flight (a sliding window): the
+oldest result is folded into the graph, a new proposal is drawn from the graph as
+it then is, and so on, so that a seed and a worker count give the same graph
 whatever the timing.
 """
 
 from __future__ import annotations
 
+from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import ClassVar
@@ -64,6 +66,8 @@ class _Proposal:
     # For a re-validation: the node re-run, and the connector result that reached it.
     validates: GraphNode | None = None
     edge_result: SkillResult | None = None
+    # Whether this is one of Algorithm 1's first calls (every generator once).
+    seed: bool = False
 
 
 @PLANNERS.register("mosaic")
@@ -83,14 +87,15 @@ class Mosaic(Planner[MosaicOptions]):
         graph = MosaicGraph(problem.start)
         if problem.goal.holds(problem.start):
             graph.join_goal(START)
-        state = _SolveState(problem, evaluator, oracle, graph, rng)
+        state = _SolveState(problem, evaluator, clock, oracle, graph, rng)
         message = "time limit reached"
         try:
-            state.seed_generators()
+            state.queue_seed_generators()
             while (spent := clock.spent()) is None:
-                if graph.has_path():
+                if not state.seeding and graph.has_path():
                     verified = state.verify_best()
                     if verified is not None:
+                        evaluator.abandon()
                         steps, verification = verified
                         return finish(evaluator, clock, solved=True, message="solved",
                                       steps=steps, verification=verification, graph=graph)
@@ -99,29 +104,42 @@ class Mosaic(Planner[MosaicOptions]):
                         message = "too many candidate paths failed the end-to-end replay"
                         break
                     continue
-                state.step()
-                if progress is not None:
+                if not state.advance():
+                    break
+                if progress is not None and not state.seeding:
                     progress(state.progress(clock.elapsed()))
             else:
                 message = spent
         except (KeyboardInterrupt, SolveStopped) as stop:
+            evaluator.abandon()
             return finish_stopped(evaluator, clock, stop, graph)
+        evaluator.abandon()
         return finish(evaluator, clock, solved=False, message=message, graph=graph)
 
 
 class _SolveState:
     """The mutable state of one solve, kept out of the planner object."""
 
-    def __init__(self, problem: Problem, evaluator: Evaluator, oracle: Oracle,
+    def __init__(self, problem: Problem, evaluator: Evaluator, clock: Clock, oracle: Oracle,
                  graph: MosaicGraph, rng: np.random.Generator) -> None:
         self.problem = problem
         self.evaluator = evaluator
+        self.clock = clock
         self.oracle = oracle
         self.graph = graph
         self.rng = rng
-        # Re-validations owed by successful connections; they go first into the next
-        # batch, so that with several workers none waits idle for a batch of one.
+        # Algorithm 1's first calls, one per generator, before the loop proper.
+        self.seeds: deque[_Proposal] = deque()
+        # Re-validations owed by successful connections; they are submitted before any
+        # new proposal, since each completes an edge the graph is waiting for.
         self.pending: list[_Proposal] = []
+        # Proposals submitted and not folded yet, oldest first (the evaluator's order).
+        self.in_flight: deque[_Proposal] = deque()
+
+    @property
+    def seeding(self) -> bool:
+        """Whether Algorithm 1's first calls (every generator once) are still running."""
+        return bool(self.seeds) or any(p.seed for p in self.in_flight)
 
     def _seed(self) -> int:
         return int(self.rng.integers(2**31 - 1))
@@ -132,11 +150,13 @@ class _SolveState:
         return _Proposal(SkillCall(name, "generator", None, None, theta, self._seed()),
                          "generator", None)
 
-    def seed_generators(self) -> None:
-        """Algorithm 1, lines 2-7: one call of every generator."""
-        proposals = [self._generator_call(a.skill) for a in self.oracle.arms
-                     if a.kind == "generator"]
-        self._run(proposals)
+    def queue_seed_generators(self) -> None:
+        """Algorithm 1, lines 2-7: one call of every generator, drawn now, run first."""
+        for arm in self.oracle.arms:
+            if arm.kind == "generator":
+                proposal = self._generator_call(arm.skill)
+                proposal.seed = True
+                self.seeds.append(proposal)
 
     def _admissible(self, skill_name: str) -> Callable[[BoundaryPair], bool]:
         skill = self.problem.skills[skill_name]
@@ -172,26 +192,46 @@ class _SolveState:
         arm = self.oracle.choose_skill("generator", self.rng)
         return None if arm is None else self._generator_call(arm.skill)
 
-    def step(self) -> None:
-        """Algorithm 1, lines 9-21, for as many proposals as there are workers."""
-        workers = self.evaluator.workers
-        proposals, self.pending = self.pending[:workers], self.pending[workers:]
-        taken: set[BoundaryPair] = set()
-        while len(proposals) < workers:
-            proposal = self._propose(taken)
+    def _next_proposal(self) -> _Proposal | None:
+        if self.seeds:
+            return self.seeds.popleft()
+        if self.pending:
+            return self.pending.pop(0)
+        taken = {p.pair for p in self.in_flight if p.pair is not None}
+        return self._propose(taken)
+
+    def advance(self) -> bool:
+        """Algorithm 1, lines 9-21, as a sliding window: keep ``workers`` calls in flight,
+        then fold the oldest one's result into the graph.
+
+        Results are folded in proposal order and each new proposal is drawn right after a
+        fold, so that a seed and a worker count give the same graph whatever the timing.
+
+        Returns:
+            False if the deadline passed first (the calls in flight are abandoned).
+
+        Raises:
+            ConfigError: If nothing can be proposed and nothing is running: the library has
+                no generator and no connector admits any pair.
+        """
+        while self.clock.can_submit():
+            proposal = self._next_proposal()
             if proposal is None:
                 break
-            proposals.append(proposal)
-        if not proposals:
+            self.evaluator.submit(proposal.call)
+            self.in_flight.append(proposal)
+        if not self.in_flight:
+            if self.clock.spent() is not None:
+                return False
             raise ConfigError("the skill library has no generator and no admissible pair",
                               code="no_generator")
-        self._run(proposals)
-
-    def _run(self, proposals: list[_Proposal]) -> None:
+        got = self.clock.next_result()
+        if got is None:
+            self.in_flight.clear()
+            return False
         # Validation calls count as generator evaluations: they are physics rollouts.
-        results = self.evaluator.evaluate([p.call for p in proposals])
-        for proposal, result in zip(proposals, results, strict=True):
-            self._fold(proposal, result, self.pending)
+        self._fold(self.in_flight.popleft(), got[1], self.pending)
+        return True
 
     def _fold(self, proposal: _Proposal, result: SkillResult,
               revalidate: list[_Proposal]) -> None:

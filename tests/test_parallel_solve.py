@@ -1,0 +1,63 @@
+"""One solve on several workers: the sliding window is deterministic, Ray gives the local
+plan, and the deadline holds with calls in flight."""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+
+from mosaic_spec.planners.base import PlanResult
+from mosaic_spec.runtime.solve import SolveSettings, make_executor, solve
+from mosaic_spec.runtime.task import TaskRef
+
+from .conftest import REPO, TASKS
+
+pytestmark = pytest.mark.slow
+
+SCENARIO_A = TaskRef.of(TASKS / "plate_transport.yaml")
+UNSOLVABLE = TaskRef.of(REPO / "tests" / "data" / "unsolvable.yaml")
+# The evaluation budget binds, not the time limit, so that no outcome depends on how
+# loaded the machine is.
+BUDGET = SolveSettings(seed=3, time_limit_s=900.0, max_evaluations=14, workers=2)
+
+
+def fingerprint(result: PlanResult) -> tuple:
+    """What must not depend on timing: the steps, their parameters, and the calls made."""
+    steps = tuple((s.skill, s.role, tuple(sorted(s.result.theta.items()))) for s in result.steps)
+    calls = tuple(sorted((k, v.calls, v.successes) for k, v in result.stats.per_skill.items()))
+    return result.solved, steps, calls
+
+
+def solve_with(settings: SolveSettings, ref: TaskRef = SCENARIO_A) -> PlanResult:
+    with make_executor(ref, settings.workers, settings.executor) as executor:
+        result, _ = solve(ref, settings, executor=executor)
+    return result
+
+
+def test_two_workers_give_the_same_plan_twice():
+    first, second = solve_with(BUDGET), solve_with(BUDGET)
+    assert first.stats.evaluations == second.stats.evaluations <= 14
+    assert fingerprint(first) == fingerprint(second)
+
+
+def test_ray_actors_give_the_local_plan():
+    ray = pytest.importorskip("ray")
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        local = solve_with(BUDGET)
+        remote = solve_with(SolveSettings(**{**BUDGET.__dict__, "executor": "ray"}))
+    finally:
+        ray.shutdown()
+    assert fingerprint(remote) == fingerprint(local)
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+def test_the_time_limit_holds_with_calls_in_flight(workers):
+    settings = SolveSettings(time_limit_s=6.0, workers=workers)
+    with make_executor(UNSOLVABLE, workers) as executor:
+        t0 = time.perf_counter()
+        result, _ = solve(UNSOLVABLE, settings, executor=executor)
+        elapsed = time.perf_counter() - t0
+    assert not result.solved and result.message == "time limit reached"
+    assert elapsed < 6.0 + 5.0, f"the solve took {elapsed:.1f} s against a 6 s limit"
