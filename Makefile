@@ -8,13 +8,18 @@ STAMP   := $(VENV)/.installed
 
 .PHONY: setup solve validate test lint bench clean
 
-$(STAMP): pyproject.toml
+EXAMPLE := examples/mosaic-tabletop-extras
+
+$(STAMP): pyproject.toml $(shell find $(EXAMPLE) -name '*.py' -o -name '*.yaml' -o -name '*.toml')
 	@command -v $(PY) >/dev/null || { echo "need $(PY) on PATH"; exit 1; }
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
 	# The CPU wheel of torch 2.13.0 first; a plain `torch` would pull a multi-GB CUDA build.
 	$(BIN)/pip install --quiet torch==2.13.0
-	$(BIN)/pip install --quiet -e '.[dev,ray]'
+	$(BIN)/pip install --quiet -e '.[dev,ray,robots]'
+	# The example third-party library, as a user would install it (not editable): the tests
+	# check that its skill is listed and its task solves.
+	$(BIN)/pip install --quiet --no-deps --force-reinstall ./$(EXAMPLE)
 	touch $(STAMP)
 
 setup: $(STAMP)
@@ -23,7 +28,7 @@ solve: $(STAMP)
 	$(BIN)/mosaic solve tasks/plate_transport.yaml --out out/plate_transport.plan.json
 
 validate: $(STAMP)
-	$(BIN)/mosaic validate tasks/ skills/
+	$(BIN)/mosaic validate tasks/ mosaic_spec/data/skills/
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

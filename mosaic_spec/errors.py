@@ -24,8 +24,11 @@ the raise site names a more specific one; a ``SpecError`` of exactly one issue
 takes that issue's code) and, where there is one, a ``location``: the place it
 is about as ``file:line:col``. The message says what would be valid. The
 specific codes: ``SceneError`` ``robot_model_rejected``, ``directives_rejected``,
-``mesh_needs_source``; ``ConfigError`` ``needs_cylinder``, ``fixture_unreachable``,
-``no_generator``; ``PluginError`` ``unknown_robot_model``; ``CheckpointError``
+``mesh_needs_source``, ``unsupported_mesh``, ``name_clash``, and per issue
+``unknown_joint``, ``unknown_frame``, ``unknown_link``, ``unsupported_joint`` (a robot
+description names what its model lacks); ``SpecError`` issues ``unknown_package``,
+``package_not_found``, ``unknown_robot_model``; ``ConfigError`` ``needs_cylinder``,
+``fixture_unreachable``, ``no_generator``; ``CheckpointError``
 ``unknown_checkpoint_format``.
 """
 

@@ -21,6 +21,8 @@ class Reason(StrEnum):
     """The simulated robot touched something it may not touch, beyond the threshold."""
     OBJECT_DROPPED = "object_dropped"
     """A held object slipped out of the gripper, or an object fell off its support."""
+    DISTURBED = "disturbed"
+    """An object marked ``movable: false`` moved beyond its tolerance (whatever the goal)."""
     TARGET_MISSED = "target_missed"
     """The motion ran but the world did not end in the target condition."""
     SIM_DIVERGED = "sim_diverged"

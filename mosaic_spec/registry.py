@@ -1,142 +1,384 @@
-"""One registry for everything a spec names by type: skills and planners.
+"""One registry for everything a spec names by type: skills, planners and robots.
 
-Built-in types register with a decorator when their module is imported;
-third-party packages add theirs through the entry-point groups
-``mosaic_spec.skills`` and ``mosaic_spec.planners``. An entry point names a
-module (or a callable) that registers on import, or the class itself, e.g.::
+Built-in types are registered by their own modules; third-party packages add
+theirs through one entry-point group per registry (``mosaic_spec.skills``,
+``mosaic_spec.planners``, ``mosaic_spec.robots``). An entry point names the
+object itself, or a module that registers on import::
 
     [project.entry-points."mosaic_spec.skills"]
-    suction_pick = "my_pkg.suction:SuctionPick"
+    suction_pick = "my_pkg.declarations:SUCTION_PICK"   # a SkillDeclaration: light
+    vacuum = "my_pkg.vacuum:Vacuum"                     # or the Skill class itself
+
+A skill is registered as a :class:`SkillDeclaration`: its params model, roles
+and parameter space, and where its implementation lives. Listing skills and
+validating a library read declarations only, so they import neither pydrake nor
+torch; :meth:`Registry.get` imports the implementation when a skill is built.
+
+Loading never stops at a broken plug-in. Every failure (an import error, a name
+that is already taken, an object of the wrong kind) is kept as a one-line
+:class:`~mosaic_spec.errors.PluginError` in :attr:`Registry.errors`, which
+``mosaic validate`` and ``mosaic skills list`` report; the built-ins and the
+other plug-ins keep working. A name that is registered twice keeps its first
+owner (the built-in) and the error names both.
 """
 
 from __future__ import annotations
 
 import difflib
 import importlib
-import logging
-from collections.abc import Callable
-from dataclasses import dataclass, field
-from importlib.metadata import entry_points
+import types
+from collections.abc import Callable, Iterator, Mapping
+from contextlib import contextmanager
+from dataclasses import dataclass
+from importlib.metadata import EntryPoint, entry_points
+from pathlib import Path
 from typing import TYPE_CHECKING, Any, Generic, TypeVar
 
-from mosaic_spec.errors import PluginError
+from pydantic import BaseModel
+
+from mosaic_spec.errors import Location, PluginError
 
 if TYPE_CHECKING:  # annotations only: the registry imports no skill and no planner
     from mosaic_spec.planners.base import Planner
     from mosaic_spec.skills.base import Skill
 
-__all__ = ["PLANNERS", "SKILLS", "Registry", "skill_types"]
-
-_log = logging.getLogger(__name__)
+__all__ = ["PLANNERS", "SKILLS", "Entry", "Registry", "SkillDeclaration", "builtin_origin",
+           "plugin_errors", "skill_types"]
 
 T = TypeVar("T")
+D = TypeVar("D")
+
+Declare = Callable[[str, object], tuple[Any, Any, "str | None"]]
+"""Turns a registered object into ``(declaration, value or None, implementation reference)``."""
+
+
+@dataclass(frozen=True)
+class SkillDeclaration:
+    """What a spec needs to know of a skill type, importable without Drake or torch.
+
+    Attributes:
+        implementation: ``"module:Class"`` of the skill class, imported when a skill is built.
+        params: The ``Params`` model (the library's ``params:`` block).
+        roles: The roles it supports (``generator``, ``connector``).
+        summary: One line on what it does, for ``mosaic skills list``.
+        theta_space: Its declared parameter space for given params (a ``ThetaSpace``), or
+            None when the space depends on the scene.
+        checkpoints: The files the skill loads for given params, as ``{params key: name}``
+            with names relative to the library file (``mosaic validate`` checks them).
+        check_checkpoint: ``"module:function"`` that reads one such file and raises
+            ``CheckpointError`` when it is not one the skill can load (may import torch).
+        checkpoint_help: How to make a good checkpoint, added to "not found" messages.
+    """
+
+    implementation: str
+    params: type[BaseModel]
+    roles: tuple[str, ...]
+    summary: str = ""
+    theta_space: Callable[[Any], Mapping[str, Any]] | None = None
+    checkpoints: Callable[[Any], Mapping[str, str]] | None = None
+    check_checkpoint: str | None = None
+    checkpoint_help: str = ""
 
 
 @dataclass
-class Registry(Generic[T]):
-    """Types by name, filled by built-in modules and entry points on first use.
+class Entry(Generic[T, D]):
+    """One registered name.
 
     Attributes:
-        kind: What is registered ("skill", "planner"), for messages.
-        group: The entry-point group third-party packages use.
-        builtin_modules: Modules whose import registers the built-in types.
+        name: The name a spec uses.
+        origin: Who registered it: ``"mosaic_spec.skills.pick (built-in)"`` or the plug-in's
+            distribution and entry point.
+        declaration: What can be read without importing the implementation.
+        implementation: ``"module:attr"`` still to import, or None once ``value`` is set.
+        value: The registered object, once imported.
     """
 
-    kind: str
-    group: str
-    builtin_modules: tuple[str, ...]
-    _types: dict[str, type[T]] = field(default_factory=dict)
-    _origin: dict[str, str] = field(default_factory=dict)
-    _loaded: bool = False
+    name: str
+    origin: str
+    declaration: D
+    implementation: str | None
+    value: T | None
 
-    def register(self, name: str) -> Callable[[type[T]], type[T]]:
-        """Class decorator registering a type under ``name`` (the YAML ``type:`` value)."""
 
-        def decorate(cls: type[T]) -> type[T]:
-            existing = self._types.get(name)
-            if existing is not None and existing is not cls:
-                raise PluginError(f"{self.kind} type '{name}' is registered twice: by "
-                                  f"{self._origin[name]} and by {cls.__module__}")
-            self._types[name] = cls
-            self._origin[name] = cls.__module__
-            return cls
+def _plain(name: str, obj: object) -> tuple[Any, Any, str | None]:
+    return obj, obj, None
+
+
+def _reference(obj: Any) -> str:
+    return f"{obj.__module__}:{obj.__qualname__}"
+
+
+def _import(reference: str) -> Any:
+    module, _, attr = reference.partition(":")
+    found: Any = importlib.import_module(module)
+    for part in filter(None, attr.split(".")):
+        found = getattr(found, part)
+    return found
+
+
+def _entry_point_location(ep: EntryPoint) -> Location | None:
+    """Where an installed distribution declares an entry point: its ``entry_points.txt``."""
+    dist = getattr(ep, "dist", None)
+    files = [f for f in (dist.files or ()) if f.name == "entry_points.txt"] if dist else []
+    if dist is None or not files:
+        return None
+    path = Path(str(dist.locate_file(files[0])))
+    try:
+        lines = path.read_text(encoding="utf-8").splitlines()
+    except OSError:
+        return Location(str(path))
+    group_line = next((i for i, line in enumerate(lines) if line.strip() == f"[{ep.group}]"), -1)
+    for number, line in enumerate(lines[group_line + 1:], start=group_line + 2):
+        if line.split("=")[0].strip() == ep.name:
+            return Location(str(path), number, 1)
+    return Location(str(path))
+
+
+def _describe_failure(exc: BaseException) -> str:
+    text = " ".join(str(exc).split())
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
+
+
+_REGISTRIES: list[Registry[Any, Any]] = []
+"""Every registry made, so that :func:`plugin_errors` reports all groups; a robots registry
+is one ``ROBOTS = Registry("robot", "mosaic_spec.robots", (...))`` line wherever it lives."""
+
+
+class Registry(Generic[T, D]):
+    """Types by name, filled by built-in modules and one entry-point group on first use.
+
+    Args:
+        kind: What is registered ("skill", "planner", "robot"), for messages.
+        group: The entry-point group third-party packages use.
+        builtin_modules: Modules whose import registers the built-in types.
+        declare: Turns a registered object into its declaration, value and implementation
+            reference; raises ``PluginError`` for an object of the wrong kind. The object
+            itself is all three when omitted.
+    """
+
+    def __init__(self, kind: str, group: str, builtin_modules: tuple[str, ...],
+                 declare: Declare = _plain) -> None:
+        self.kind = kind
+        self.group = group
+        self.builtin_modules = builtin_modules
+        self._declare = declare
+        self._entries: dict[str, Entry[T, D]] = {}
+        self._errors: dict[str, PluginError] = {}
+        self._failed: list[EntryPoint] = []
+        self._loaded = False
+        self._origin: str | None = None
+        _REGISTRIES.append(self)
+
+    # -- registering -----------------------------------------------------------------------
+
+    def register(self, name: str) -> Callable[[Any], Any]:
+        """Decorator registering a class (or object) under ``name`` (the YAML name)."""
+
+        def decorate(obj: Any) -> Any:
+            origin = self._origin or f"{getattr(obj, '__module__', '?')} (built-in)"
+            self.add(name, obj, origin)
+            return obj
 
         return decorate
+
+    def add(self, name: str, obj: object, origin: str) -> None:
+        """Register ``obj`` (a declaration or the implementation) under ``name``.
+
+        Raises:
+            PluginError: The name is taken by another object (naming both sources), or the
+                object is not of this registry's kind.
+        """
+        declaration, value, implementation = self._declare(name, obj)
+        existing = self._entries.get(name)
+        if existing is None:
+            self._entries[name] = Entry(name, origin, declaration, implementation, value)
+            return
+        if value is not None and existing.value is None and existing.implementation \
+                == _reference(value):
+            declared = getattr(existing.declaration, "params", None)
+            if declared is not None and getattr(declaration, "params", declared) is not declared:
+                raise PluginError(f"{self.kind} type '{name}': {_reference(value)} uses params "
+                                  f"{declaration.params.__name__}, but {existing.origin} "
+                                  f"declares {declared.__name__}; use the declared model",
+                                  code="bad_plugin")
+            existing.value, existing.implementation = value, None  # its declaration, loaded
+            return
+        if value is not None and existing.value is value:
+            return
+        raise PluginError(f"{self.kind} type '{name}' is registered twice: by {existing.origin} "
+                          f"and by {origin}; the first is kept, so rename the other or "
+                          "uninstall one of them", code="duplicate_plugin")
+
+    @contextmanager
+    def _registering_as(self, origin: str) -> Iterator[None]:
+        previous, self._origin = self._origin, origin
+        try:
+            yield
+        finally:
+            self._origin = previous
+
+    # -- loading ---------------------------------------------------------------------------
 
     def _load(self) -> None:
         if self._loaded:
             return
-        self._loaded = True
+        # A built-in that fails to import is a broken installation: raise, and because
+        # nothing is marked loaded, the next call tries again.
         for module in self.builtin_modules:
             importlib.import_module(module)
         for ep in entry_points(group=self.group):
-            try:
+            self._load_entry_point(ep)
+        self._loaded = True
+
+    def _load_entry_point(self, ep: EntryPoint) -> None:
+        dist = getattr(ep, "dist", None)
+        source = f"{dist.name} {dist.version}" if dist is not None else "an unknown package"
+        origin = f"{source} (entry point {ep.name} = {ep.value})"
+        self._errors.pop(origin, None)
+        try:
+            with self._registering_as(origin):
                 obj = ep.load()
-            except Exception as exc:  # a broken plug-in must not break the built-ins
-                raise PluginError(f"entry point '{ep.name}' ({ep.value}) of group "
-                                  f"{self.group} failed to load: {exc}") from exc
-            if isinstance(obj, type) and ep.name not in self._types:
-                self.register(ep.name)(obj)
-            self._origin.setdefault(ep.name, ep.value)
+                if not isinstance(obj, types.ModuleType):  # a module registers on import
+                    self.add(ep.name, obj, origin)
+        except PluginError as exc:
+            self._errors[origin] = PluginError(exc.message, code=exc.code,
+                                               location=_entry_point_location(ep))
+        except Exception as exc:  # a broken plug-in must not break the built-ins
+            self._failed.append(ep)
+            self._errors[origin] = PluginError(
+                f"the {self.kind} plug-in {origin} of group {self.group} failed to load: "
+                f"{_describe_failure(exc)}; fix it or uninstall {source.split()[0]}",
+                code="broken_plugin", location=_entry_point_location(ep))
+
+    def _retry_failed(self) -> None:
+        """Try the plug-ins that failed to import again (something may have been installed)."""
+        failed, self._failed = self._failed, []
+        for ep in failed:
+            self._load_entry_point(ep)
+
+    @property
+    def errors(self) -> tuple[PluginError, ...]:
+        """Every plug-in of this group that failed to load or clashed, one error each."""
+        self._load()
+        return tuple(self._errors.values())
+
+    # -- looking up ------------------------------------------------------------------------
 
     def names(self) -> list[str]:
         """Every registered name, sorted."""
         self._load()
-        return sorted(self._types)
+        return sorted(self._entries)
 
-    def get(self, name: str) -> type[T]:
-        """The type registered under ``name``.
+    def entry(self, name: str) -> Entry[T, D]:
+        """The entry of ``name``, without importing its implementation.
 
         Raises:
-            PluginError: Naming the valid types, with a did-you-mean.
+            PluginError: Naming the valid types, with a did-you-mean, and the plug-ins that
+                failed to load.
         """
         self._load()
+        if name not in self._entries and self._failed:
+            self._retry_failed()
         try:
-            return self._types[name]
+            return self._entries[name]
         except KeyError:
-            raise PluginError(self.unknown_message(name)) from None
+            raise PluginError(self.unknown_message(name), code=f"unknown_{self.kind}") from None
+
+    def declaration(self, name: str) -> D:
+        """What ``name`` declares (for skills: params, roles, parameter space), light."""
+        return self.entry(name).declaration
+
+    def get(self, name: str) -> T:
+        """The object registered under ``name``, its implementation imported if need be.
+
+        Raises:
+            PluginError: Unknown name, or the implementation does not import.
+        """
+        entry = self.entry(name)
+        if entry.value is None and entry.implementation is not None:
+            reference = entry.implementation
+            try:
+                with self._registering_as(entry.origin):
+                    obj = _import(reference)
+            except Exception as exc:
+                raise PluginError(f"{self.kind} type '{name}' of {entry.origin}: its "
+                                  f"implementation {reference} failed to import: "
+                                  f"{_describe_failure(exc)}", code="broken_plugin") from exc
+            if entry.value is None:  # it was not registered by a decorator on import
+                self.add(name, obj, entry.origin)
+        assert entry.value is not None
+        return entry.value
 
     def unknown_message(self, name: str) -> str:
-        """The message for an unknown name: did-you-mean and the valid names."""
+        """The message for an unknown name: did-you-mean, the valid names, broken plug-ins."""
         self._load()
-        close = difflib.get_close_matches(name, list(self._types), n=1)
+        close = difflib.get_close_matches(name, list(self._entries), n=1)
         hint = f"; did you mean '{close[0]}'?" if close else ""
-        return (f"unknown {self.kind} type '{name}'{hint} Registered {self.kind} types: "
-                f"{', '.join(sorted(self._types)) or '(none)'}")
+        message = (f"unknown {self.kind} type '{name}'{hint} Registered {self.kind} types: "
+                   f"{', '.join(sorted(self._entries)) or '(none)'}")
+        if self._errors:
+            message += (f" ({len(self._errors)} plug-in(s) of {self.group} failed to load and "
+                        f"may be the one: {'; '.join(e.message for e in self._errors.values())})")
+        return message
 
     def origin(self, name: str) -> str:
         """The module or entry point that registered ``name``."""
-        self._load()
-        return self._origin[name]
+        return self.entry(name).origin
 
 
-SKILLS: Registry[Skill[Any]] = Registry(
-    "skill", "mosaic_spec.skills",
-    ("mosaic_spec.skills.pick", "mosaic_spec.skills.transport", "mosaic_spec.skills.rearrange",
-     "mosaic_spec.skills.push"),
-)
+def _declare_skill(name: str, obj: object) -> tuple[Any, Any, str | None]:
+    """A skill type is a :class:`SkillDeclaration`, or a Skill class that declares itself."""
+    if isinstance(obj, SkillDeclaration):
+        return obj, None, obj.implementation
+    params = getattr(obj, "Params", None)
+    roles = getattr(obj, "supported_roles", None)
+    if isinstance(obj, type) and isinstance(params, type) and issubclass(params, BaseModel) \
+            and roles:
+        summary = ((obj.__doc__ or "").strip().splitlines() or [""])[0]
+        return SkillDeclaration(_reference(obj), params, tuple(roles), summary), obj, None
+    raise PluginError(f"skill type '{name}' is {obj!r}, which is neither a SkillDeclaration "
+                      "nor a Skill class with Params and supported_roles",
+                      code="bad_plugin")
+
+
+def _declare_class(name: str, obj: object) -> tuple[Any, Any, str | None]:
+    if not isinstance(obj, type):
+        raise PluginError(f"'{name}' is {obj!r}, not a class", code="bad_plugin")
+    return obj, obj, None
+
+
+SKILLS: Registry[type[Skill[Any]], SkillDeclaration] = Registry(
+    "skill", "mosaic_spec.skills", ("mosaic_spec.skills.declarations",), _declare_skill)
 """Skill types, by the name a library's ``type:`` uses."""
 
-PLANNERS: Registry[Planner[Any]] = Registry(
+PLANNERS: Registry[type[Planner[Any]], type[Planner[Any]]] = Registry(
     "planner", "mosaic_spec.planners",
     ("mosaic_spec.planners.mosaic", "mosaic_spec.planners.roadmap",
      "mosaic_spec.planners.incremental_roadmap", "mosaic_spec.planners.options",
      "mosaic_spec.planners.cem"),
+    _declare_class,
 )
 """Planner types, by the name ``planner.algorithm`` uses."""
 
 
+def plugin_errors() -> list[PluginError]:
+    """The load errors of every registry's plug-ins (each registry loads if it has not)."""
+    return [error for registry in _REGISTRIES for error in registry.errors]
+
+
+def builtin_origin(declaration: SkillDeclaration) -> str:
+    """The origin shown for a built-in declaration: its implementation's module."""
+    return f"{declaration.implementation.partition(':')[0]} (built-in)"
+
+
 def skill_types() -> list[dict[str, Any]]:
     """Every registered skill type, sorted: its ``type``, ``roles``, ``origin`` (the module or
-    entry point that registered it) and ``summary`` (its docstring's first line).
-
-    Raises:
-        PluginError: If a plug-in fails to load.
+    entry point that registered it) and ``summary``; read from declarations, so no skill is
+    imported.
     """
     rows: list[dict[str, Any]] = []
     for name in SKILLS.names():
-        cls = SKILLS.get(name)
-        rows.append({"type": name, "roles": list(cls.supported_roles),
-                     "origin": SKILLS.origin(name),
-                     "summary": ((cls.__doc__ or "").strip().splitlines() or [""])[0]})
+        entry = SKILLS.entry(name)
+        rows.append({"type": name, "roles": list(entry.declaration.roles),
+                     "origin": entry.origin, "summary": entry.declaration.summary})
     return rows

@@ -52,12 +52,17 @@ class ValidationReport:
 
 
 def collect_task_files(paths: Iterable[Path]) -> list[Path]:
-    """The files named, and every ``*.yaml``, ``*.yml`` and ``*.yaml.j2`` under folders named."""
+    """The files named, and every ``*.yaml``, ``*.yml`` and ``*.yaml.j2`` under folders named.
+
+    Hidden files and folders (``.pre-commit-config.yaml``, ``.github/``) are skipped: they
+    hold tool configuration, not tasks.
+    """
     files: list[Path] = []
     for path in paths:
         if path.is_dir():
             found = [p for p in sorted(path.rglob("*"))
-                     if p.is_file() and p.name.endswith((".yaml", ".yml", ".yaml.j2"))]
+                     if p.is_file() and p.name.endswith((".yaml", ".yml", ".yaml.j2"))
+                     and not any(part.startswith(".") for part in p.relative_to(path).parts)]
             files.extend(found)
         else:
             files.append(path)
@@ -90,28 +95,27 @@ def validate_skills(loaded: LoadedTask) -> list[Issue]:
     library = loaded.task.library()
     for name, spec in library.skills.items():
         base = ("skills", "skills", name)
-        try:
-            cls: Any = SKILLS.get(spec.type)
+        try:  # the declaration, not the class: no Drake for --no-scene
+            declared = SKILLS.declaration(spec.type)
         except MosaicError:
             issues.append(Issue("unknown_skill_type", SKILLS.unknown_message(spec.type),
                                 key_path=(*base, "type")))
             continue
         for i, role in enumerate(spec.roles):
-            if role not in cls.supported_roles:
+            if role not in declared.roles:
                 issues.append(Issue("unsupported_role",
                                     f"skill '{name}' ({spec.type}) cannot be a {role}; it "
-                                    f"supports: {', '.join(cls.supported_roles)}",
+                                    f"supports: {', '.join(declared.roles)}",
                                     key_path=(*base, "roles", i)))
-        try:
-            cls.Params.model_validate(spec.params)
-        except ValidationError as exc:
-            for err in exc.errors():
-                loc = tuple(err["loc"])
-                issues.append(Issue("invalid_params",
-                                    f"skills.{name}.params{'.' if loc else ''}"
-                                    f"{'.'.join(str(p) for p in loc)}: {err['msg']}",
-                                    key_path=(*base, "params", *loc)))
     return issues
+
+
+def validate_skill_params(loaded: LoadedTask, geometry: TaskGeometry) -> list[Issue]:
+    """Every skill's params: unknown keys and bad values (did-you-mean), and every object,
+    fixture and region they name checked against the scene (``spec/skill_refs.py``)."""
+    from mosaic_spec.spec.skill_refs import validate_library_params
+
+    return validate_library_params(loaded, geometry)
 
 
 def validate_planner(loaded: LoadedTask) -> list[Issue]:
@@ -141,7 +145,9 @@ def validate_task(loaded: LoadedTask, *, scene_checks: bool = True,
         compile_condition(loaded.task.goal, geometry)
     except SpecError as exc:
         return _located(loaded, exc.issues)
-    issues = validate_skills(loaded) + validate_planner(loaded)
+    issues = validate_skills(loaded) + validate_skill_params(loaded, geometry)
+    issues += validate_planner(loaded)
+    issues += validate_plugins_and_checkpoints(loaded, load=scene_checks)
     if scene_checks:
         t0 = time.perf_counter()
         from mosaic_spec.scene.checks import (
@@ -199,3 +205,19 @@ def _issue_of(error: MosaicError, path: Path) -> Issue:
 def validate_paths(paths: Iterable[Path], **options: Any) -> list[ValidationReport]:
     """Validate every task and library file named or found under the folders named."""
     return [validate_file(p, **options) for p in collect_task_files(paths)]
+
+
+def validate_plugins_and_checkpoints(loaded: LoadedTask, *, load: bool) -> list[Issue]:
+    """Broken or clashing plug-ins (located at their entry point), and every checkpoint.
+
+    Args:
+        loaded: The task.
+        load: Also load each checkpoint as its skill would (torch, and the skill's package);
+            without it only its existence and place are checked.
+    """
+    from mosaic_spec.registry import plugin_errors
+    from mosaic_spec.skills.checkpoints import checkpoint_issues
+
+    issues = [Issue(e.code, e.message, e.location or Location(str(loaded.source)))
+              for e in plugin_errors()]
+    return issues + checkpoint_issues(loaded, load=load)

@@ -1,4 +1,4 @@
-# yaml-language-server: $schema=../schemas/task.schema.json
+# yaml-language-server: $schema=../mosaic_spec/data/schemas/task.schema.json
 mosaic: 1
 name: plate_transport
 description: >
@@ -45,7 +45,7 @@ goal:
     - object_in_region: {object: plate, region: bin_interior}
     - not: {grasped: {object: plate}}
 
-skills: ../skills/tabletop.yaml
+skills: pkg:mosaic-spec/data/skills/tabletop.yaml
 
 planner:
   algorithm: mosaic

@@ -1,4 +1,4 @@
-# yaml-language-server: $schema=../schemas/task.schema.json
+# yaml-language-server: $schema=../mosaic_spec/data/schemas/task.schema.json
 extends: plate_transport.yaml
 name: plate_transport_clutter
 description: >

@@ -20,6 +20,8 @@ BROKEN = sorted(
 )
 
 runner = CliRunner()
+SCHEMAS = REPO / "mosaic_spec" / "data" / "schemas"
+HEADER_SCHEMA = "../mosaic_spec/data/schemas/task.schema.json"
 
 
 def _expectation(path: Path) -> tuple[str, int, int]:
@@ -54,7 +56,7 @@ def test_validate_reports_one_located_line_and_exits_1(path: Path):
 
 
 def test_the_shipped_tasks_and_libraries_are_valid():
-    result = runner.invoke(app, ["validate", str(TASKS), str(REPO / "skills")])
+    result = runner.invoke(app, ["validate", str(TASKS), str(SCHEMAS.parent / "skills")])
     assert result.exit_code == 0, result.output
 
 
@@ -64,7 +66,7 @@ def test_usage_errors_exit_2(tmp_path: Path):
 
 
 def test_committed_schemas_are_in_sync():
-    result = runner.invoke(app, ["schema", "--check", "--out", str(REPO / "schemas"),
+    result = runner.invoke(app, ["schema", "--check", "--out", str(SCHEMAS),
                                  "--reference", str(REPO / "docs" / "spec-reference.md")])
     assert result.exit_code == 0, result.output
 
@@ -72,7 +74,7 @@ def test_committed_schemas_are_in_sync():
 def test_shipped_tasks_name_their_schema():
     for task in TASKS.glob("*.yaml"):
         first = task.read_text().splitlines()[0]
-        assert first == "# yaml-language-server: $schema=../schemas/task.schema.json", task
+        assert first == f"# yaml-language-server: $schema={HEADER_SCHEMA}", task
 
 
 def test_show_prints_the_compiled_scene_and_its_timing():
@@ -88,6 +90,6 @@ def test_check_jsonschema_accepts_the_shipped_tasks():
 
     tasks = sorted(str(p) for p in TASKS.glob("*.yaml"))
     cmd = [sys.executable, "-m", "check_jsonschema", "--schemafile",
-           str(REPO / "schemas" / "task.schema.json"), *tasks]
+           str(SCHEMAS / "task.schema.json"), *tasks]
     done = subprocess.run(cmd, capture_output=True, text=True)
     assert done.returncode == 0, done.stdout + done.stderr

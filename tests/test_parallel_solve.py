@@ -19,7 +19,7 @@ SCENARIO_A = TaskRef.of(TASKS / "plate_transport.yaml")
 UNSOLVABLE = TaskRef.of(REPO / "tests" / "data" / "unsolvable.yaml")
 # The evaluation budget binds, not the time limit, so that no outcome depends on how
 # loaded the machine is.
-BUDGET = SolveSettings(seed=3, time_limit_s=900.0, max_evaluations=14, workers=2)
+BUDGET = SolveSettings(seed=3, time_limit_s=900.0, max_evaluations=8, workers=2)
 
 
 def fingerprint(result: PlanResult) -> tuple:
@@ -37,7 +37,7 @@ def solve_with(settings: SolveSettings, ref: TaskRef = SCENARIO_A) -> PlanResult
 
 def test_two_workers_give_the_same_plan_twice():
     first, second = solve_with(BUDGET), solve_with(BUDGET)
-    assert first.stats.evaluations == second.stats.evaluations <= 14
+    assert first.stats.evaluations == second.stats.evaluations <= 8
     assert fingerprint(first) == fingerprint(second)
 
 

@@ -30,7 +30,7 @@ LAYERS = [
     {"motion"},
     {"skills"},
     {"planners"},
-    {"validation", "runtime"},
+    {"validation", "runtime", "scaffold"},
     {"bench", "viz"},
     {"cli"},
 ]

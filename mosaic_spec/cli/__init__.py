@@ -7,7 +7,8 @@ the commands that need them, so ``--help`` stays fast.
 
 One module per command group:
 
-* :mod:`~mosaic_spec.cli.spec`: ``validate``, ``schema``, ``show``, ``render``;
+* :mod:`~mosaic_spec.cli.spec`: ``validate``, ``template``, ``schema``, ``show``, ``render``;
+* :mod:`~mosaic_spec.cli.scaffold`: ``init``;
 * :mod:`~mosaic_spec.cli.solve`: ``solve``, ``verify``, ``replay``;
 * :mod:`~mosaic_spec.cli.bench`: ``bench``;
 * :mod:`~mosaic_spec.cli.skills`: ``skills list``, ``skills bench``;
@@ -18,10 +19,11 @@ One module per command group:
 from __future__ import annotations
 
 import sys
+from typing import Annotated
 
 import typer
 
-from mosaic_spec.cli import bench, learn, skills, solve, spec
+from mosaic_spec.cli import bench, learn, scaffold, skills, solve, spec
 from mosaic_spec.cli._common import fail, say
 from mosaic_spec.errors import MosaicError
 
@@ -34,10 +36,32 @@ app = typer.Typer(
     pretty_exceptions_enable=False,
     add_completion=False,
 )
-for command in (spec.validate, spec.schema, spec.show, spec.render,
-                solve.solve, solve.verify, solve.replay, bench.bench):
+for command in (spec.validate, spec.template, spec.schema, spec.show, spec.render,
+                solve.solve, solve.verify, solve.replay, bench.bench, scaffold.init):
     app.command()(command)
 app.add_typer(skills.app, name="skills")
+
+
+def _version(show: bool) -> None:
+    if show:
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            number = version("mosaic-spec")
+        except PackageNotFoundError:  # run from a source tree that was never installed
+            number = "unknown (not installed)"
+        say(f"mosaic-spec {number}")
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _main(
+    show_version: Annotated[bool, typer.Option(
+        "--version", callback=_version, is_eager=True,
+        help="Print the installed mosaic-spec version and exit.")] = False,
+) -> None:
+    """Skill-centric manipulation planning (MOSAIC) from YAML task specs, on Drake physics."""
+
 app.add_typer(learn.train_app, name="train")
 app.add_typer(learn.eval_app, name="eval")
 

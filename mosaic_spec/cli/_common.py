@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import sys
 from enum import StrEnum
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
@@ -19,9 +20,11 @@ __all__ = [
     "AllowOutside",
     "FormatOption",
     "OutputFormat",
+    "ParamsOption",
     "SetOption",
     "err",
     "fail",
+    "github_annotation",
     "load",
     "out",
     "print_json",
@@ -36,22 +39,30 @@ err = Console(stderr=True, highlight=False, soft_wrap=True)
 
 
 class OutputFormat(StrEnum):
-    """How results are printed."""
+    """How results are printed: for people, for programs, or as GitHub Actions annotations."""
 
     text = "text"
     json = "json"
+    github = "github"
 
 
 SetOption = Annotated[
     list[str] | None,
-    typer.Option("--set", help="Template variable for *.yaml.j2 task families, as key=value."),
+    typer.Option("--set", help="Template variable for *.yaml.j2 task families, as key=value; "
+                 "the value is YAML, so lists and mappings work: --set 'sizes=[0.1, 0.2]'."),
+]
+ParamsOption = Annotated[
+    Path | None,
+    typer.Option("--params", help="YAML file of template variables (a mapping); --set "
+                 "overrides it."),
 ]
 AllowOutside = Annotated[
     bool,
     typer.Option("--allow-outside", help="Allow files outside the task library's root."),
 ]
 FormatOption = Annotated[
-    OutputFormat, typer.Option("--format", help="text for people, json for CI.")
+    OutputFormat, typer.Option("--format", help="text for people; json for programs (never "
+                               "coloured); github for GitHub Actions annotations.")
 ]
 
 
@@ -61,8 +72,35 @@ def say(text: str, *, error: bool = False) -> None:
 
 
 def print_json(data: Any) -> None:
-    """Print ``data`` as JSON to stdout."""
-    out.print_json(json.dumps(data))
+    """Print ``data`` as indented JSON to stdout, never coloured.
+
+    Rich colours JSON whenever ``FORCE_COLOR`` is set (as many CI systems set it), and the
+    escape codes make it unparsable; so this writes plain text, whatever the environment.
+    """
+    sys.stdout.write(json.dumps(data, indent=2) + "\n")
+    sys.stdout.flush()
+
+
+def _escape_github(text: str, *, property_value: bool = False) -> str:
+    """GitHub's workflow-command escaping: %, CR and LF always, ``:`` and ``,`` in properties."""
+    text = text.replace("%", "%25").replace("\r", "%0D").replace("\n", "%0A")
+    if property_value:
+        text = text.replace(":", "%3A").replace(",", "%2C")
+    return text
+
+
+def github_annotation(message: str, file: str | None = None, line: int | None = None,
+                      column: int | None = None, *, level: str = "error") -> str:
+    """One GitHub Actions annotation: ``::error file=F,line=L,col=C::message``."""
+    fields = []
+    if file:
+        fields.append(f"file={_escape_github(file, property_value=True)}")
+    if line:
+        fields.append(f"line={line}")
+    if line and column:
+        fields.append(f"col={column}")
+    properties = (" " + ",".join(fields)) if fields else ""
+    return f"::{level}{properties}::{_escape_github(message)}"
 
 
 def fail(error: MosaicError, code: int = 1) -> typer.Exit:
@@ -72,15 +110,17 @@ def fail(error: MosaicError, code: int = 1) -> typer.Exit:
     return typer.Exit(code)
 
 
-def variables(items: list[str] | None) -> dict[str, str]:
-    """The ``--set key=value`` options as a mapping.
+def variables(items: list[str] | None, params: Path | None = None) -> dict[str, str]:
+    """The template variables: a ``--params`` file, then the ``--set key=value`` options.
 
     Raises:
-        SpecError: If an item is not ``key=value``.
+        SpecError: If an item is not ``key=value``, or the params file is not a mapping.
     """
-    from mosaic_spec.spec.loader import parse_set_options
+    from mosaic_spec.spec.loader import load_params_file, parse_set_options
 
-    return parse_set_options(items or [])
+    values = load_params_file(params) if params is not None else {}
+    values.update(parse_set_options(items or []))
+    return values
 
 
 def load(task: Path, items: list[str] | None, allow_outside: bool) -> LoadedTask:

@@ -74,7 +74,7 @@ def train_push_command(
         "out/push_data"),
     checkpoint: Annotated[Path, typer.Option(
         help="Checkpoint to write; its metadata goes beside it as .json.")] = Path(
-        "skills/push_policy.pt"),
+        "mosaic_spec/data/skills/push_policy.pt"),
     task: Annotated[Path, typer.Option(help="Task whose scene the demonstrations use.")] = Path(
         "tasks/plate_transport.yaml"),
     eval_pairs: Annotated[int, typer.Option(help="Closed-loop pushes on held-out pairs after "
@@ -121,7 +121,7 @@ def eval_push_command(
     policy: Annotated[PushPolicy, typer.Option(help="The learned policy or the scripted "
                                                "expert.")] = PushPolicy.diffusion,
     checkpoint: Annotated[Path, typer.Option(help="The diffusion policy's checkpoint.")] = Path(
-        "skills/push_policy.pt"),
+        "mosaic_spec/data/skills/push_policy.pt"),
     task: Annotated[Path, typer.Option(help="Task whose scene is used.")] = Path(
         "tasks/plate_transport.yaml"),
     approach: Annotated[bool, typer.Option(

@@ -14,9 +14,11 @@ from mosaic_spec.cli._common import (
     SetOption,
     err,
     fail,
+    github_annotation,
     load,
     out,
     print_json,
+    say,
     variables,
 )
 from mosaic_spec.errors import MosaicError
@@ -26,24 +28,64 @@ __all__ = ["app", "skills_bench", "skills_list"]
 app = typer.Typer(help="Inspect and benchmark skills.", no_args_is_help=True)
 
 
+ParamsOption = Annotated[bool, typer.Option(
+    "--params", help="Also document every type's parameters: name, type, unit, default, "
+                     "meaning (from its Params model).")]
+
+
 @app.command("list")
-def skills_list(output: FormatOption = OutputFormat.text) -> None:
-    """List the registered skill types, their roles and where they come from."""
-    from mosaic_spec.registry import skill_types
+def skills_list(output: FormatOption = OutputFormat.text, params: ParamsOption = False) -> None:
+    """List the registered skill types, their roles and where they come from.
+
+    Plug-ins that fail to load are named one per line (stderr), and the exit code is 1;
+    the types that did load are listed all the same.
+    """
+    from mosaic_spec.registry import SKILLS, skill_types
 
     try:
         rows = skill_types()
     except MosaicError as exc:
         raise fail(exc) from None
+    if params:
+        _add_params(rows)
+    broken = SKILLS.errors
     if output is OutputFormat.json:
-        print_json(rows)
-        return
+        print_json({"skills": rows, "errors": [{"code": e.code, "message": e.message}
+                                               for e in broken]})
+        raise typer.Exit(1 if broken else 0)
+    for error in broken:
+        say(error.message if output is OutputFormat.text else github_annotation(error.message),
+            error=output is OutputFormat.text)
+    if output is OutputFormat.github:
+        raise typer.Exit(1 if broken else 0)
     from rich.table import Table
 
     table = Table("type", "roles", "from", "summary")
     for row in rows:
         table.add_row(str(row["type"]), ", ".join(row["roles"]), str(row["origin"]),
                       str(row["summary"]))
+    out.print(table)
+    for row in rows if params else ():
+        _print_params(row)
+    raise typer.Exit(1 if broken else 0)
+
+
+def _add_params(rows: list[dict[str, Any]]) -> None:
+    """Each row's parameter documentation, from its declared ``Params`` model."""
+    from mosaic_spec.registry import SKILLS
+    from mosaic_spec.spec.skill_refs import param_rows
+
+    for row in rows:
+        row["params"] = param_rows(SKILLS.declaration(str(row["type"])).params)
+
+
+def _print_params(row: dict[str, Any]) -> None:
+    from rich.table import Table
+
+    table = Table("param", "type", "unit", "default", "meaning",
+                  title=f"{row['type']} params", title_justify="left")
+    for p in row["params"]:
+        table.add_row(p["name"], p["type"], p["unit"], p["default"], p["meaning"])
     out.print(table)
 
 
@@ -66,10 +108,12 @@ def skills_bench(
 
     from mosaic_spec.bench.skills import bench_task_skills
     from mosaic_spec.runtime.task import TaskRef
+    from mosaic_spec.skills.checkpoints import check_checkpoints
 
-    load(task, set_, allow_outside)  # errors name the task as given, not its absolute path
+    loaded = load(task, set_, allow_outside)  # errors name the task as given
     jobs: list[TaskID] = []
     try:
+        check_checkpoints(loaded)
         with Progress(console=err, transient=True) as bar:
             rows = bench_task_skills(
                 TaskRef.of(task, variables(set_), allow_outside), samples, seed,

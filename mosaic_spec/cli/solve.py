@@ -103,9 +103,13 @@ def solve(
         if live is not None:
             live.stop()
     out.parent.mkdir(parents=True, exist_ok=True)
+    described = loaded.robot.description if loaded.robot is not None else None
     plan = plan_file_from(result, task_path=task, task_name=loaded.task.name,
                           planner=used["planner"], seed=used["seed"], variables=values,
-                          relative_to=out.parent)
+                          relative_to=out.parent,
+                          robot=described.name if described else None,
+                          joints=[*described.arm_joints, *described.gripper.joints]
+                          if described else None)
     out.write_text(plan.model_dump_json(indent=1), encoding="utf-8")
     stats = result.stats
     for line in stats.failure_summary():

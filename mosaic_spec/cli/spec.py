@@ -1,10 +1,11 @@
-"""``mosaic validate``, ``schema``, ``show`` and ``render``: the spec and its scene."""
+"""``mosaic validate``, ``template``, ``schema``, ``show``, ``render``: the spec and its scene."""
 
 from __future__ import annotations
 
+import sys
 import time
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 
@@ -12,8 +13,10 @@ from mosaic_spec.cli._common import (
     AllowOutside,
     FormatOption,
     OutputFormat,
+    ParamsOption,
     SetOption,
     fail,
+    github_annotation,
     load,
     print_json,
     say,
@@ -21,19 +24,25 @@ from mosaic_spec.cli._common import (
 )
 from mosaic_spec.errors import MosaicError
 
-__all__ = ["render", "schema", "show", "validate"]
+__all__ = ["render", "render_reports", "schema", "show", "template", "validate"]
 
 
 def validate(
     paths: Annotated[list[Path], typer.Argument(help="Task or library files, or folders.")],
     set_: SetOption = None,
+    params: ParamsOption = None,
     allow_outside: AllowOutside = False,
     output: FormatOption = OutputFormat.text,
     no_scene: Annotated[
-        bool, typer.Option("--no-scene", help="Only the schema checks; skip Drake.")
+        bool, typer.Option("--no-scene", help="Only the schema, registry and params checks; "
+                           "import neither Drake nor torch.")
     ] = False,
 ) -> None:
-    """Check task and skill-library files: schema first, then the compiled scene."""
+    """Check task and skill-library files: schema first, then the compiled scene.
+
+    Templates (*.yaml.j2) render with --params and --set, or with their own defaults
+    ({{ n | default(3) }}); plain tasks ignore both, so one run checks a mixed folder.
+    """
     from mosaic_spec.validation import collect_task_files, validate_file
 
     missing = [p for p in paths if not p.exists()]
@@ -41,26 +50,58 @@ def validate(
         say(f"no such file or folder: {', '.join(map(str, missing))}", error=True)
         raise typer.Exit(2)
     try:
-        values = variables(set_)
+        values = variables(set_, params)
     except MosaicError as exc:
         raise fail(exc, 2) from None
     files = collect_task_files(paths)
     if not files:
         say("no *.yaml, *.yml or *.yaml.j2 files found", error=True)
         raise typer.Exit(2)
-    reports = [validate_file(f, variables=values, allow_outside=allow_outside,
-                             scene_checks=not no_scene) for f in files]
+    # Variables go to templates only when several files are checked: a plain task in a
+    # mixed folder would otherwise fail with "--set given, but the task is no template".
+    several = len(files) > 1
+    reports = [validate_file(f, variables=values if not several or f.name.endswith(".j2")
+                             else {}, allow_outside=allow_outside, scene_checks=not no_scene)
+               for f in files]
+    render_reports(reports, output)
+    raise typer.Exit(0 if all(r.ok for r in reports) else 1)
+
+
+def render_reports(reports: list[Any], output: OutputFormat) -> None:
+    """Print validation reports as text, JSON or GitHub annotations."""
     if output is OutputFormat.json:
         print_json({"ok": all(r.ok for r in reports), "files": [r.to_json() for r in reports]})
-    else:
-        for report in reports:
-            if report.ok:
-                say(f"ok       {report.path} ({report.kind})")
-            for issue in report.issues:
+        return
+    for report in reports:
+        if report.ok and output is OutputFormat.text:
+            say(f"ok       {report.path} ({report.kind})")
+        for issue in report.issues:
+            if output is OutputFormat.github:
+                where = issue.location
+                say(github_annotation(f"{issue.message} [{issue.code}]",
+                                      where.file if where else str(report.path),
+                                      where.line if where else None,
+                                      where.column if where else None))
+            else:
                 say(str(issue), error=True)
-        bad = sum(not r.ok for r in reports)
-        say(f"{len(reports) - bad} valid, {bad} invalid", error=bool(bad))
-    raise typer.Exit(0 if all(r.ok for r in reports) else 1)
+    bad = sum(not r.ok for r in reports)
+    say(f"{len(reports) - bad} valid, {bad} invalid", error=bool(bad) or
+        output is OutputFormat.github)
+
+
+def template(
+    task: Annotated[Path, typer.Argument(help="A task family (*.yaml.j2).")],
+    set_: SetOption = None,
+    params: ParamsOption = None,
+) -> None:
+    """Print a task family rendered with --params, --set and its defaults, as YAML."""
+    from mosaic_spec.spec.loader import render_task_template
+
+    try:
+        text = render_task_template(task, variables(set_, params))
+    except MosaicError as exc:
+        raise fail(exc) from None
+    sys.stdout.write(text if text.endswith("\n") else text + "\n")
 
 
 def schema(
@@ -96,14 +137,28 @@ def schema(
 
 
 def show(
-    task: Annotated[Path, typer.Argument(help="A task file.")],
+    task: Annotated[Path | None, typer.Argument(help="A task file.")] = None,
     set_: SetOption = None,
     allow_outside: AllowOutside = False,
     timing: Annotated[
         bool, typer.Option("--timing", help="Print how long loading and compiling take.")
     ] = False,
+    models: Annotated[
+        bool, typer.Option("--models", help="List the registered robots instead.")
+    ] = False,
 ) -> None:
-    """Print the compiled scene: bodies, joints, objects, regions and the goal."""
+    """Print the compiled scene (bodies, joints, objects, regions, the goal), or the robots."""
+    if models:
+        from mosaic_spec.spec.robots import describe_registered_robots
+
+        try:
+            say(describe_registered_robots())
+        except MosaicError as exc:
+            raise fail(exc) from None
+        return
+    if task is None:
+        say("give a task file, or --models to list the registered robots", error=True)
+        raise typer.Exit(2)
     t_start = time.perf_counter()
     loaded = load(task, set_, allow_outside)
     t_loaded = time.perf_counter()

@@ -47,8 +47,10 @@ class PlanningPlant:
         robot = self.parts.robot
         plant, inst = self.plant, self.parts.robot_instance
         q = np.zeros(plant.num_positions())
-        for name, value in zip((*robot.arm_joints, *robot.gripper_joints),
-                               np.concatenate([q_arm, q_gripper]), strict=True):
+        q_command = np.concatenate([q_arm, q_gripper])
+        named = dict(zip(robot.joint_names, q_command, strict=True))
+        named.update(robot.coupled_positions(q_command))
+        for name, value in named.items():
             q[plant.GetJointByName(name, inst).position_start()] = value
         return q
 

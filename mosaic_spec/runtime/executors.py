@@ -26,7 +26,7 @@ from typing import Any, Generic, Protocol, TypeVar
 
 from mosaic_spec.runtime.task import TaskRef, open_task
 
-__all__ = ["Executor", "InlineExecutor", "Pending", "ProcessExecutor"]
+__all__ = ["Executor", "InlineExecutor", "Pending", "ProcessExecutor", "retry_or_give_up"]
 
 _log = logging.getLogger(__name__)
 
@@ -137,6 +137,17 @@ class Executor(abc.ABC):
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def retry_or_give_up(index: int, item: T, lost: int, retries: int,
+                     queue: list[tuple[int, T]], on_lost: Callable[[T, str], R],
+                     why: str) -> tuple[int, R] | None:
+    """After an item's worker died: put it back in the queue while it has retries left
+    (``lost`` counts its losses), else the ``(index, on_lost(...))`` pair to yield for it."""
+    if lost > retries:
+        return index, on_lost(item, f"{why}; lost {lost} times")
+    queue.append((index, item))
+    return None
 
 
 class InlineExecutor(Executor):
@@ -258,12 +269,11 @@ class ProcessExecutor(Executor):
                         broken = True
                         suspects.add(index)
                         lost[index] = lost.get(index, 0) + int(alone)
-                        if lost[index] > retries:
+                        given_up = retry_or_give_up(index, item, lost[index], retries, queue,
+                                                    on_lost, f"its worker process died ({exc})")
+                        if given_up is not None:
                             suspects.discard(index)
-                            yield index, on_lost(item, f"its worker process died "
-                                                       f"{lost[index]} times ({exc})")
-                        else:
-                            queue.append((index, item))
+                            yield given_up
                         continue
                     suspects.discard(index)
                     yield index, result

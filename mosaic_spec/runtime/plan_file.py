@@ -120,12 +120,20 @@ class PlanFile(_Record):
     error: dict[str, Any] | None = None
     """Why the solve was stopped early, if it was: the skill, its params, the exception,
     where it was raised, how often, and the traceback."""
+    robot: str | None = None
+    """Name of the robot the plan is for (its description's `name`)."""
+    joints: list[str] = []
+    """The joint of each entry of a command vector, in order: the arm joints (radians, or
+    metres for a prismatic joint), then the jaw joints (metres from the centre). A
+    controller reads each step's `trajectory` (knot times `t`, seconds) by these names."""
 
 
 def plan_file_from(result: PlanResult, *, task_path: Path, task_name: str, planner: str, seed: int,
                    variables: dict[str, str] | None = None,
-                   relative_to: Path | None = None) -> PlanFile:
-    """Build the file record of a ``PlanResult``."""
+                   relative_to: Path | None = None, robot: str | None = None,
+                   joints: list[str] | None = None) -> PlanFile:
+    """Build the file record of a ``PlanResult``; ``robot`` and ``joints`` name the robot
+    and the joint of each command entry."""
     task = str(Path(task_path).resolve())
     if relative_to is not None:
         task = os.path.relpath(task, relative_to.resolve())
@@ -150,7 +158,7 @@ def plan_file_from(result: PlanResult, *, task_path: Path, task_name: str, plann
                     interrupted=result.interrupted,
                     cost=float(result.cost) if result.solved else None, steps=steps,
                     verification=verification, stats=result.stats.to_json(), graph=graph,
-                    error=result.error)
+                    error=result.error, robot=robot, joints=list(joints or []))
 
 
 def load_plan(path: Path) -> PlanFile:

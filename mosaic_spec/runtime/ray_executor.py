@@ -18,7 +18,7 @@ from collections.abc import Callable, Iterable, Iterator, Sequence
 from typing import Any, Generic, TypeVar
 
 from mosaic_spec.errors import PluginError
-from mosaic_spec.runtime.executors import Executor, Pending
+from mosaic_spec.runtime.executors import Executor, Pending, retry_or_give_up
 from mosaic_spec.runtime.task import TaskRef, open_task
 
 __all__ = ["RayExecutor"]
@@ -145,11 +145,10 @@ class RayExecutor(Executor):
                             raise
                         idle.append(self._replace(actor))
                         lost[index] = lost.get(index, 0) + 1
-                        if lost[index] > retries:
-                            yield index, on_lost(item, f"its Ray actor died {lost[index]} "
-                                                       f"times ({exc})")
-                        else:
-                            queue.append((index, item))
+                        given_up = retry_or_give_up(index, item, lost[index], retries, queue,
+                                                    on_lost, f"its Ray actor died ({exc})")
+                        if given_up is not None:
+                            yield given_up
                         continue
                     idle.append(actor)
                     yield index, result

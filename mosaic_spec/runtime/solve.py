@@ -22,6 +22,7 @@ from mosaic_spec.runtime.evaluator import TaskEvaluator, verify_steps
 from mosaic_spec.runtime.executors import Executor, InlineExecutor, ProcessExecutor
 from mosaic_spec.runtime.plan_file import PlanFile, load_plan, plan_steps
 from mosaic_spec.runtime.task import CompiledTask, TaskRef, open_task
+from mosaic_spec.skills.checkpoints import check_checkpoints
 from mosaic_spec.verification import Verification
 
 __all__ = ["SolveSettings", "make_executor", "make_planner", "solve", "task_of_plan",
@@ -94,8 +95,11 @@ def solve(ref: TaskRef, settings: SolveSettings = SolveSettings(),
     Raises:
         SpecError: If the task or the planner options are invalid.
         PluginError: If the planner is not registered.
+        CheckpointError: If a skill's checkpoint is missing or cannot be loaded.
     """
     task = open_task(ref)
+    # A bad checkpoint fails every skill call that loads it; refuse it once, up front.
+    check_checkpoints(task.loaded)
     config = task.loaded.task.planner
     name = settings.planner or config.algorithm
     planner = make_planner(task, name)

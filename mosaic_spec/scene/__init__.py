@@ -2,8 +2,9 @@
 
 * :mod:`~mosaic_spec.scene.compiler`: the simulation diagram (plant, scene graph,
   joint command sources) and the planning plants of motion queries;
-* :mod:`~mosaic_spec.scene.robots`: the shipped robot models and their measured
-  gains;
+* :mod:`~mosaic_spec.scene.robots`: the compiled robot (``RobotModel``): names checked
+  against its model, gains, reach and jaw geometry;
+* :mod:`~mosaic_spec.scene.meshes`: meshes Drake cannot read, converted to OBJ and cached;
 * :mod:`~mosaic_spec.scene.checks`: start penetration, joint limits, objects at rest;
 * :mod:`~mosaic_spec.scene.describe`: a text summary of a compiled scene.
 
@@ -18,6 +19,7 @@ from typing import TYPE_CHECKING
 from mosaic_spec._lazy import lazy_getattr
 
 if TYPE_CHECKING:
+    from mosaic_spec.scene._robot_plant import get_model
     from mosaic_spec.scene.checks import (
         SceneChecks,
         check_home_configuration,
@@ -34,7 +36,7 @@ if TYPE_CHECKING:
         rigid_transform_to_pose,
     )
     from mosaic_spec.scene.describe import describe_scene
-    from mosaic_spec.scene.robots import MODELS_DIR, RobotModel, get_model, shipped_models
+    from mosaic_spec.scene.robots import MODELS_DIR, RobotModel, shipped_models
 
 _HOME_OF = {
     "CompiledScene": "mosaic_spec.scene.compiler",
@@ -46,7 +48,7 @@ _HOME_OF = {
     "rigid_transform_to_pose": "mosaic_spec.scene.compiler",
     "MODELS_DIR": "mosaic_spec.scene.robots",
     "RobotModel": "mosaic_spec.scene.robots",
-    "get_model": "mosaic_spec.scene.robots",
+    "get_model": "mosaic_spec.scene._robot_plant",
     "shipped_models": "mosaic_spec.scene.robots",
     "SceneChecks": "mosaic_spec.scene.checks",
     "check_home_configuration": "mosaic_spec.scene.checks",

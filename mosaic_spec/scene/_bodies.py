@@ -23,8 +23,10 @@ from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
 from pydrake.multibody.tree import RigidBody, RotationalInertia, SpatialInertia, UnitInertia
 
 from mosaic_spec.errors import SceneError
+from mosaic_spec.scene.meshes import drake_mesh
 from mosaic_spec.spec.loader import LoadedTask
 from mosaic_spec.spec.models import Body, ObjectSpec, PhysicsConfig
+from mosaic_spec.spec.robots import resolve_in_task
 
 __all__ = ["proximity", "register_body", "shape_of", "spatial_inertia", "support_spheres"]
 
@@ -59,8 +61,14 @@ def shape_of(body: Body, source: LoadedTask | None,
     if source is None:
         raise SceneError(f"mesh {body.mesh.file!r} needs the task's source to resolve",
                          code="mesh_needs_source")
-    path = source.resolve(body.mesh.file, key_path=(*key_path, "mesh", "file"))
-    return [(RigidTransform(), Convex(str(path), body.mesh.scale))]
+    mesh_key = (*key_path, "mesh", "file")
+    where = source.locate(mesh_key)
+    named = body.mesh.file
+    path = resolve_in_task(named, packages=source.packages,
+                           resolve_relative=lambda: source.resolve(named, key_path=mesh_key),
+                           what="mesh file", location=where, key_path=mesh_key)
+    # Drake reads OBJ, glTF and VTK only; anything else trimesh reads is converted once.
+    return [(RigidTransform(), Convex(str(drake_mesh(path, location=where)), body.mesh.scale))]
 
 
 

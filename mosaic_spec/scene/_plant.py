@@ -11,7 +11,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
-import yaml
 from pydrake.geometry import (
     CollisionFilterDeclaration,
     GeometryId,
@@ -22,18 +21,20 @@ from pydrake.geometry import (
 from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import LoadModelDirectivesFromString, Parser, ProcessModelDirectives
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlant, MultibodyPlantConfig
-from pydrake.multibody.tree import (
-    JointActuatorIndex,
-    ModelInstanceIndex,
-    PdControllerGains,
-    RigidBody,
-)
+from pydrake.multibody.tree import ModelInstanceIndex, RigidBody
 from pydrake.systems.framework import Diagram, DiagramBuilder
 
 from mosaic_spec.errors import SceneError
 from mosaic_spec.geometry import FloatArray
 from mosaic_spec.scene._bodies import proximity, register_body, spatial_inertia, support_spheres
-from mosaic_spec.scene.robots import RobotModel, get_model
+from mosaic_spec.scene._directives import (
+    DirectiveObject,
+    directive_text,
+    free_directive_bodies,
+)
+from mosaic_spec.scene._robot_geometry import filter_self_collisions
+from mosaic_spec.scene._robot_plant import add_robot, quiet_drake
+from mosaic_spec.scene.robots import RobotModel
 from mosaic_spec.spec.loader import LoadedTask
 from mosaic_spec.spec.task_geometry import TaskGeometry, pose_vector
 
@@ -90,6 +91,8 @@ class PlantParts:
     object_bodies: dict[str, RigidBody]
     # GeometryId -> owner name: "robot", a fixture name, or an object name.
     geometry_owner: dict[GeometryId, str] = field(default_factory=dict)
+    # Objects that are free bodies of the task's directives (see scene._directives).
+    directive_objects: tuple[str, ...] = ()
 
 
 
@@ -123,19 +126,11 @@ def populate_plant(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGe
                                            scene_graph_config=sg_config, builder=builder)
     parser = Parser(plant)
 
-    robot_spec = task.scene.robot
-    robot = get_model(robot_spec.model or "ur10e_gripper")
-    robot_file = loaded.resolve(robot_spec.file, key_path=("scene", "robot", "file")) \
-        if robot_spec.file else robot.file
-    try:
-        (robot_instance,) = parser.AddModels(str(robot_file))
-    except (RuntimeError, ValueError) as exc:
-        where = loaded.locate(("scene", "robot", "file")) if robot_spec.file else None
-        raise SceneError(f"{robot_file}: Drake cannot parse the robot model: {exc}",
-                         code="robot_model_rejected", location=where) from exc
+    if loaded.robot is None:
+        raise SceneError("the task's robot was not loaded; load tasks with spec.load_task",
+                         code="robot_model_rejected")
     X_WBase = pose_to_rigid_transform(_base_pose(geometry))
-    plant.WeldFrames(plant.world_frame(),
-                     plant.GetFrameByName(robot.base_link, robot_instance), X_WBase)
+    robot, robot_instance = add_robot(plant, parser, loaded.robot, X_WBase)
 
     owner: dict[GeometryId, str] = {}
     # Fixtures are registered on the world body: they never move, and welding
@@ -146,6 +141,8 @@ def populate_plant(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGe
 
     object_bodies: dict[str, RigidBody] = {}
     for name, obj in task.scene.objects.items():
+        if isinstance(obj, DirectiveObject):
+            continue  # its body comes from the directive below
         instance = plant.AddModelInstance(f"object_{name}")
         rb = plant.AddRigidBody(name, instance, spatial_inertia(obj))
         register_body(plant, rb, RigidTransform(), name, obj, physics, loaded, owner,
@@ -155,57 +152,63 @@ def populate_plant(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGe
                                                   proximity(obj.friction, physics))
             owner[gid] = name
         object_bodies[name] = rb
-        if held is not None and held.name == name:
-            plant.WeldFrames(plant.GetFrameByName(robot.tcp_frame, robot_instance),
-                             rb.body_frame(), pose_to_rigid_transform(held.X_TO))
-        elif weld_objects_at is not None:
-            plant.WeldFrames(plant.world_frame(), rb.body_frame(),
-                             pose_to_rigid_transform(weld_objects_at[name]))
-        else:
-            plant.SetDefaultFloatingBaseBodyPose(
-                rb, pose_to_rigid_transform(geometry.X_WO_start[name]))
+        _place(plant, robot, robot_instance, rb, name, geometry, held, weld_objects_at)
 
+    free: dict[str, RigidBody] = {}
     if task.scene.directives:
-        text = yaml.safe_dump({"directives": list(task.scene.directives)})
+        before = {ModelInstanceIndex(i) for i in range(plant.num_model_instances())}
+        text = directive_text(loaded)
         try:
             directives = LoadModelDirectivesFromString(text)
-            ProcessModelDirectives(directives, plant, parser)
+            with quiet_drake():
+                ProcessModelDirectives(directives, plant, parser)
         except (RuntimeError, ValueError) as exc:
             raise SceneError(f"scene.directives: Drake rejected the model directives: {exc}",
                              code="directives_rejected",
                              location=loaded.locate(("scene", "directives"))) from exc
+        free = free_directive_bodies(plant, before, loaded)
+        for name, rb in free.items():
+            object_bodies[name] = rb
+            for gid in plant.GetCollisionGeometriesForBody(rb):
+                owner[gid] = name
+            if name in geometry.X_WO_start:
+                _place(plant, robot, robot_instance, rb, name, geometry, held, weld_objects_at)
 
-    _set_pd_gains(plant, robot, robot_instance)
     plant.Finalize()
 
-    parts = PlantParts(plant, scene_graph, robot, robot_instance, object_bodies, owner)
+    parts = PlantParts(plant, scene_graph, robot, robot_instance, object_bodies, owner,
+                       directive_objects=tuple(free))
     for body_index in plant.GetBodyIndices(robot_instance):
         for gid in plant.GetCollisionGeometriesForBody(plant.get_body(body_index)):
             owner[gid] = "robot"
     world_geoms = [gid for gid, name in owner.items() if name in task.scene.fixtures]
     _filter_base_contacts(plant, scene_graph, robot, robot_instance, world_geoms)
+    if robot.description is not None:
+        filter_self_collisions(plant, scene_graph, robot_instance,
+                               robot.description.ignore_collisions_within_joints)
     return parts
+
+
+
+def _place(plant: MultibodyPlant, robot: RobotModel, robot_instance: ModelInstanceIndex,
+           rb: RigidBody, name: str, geometry: TaskGeometry, held: HeldObject | None,
+           weld_objects_at: Mapping[str, FloatArray] | None) -> None:
+    """Weld an object to the tool (held), to the world (planning plants), or leave it free."""
+    if held is not None and held.name == name:
+        plant.WeldFrames(plant.GetFrameByName(robot.tcp_frame, robot_instance),
+                         rb.body_frame(), pose_to_rigid_transform(held.X_TO))
+    elif weld_objects_at is not None:
+        plant.WeldFrames(plant.world_frame(), rb.body_frame(),
+                         pose_to_rigid_transform(weld_objects_at[name]))
+    else:
+        plant.SetDefaultFloatingBaseBodyPose(
+            rb, pose_to_rigid_transform(geometry.X_WO_start[name]))
 
 
 
 def _base_pose(geometry: TaskGeometry) -> FloatArray:
     frames = {"world": np.array([0.0, 0, 0, 1, 0, 0, 0]), **geometry.X_WF}
     return pose_vector(geometry.task.scene.robot.base, frames)
-
-
-
-def _set_pd_gains(plant: MultibodyPlant, robot: RobotModel, instance: ModelInstanceIndex) -> None:
-    # On a discrete plant the PD gains must be set before Finalize.
-    gains = dict(zip(robot.arm_joints, zip(robot.arm_kp, robot.arm_kd, strict=True), strict=True))
-    for joint_name in robot.gripper_joints:
-        gains[joint_name] = (robot.gripper_kp, robot.gripper_kd)
-    # GetJointActuatorIndices(instance) is empty before Finalize, so walk them all.
-    for i in range(plant.num_actuators()):
-        actuator = plant.get_joint_actuator(JointActuatorIndex(i))
-        if actuator.model_instance() != instance:
-            continue
-        kp, kd = gains[actuator.joint().name()]
-        actuator.set_controller_gains(PdControllerGains(p=kp, d=kd))
 
 
 

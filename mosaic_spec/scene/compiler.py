@@ -20,6 +20,7 @@ from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.primitives import TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
+from mosaic_spec.scene._directives import lift_objects
 from mosaic_spec.scene._plant import (
     HeldObject,
     PlantParts,
@@ -118,7 +119,12 @@ class CompiledScene:
     def start_state(self) -> WorldState:
         """The task's start: the start poses and the start (or home) configuration."""
         robot = self.loaded.task.scene.robot
-        opening = min(robot.gripper_open_m, self.robot.gripper_open_max_m)
+        # Unless the task says otherwise, the jaws start 80 % open: 0.04 m of the shipped
+        # gripper's 0.05 m, the opening its tasks were measured with. Written as 4 / 5 so
+        # that it is exactly 0.04 there (0.8 * 0.05 is 0.04000000000000001).
+        wanted = self.robot.gripper_open_max_m * 4 / 5 if robot.gripper_open_m is None \
+            else robot.gripper_open_m
+        opening = min(wanted, self.robot.gripper_open_max_m)
         return WorldState(
             q_arm=self.geometry.q_arm_start,
             q_gripper=np.full(len(self.robot.gripper_joints), opening),
@@ -130,7 +136,10 @@ class CompiledScene:
         """Set the robot and every object in a diagram context; velocities become zero."""
         plant, ctx = self.plant, self.plant_context(root)
         q = plant.GetPositions(ctx)
-        q[self.robot_position_indices] = np.concatenate([state.q_arm, state.q_gripper])
+        q_command = np.concatenate([state.q_arm, state.q_gripper])
+        q[self.robot_position_indices] = q_command
+        for name, value in self.robot.coupled_positions(q_command).items():
+            q[plant.GetJointByName(name, self.parts.robot_instance).position_start()] = value
         plant.SetPositions(ctx, q)
         plant.SetVelocities(ctx, np.zeros(plant.num_velocities()))
         for name, rb in self.parts.object_bodies.items():
@@ -174,6 +183,12 @@ def compile_scene(loaded: LoadedTask, geometry: TaskGeometry | None = None, *,
     geometry = geometry or TaskGeometry.from_task(loaded.task)
     builder = DiagramBuilder()
     parts = populate_plant(builder, loaded, geometry)
+    if parts.directive_objects:
+        # Free bodies of the directives become objects: goals, skills and the scene checks
+        # read objects from the task and its geometry, so both are extended with them.
+        free = {name: parts.object_bodies[name] for name in parts.directive_objects}
+        loaded = lift_objects(parts.plant, parts.scene_graph, free, loaded)
+        geometry = TaskGeometry.from_task(loaded.task)
     plant, inst = parts.plant, parts.robot_instance
     n_cmd = len(parts.robot.arm_joints) + len(parts.robot.gripper_joints)
     q_home = np.zeros(n_cmd)

@@ -6,6 +6,7 @@ import numpy as np
 
 from mosaic_spec.scene.compiler import CompiledScene
 from mosaic_spec.spec.compile_conditions import compile_condition
+from mosaic_spec.spec.skill_refs import library_resolutions
 
 __all__ = ["describe_scene"]
 
@@ -49,6 +50,8 @@ def describe_scene(scene: CompiledScene) -> str:
                  f"{goal.distance(start):.3f}")
     library = task.library()
     lines.append(f"skills ({library.library}):")
+    chosen = library_resolutions(scene.loaded, scene.geometry)
     for name, skill in library.skills.items():
         lines.append(f"  {name:12s} {skill.type:12s} {', '.join(skill.roles)}")
+        lines += [f"    {resolution}" for resolution in chosen.get(name, [])]
     return "\n".join(lines)

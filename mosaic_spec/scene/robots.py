@@ -1,66 +1,93 @@
-"""Metadata of the robot models shipped inside the package.
+"""The robot of a compiled scene: its description, checked against the model, and what
+the model says about it (gains, reach, jaw geometry).
 
-Drake's ``package://drake_models/...`` cannot be downloaded on the target
-machines, so the arm and gripper ship as URDF files under
-``mosaic_spec/scene/models/``. This module names each model's frames, joints
-and tuned PD gains, so the scene compiler, the simulator and the motion code
-agree on them. It does not import pydrake.
+A robot description (:class:`~mosaic_spec.spec.robot_description.RobotDescription`)
+names the model file and, in it, the base link, the joints and the tool frame;
+:func:`mosaic_spec.scene._robot_plant.add_robot` parses the model, checks every
+name and returns a :class:`RobotModel`, whose attributes are what the simulator,
+the motion planner and the skills read: nothing there is specific to one robot.
 
-Frame conventions of ``ur10e_gripper`` (all right-handed, SI units):
+The tool frame ``tcp_frame`` of every compiled robot follows one convention,
+whatever the model's own frames: +z is the approach axis, +y the closing axis
+(the first jaw on +y), the origin midway between the closed pads. When a
+description's tcp is not already such a frame, a frame ``mosaic_tcp`` is added
+to the model. Jaw joints are each jaw's distance from the centre: 0 closed,
+``gripper_open_max_m`` fully open, so the pad gap is twice the joint position.
 
-* ``ur_base_link``: standard-DH frame 0 of the UR10e, z up along
-  ``shoulder_pan_joint``; the mounting face is at z = 0. At q = 0 the arm
-  stretches along the base's -x (a2 and a3 are negative).
-* ``flange``: DH frame 6, z out of the tool flange. The URDF reproduces the
-  standard-DH forward kinematics exactly (tested to 1e-6 m).
-* ``tcp``: the flange translated by ``tcp_offset_m`` along its +z, with the same
-  orientation. +z is the approach direction, +y the jaw closing axis: the left
-  jaw sits on +y and opens towards +y, the right jaw mirrors it. The tcp sits
-  midway between the jaw pads, on the closing axis.
-* Jaw joints: ``q = 0`` is closed (the pads of both jaws touch the tcp's x-z
-  plane), ``q = gripper_open_max_m`` fully open; each jaw moves by ``q`` from the
-  centre, so the gap between the pads is ``2 q``.
+The shipped robots are description files under ``mosaic_spec/scene/models/``
+(``ur10e_gripper``, ``panda``), registered by name with those of installed
+packages (:func:`mosaic_spec.spec.robots.robot_files`).
 """
 
 from __future__ import annotations
 
-import difflib
-import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
-from mosaic_spec.errors import PluginError
+import numpy as np
 
-__all__ = ["MODELS_DIR", "RobotModel", "get_model", "shipped_models"]
+from mosaic_spec.geometry import FloatArray
+from mosaic_spec.spec.robot_description import RobotDescription
+from mosaic_spec.spec.robots import SHIPPED_ROBOTS_DIR, robot_files
 
-MODELS_DIR: Path = Path(__file__).resolve().parent / "models"
-"""Absolute path of the directory holding the shipped model files."""
+__all__ = ["MODELS_DIR", "JawGeometry", "Mimic", "RobotModel", "shipped_models"]
+
+MODELS_DIR: Path = SHIPPED_ROBOTS_DIR
+"""Absolute path of the directory holding the shipped descriptions and model files."""
+
+
+@dataclass(frozen=True)
+class JawGeometry:
+    """The closed jaws' collision geometry, in the tool frame (metres).
+
+    Attributes:
+        tip_m: How far the fingertips reach beyond the tcp along the approach axis.
+        length_m: Extent of the jaw geometry along the approach axis, tip to root.
+        half_width_m: Half the extent across the jaws (the tool's x), e.g. a pusher's half
+            width.
+        half_thickness_m: Half the extent of both closed jaws along the closing axis.
+    """
+
+    tip_m: float
+    length_m: float
+    half_width_m: float
+    half_thickness_m: float
+
+
+@dataclass(frozen=True)
+class Mimic:
+    """A joint the model couples to another: ``q = multiplier * q_driver + offset``."""
+
+    driver: str
+    multiplier: float = 1.0
+    offset: float = 0.0
 
 
 @dataclass(frozen=True)
 class RobotModel:
-    """One shipped robot: its file, frame and joint names, and controller gains.
+    """A robot as compiled: names checked against the model, gains and geometry resolved.
 
     Attributes:
-        name: Registry key, as a task's ``robot.model`` spells it.
-        file: Absolute path of the model file inside the installed package.
-        base_link: Root link; the scene compiler welds it to the world.
-        arm_joints: Arm joint names, base to wrist, in actuator order.
-        gripper_joints: Jaw joint names, after the arm joints in actuator order.
-        tcp_frame: Name of the tool-centre-point frame (see the module docstring).
-        gripper_open_max_m: Upper limit of each jaw joint, m; the pad gap is twice it.
+        name: The description's name, as plan files carry it.
+        file: The model file as given (before any mesh conversion).
+        base_link: Root link, welded to the world.
+        arm_joints: Arm joint names, base to wrist: the first entries of the command vector.
+        gripper_joints: Jaw joint names, after the arm joints in the command vector.
+        tcp_frame: Name of the tool frame (see the module docstring for its convention).
+        gripper_open_max_m: Stroke of each jaw from closed, metres; the pad gap is twice it.
         arm_kp: Proportional gain per arm joint, N m/rad, for Drake's built-in PD.
         arm_kd: Derivative gain per arm joint, N m s/rad.
         gripper_kp: Proportional gain of each jaw, N/m.
         gripper_kd: Derivative gain of each jaw, N s/m.
-        gripper_force_n: Effort limit of each jaw, N; it bounds PD plus feed-forward,
-            so it is the squeeze force of a closed grasp.
-        pad_geometry_prefix: Prefix of the jaw-pad collision geometry names. Drake
-            scopes geometry names as ``<model instance>::<name>``; the prefix applies
-            to the part after the last ``::`` (see :meth:`is_pad_geometry`).
-        flange_frame: Name of the flange frame (DH frame 6), between wrist and gripper.
-        tcp_offset_m: Distance of the tcp from the flange along the flange's +z, m.
+        gripper_force_n: Effort limit of each jaw, N: the squeeze force of a closed grasp.
         home_q: Home arm configuration, rad, in ``arm_joints`` order.
+        approach_axis_T: Approach direction in the tool frame (always +z, unit 3-vector).
+        closing_axis_T: Closing direction in the tool frame (always +y, unit 3-vector).
+        reach_m: The farthest the tcp gets from the first arm joint's axis origin, metres
+            (sampled over the joint limits).
+        jaw: The closed jaws' geometry in the tool frame.
+        mimic: Jaw joints the model couples to another jaw joint.
+        description: The description the robot was compiled from.
     """
 
     name: str
@@ -75,96 +102,45 @@ class RobotModel:
     gripper_kp: float
     gripper_kd: float
     gripper_force_n: float
-    pad_geometry_prefix: str
-    flange_frame: str = "flange"
-    tcp_offset_m: float = 0.0
     home_q: tuple[float, ...] = ()
+    approach_axis_T: FloatArray = field(default_factory=lambda: np.array([0.0, 0.0, 1.0]))
+    closing_axis_T: FloatArray = field(default_factory=lambda: np.array([0.0, 1.0, 0.0]))
+    reach_m: float = 0.0
+    jaw: JawGeometry = JawGeometry(0.0, 0.0, 0.0, 0.0)
+    mimic: dict[str, Mimic] = field(default_factory=dict)
+    description: RobotDescription | None = None
 
-    def is_pad_geometry(self, geometry_name: str) -> bool:
-        """Whether a (possibly scoped) collision geometry name is one of the jaw pads.
+    @property
+    def stroke_m(self) -> float:
+        """Travel of each jaw from closed to fully open, metres."""
+        return self.gripper_open_max_m
+
+    def coupled_positions(self, q_command: FloatArray) -> dict[str, float]:
+        """Positions of the joints the model couples to a jaw but the command leaves out.
 
         Args:
-            geometry_name: A name as ``SceneGraphInspector.GetName`` returns it, e.g.
-                ``"ur10e_gripper::jaw_pad_left_0"``, or unscoped.
+            q_command: A command vector ``[arm..., gripper...]``.
 
         Returns:
-            True if the part after the last ``::`` starts with ``pad_geometry_prefix``.
+            ``joint -> position`` for every mimic joint not in ``gripper_joints`` (a
+            Robotiq-style linkage), from ``q = multiplier * q_driver + offset``.
         """
-        return geometry_name.rsplit("::", 1)[-1].startswith(self.pad_geometry_prefix)
+        index = {name: i for i, name in enumerate(self.joint_names)}
+        return {name: m.multiplier * float(q_command[index[m.driver]]) + m.offset
+                for name, m in self.mimic.items()
+                if name not in index and m.driver in index}
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """Every commanded joint: ``arm_joints`` then ``gripper_joints``."""
+        return (*self.arm_joints, *self.gripper_joints)
 
 
-_DEG = math.pi / 180.0
-
-_UR10E_GRIPPER = RobotModel(
-    name="ur10e_gripper",
-    file=MODELS_DIR / "ur10e_gripper.urdf",
-    base_link="ur_base_link",
-    arm_joints=(
-        "shoulder_pan_joint",
-        "shoulder_lift_joint",
-        "elbow_joint",
-        "wrist_1_joint",
-        "wrist_2_joint",
-        "wrist_3_joint",
-    ),
-    gripper_joints=("left_jaw_joint", "right_jaw_joint"),
-    tcp_frame="tcp",
-    gripper_open_max_m=0.05,
-    # Tuned on a discrete plant (2e-3 s, SAP, Hunt-Crossley dissipation 5) with
-    # gravity feed-forward -B^T g(q_d): 2 s cubic moves from home to four poses
-    # tracked within 0.9-2.2 mm at the tcp, no sign change of any joint error
-    # above 0.2 mrad (no ringing), home held to 0.005 mm, at 8-17x real time on
-    # 2 cores. Halving the gains raised the worst tracking error to 6.6 mm. kd is
-    # at or above critical damping for the bare arm, so a held plate (which adds
-    # inertia to the wrists) keeps the wrists overdamped; an uncompensated 1.5 kg
-    # payload 0.15 m past the tcp sags 1.5-3.7 mm.
-    arm_kp=(10000.0, 10000.0, 5000.0, 2000.0, 2000.0, 1000.0),
-    arm_kd=(700.0, 700.0, 300.0, 60.0, 50.0, 30.0),
-    # With the jaws commanded fully closed on a 2 cm block, kp = 1e4 saturates at
-    # the 50 N effort limit with 5 mm of squeeze left; measured: 8 pad contacts,
-    # 50 N per jaw, jaws steady to 0.01 mm. kd overdamps the 0.08 kg jaw.
-    gripper_kp=10000.0,
-    gripper_kd=150.0,
-    # Measured: the rim pinch held the plate at about 50 N per jaw.
-    gripper_force_n=50.0,
-    pad_geometry_prefix="jaw_pad",
-    flange_frame="flange",
-    tcp_offset_m=0.111,
-    home_q=tuple(d * _DEG for d in (0.0, -90.0, 90.0, -90.0, -90.0, 0.0)),
-)
-
-_MODELS: dict[str, RobotModel] = {_UR10E_GRIPPER.name: _UR10E_GRIPPER}
-
-
-def shipped_models() -> dict[str, RobotModel]:
-    """All shipped robot models, by name.
+def shipped_models() -> dict[str, Path]:
+    """Every registered robot description, by name (the shipped ones and those of packages).
 
     Returns:
-        A new dict mapping each model name to its metadata.
+        A new dict mapping each name to its description file.
     """
-    return dict(_MODELS)
+    return {name: path for name, (path, _) in robot_files().items()}
 
-
-def get_model(name: str) -> RobotModel:
-    """The shipped robot model of that name.
-
-    Args:
-        name: A model name, e.g. ``"ur10e_gripper"``.
-
-    Returns:
-        The model's metadata.
-
-    Raises:
-        PluginError: No shipped model has that name; the message lists the valid
-            names and suggests the closest one.
-    """
-    try:
-        return _MODELS[name]
-    except KeyError:
-        valid = sorted(_MODELS)
-        close = difflib.get_close_matches(name, valid, n=1)
-        hint = f" Did you mean {close[0]!r}?" if close else ""
-        raise PluginError(
-            f"Unknown robot model {name!r}. Valid names are: {', '.join(valid)}.{hint}",
-            code="unknown_robot_model",
-        ) from None

@@ -41,6 +41,10 @@ class ContactRules:
         force_threshold_n: Contacts with a normal force below this are ignored as grazing.
         objects_must_stay: Objects that must not move more than ``stay_tolerance_m``.
         stay_tolerance_m: Allowed displacement of those objects, metres.
+        immovable_tolerance_m: Allowed displacement of every object marked ``movable: false``,
+            metres; beyond it the rollout fails as ``disturbed`` whatever the skill or goal.
+            1 cm, as for the objects that must stay: objects settle by at most 5 mm on their
+            pads at the start (the scene check's rest tolerance).
     """
 
     robot_may_touch: Collection[str] = ()
@@ -48,6 +52,7 @@ class ContactRules:
     force_threshold_n: float = 2.0
     objects_must_stay: Collection[str] = ()
     stay_tolerance_m: float = 0.01
+    immovable_tolerance_m: float = 0.01
 
 
 @dataclass
@@ -145,6 +150,8 @@ class Simulation:
             rb.index(): name for name, rb in scene.parts.object_bodies.items()
         }
         self._floor_z = min((f.z for f in scene.geometry.top_faces.values()), default=0.0) - 0.05
+        self._immovable = tuple(n for n, o in scene.loaded.task.scene.objects.items()
+                                if not o.movable)
 
     # -- commands -------------------------------------------------------------------------
 
@@ -242,6 +249,12 @@ class Simulation:
                 return Reason.COLLISION, f"the robot hit fixture '{other}' with {force:.1f} N"
             if other not in fixtures and other not in rules.robot_may_touch:
                 return Reason.COLLISION, f"the robot touched object '{other}' with {force:.1f} N"
+        for name in self._immovable:
+            moved = float(np.linalg.norm(state.position(name) - start.position(name)))
+            if moved > rules.immovable_tolerance_m:
+                return (Reason.DISTURBED,
+                        f"object '{name}' is movable: false but moved {moved * 1000:.0f} mm "
+                        f"(at most {rules.immovable_tolerance_m * 1000:.0f} mm allowed)")
         for name in rules.objects_must_stay:
             moved = float(np.linalg.norm(state.position(name) - start.position(name)))
             if moved > rules.stay_tolerance_m:

@@ -7,19 +7,24 @@ grasped this way, which is why scenario (a) needs a push first.
 
 Roles: generator. From ``state=None`` it proposes an island: the task's start
 with the object moved to overhang a sampled edge, and the pick from there (or
-the start itself, if the object already overhangs an edge enough). From a
-given state it picks the object where it lies.
+the start itself, if the object already overhangs an edge enough). Islands are
+drawn by reach, free space and distance to the goal (``mosaic_spec/skills/_islands.py``).
+A fixture or an immovable object in the way rules a stretch of edge out; a
+movable object in the way is moved clear in the island, so that a plan that
+reaches it must move that object first. From a given state it picks the object
+where it lies.
 
 Assumptions: the fixture is a level box; the object is flat (a plate); the
 gripper's tool frame has +z along the approach and +y along the jaw axis.
 
 Reasons it returns:
-    not_applicable: the object overhangs no edge enough for a pinch, or an island pose
-        collides with another object.
+    not_applicable: the object overhangs no edge enough for a pinch, or an island is
+        blocked by a fixture or an immovable object, or has no room to clear a movable one.
     ik_failed: no collision-free arm configuration for the pre-grasp, or the straight
         approach or lift breaks off.
     trajopt_failed: no collision-free motion to the pre-grasp.
     collision: the simulated arm touched the table or another object.
+    disturbed: an object marked ``movable: false`` moved.
     object_dropped: after the lift the object is not held by both jaws, or it fell.
     target_missed: the object is held but was not lifted clear of the table.
 """
@@ -27,19 +32,26 @@ Reasons it returns:
 from __future__ import annotations
 
 import time
-from typing import ClassVar, Literal
+from typing import ClassVar
 
 import numpy as np
-from pydantic import Field
-from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.math import RigidTransform
 
-from mosaic_spec.errors import ConfigError
 from mosaic_spec.reasons import Reason
 from mosaic_spec.registry import SKILLS
 from mosaic_spec.sim.rollout import ContactRules
+from mosaic_spec.skills._islands import (
+    NORMALS,
+    EdgeIslands,
+    clear_blockers,
+    edge_frame,
+    grasp_pose,
+    island_xy,
+)
 from mosaic_spec.skills.base import (
     Generator,
     Role,
+    SkillContext,
     SkillParams,
     SkillResult,
     Theta,
@@ -47,44 +59,12 @@ from mosaic_spec.skills.base import (
     ThetaSpace,
 )
 from mosaic_spec.skills.command_builder import CommandBuilder
+from mosaic_spec.skills.declarations import EdgePickParams
+from mosaic_spec.spec.free_space import footprints_on, swept
+from mosaic_spec.spec.skill_refs import resolve_params
 from mosaic_spec.state import WorldState
 
 __all__ = ["EdgePick", "EdgePickParams"]
-
-Edge = Literal["+x", "-x", "+y", "-y"]
-_NORMALS: dict[str, np.ndarray] = {
-    "+x": np.array([1.0, 0, 0]), "-x": np.array([-1.0, 0, 0]),
-    "+y": np.array([0, 1.0, 0]), "-y": np.array([0, -1.0, 0]),
-}
-
-
-class EdgePickParams(SkillParams):
-    """Parameters of ``edge_pick``."""
-
-    object: str = "plate"
-    """The flat object to pick (a cylinder lying on the fixture)."""
-    fixture: str = "table"
-    """The box fixture whose edge the object overhangs."""
-    edges: list[Edge] = Field(default=["-y", "+y"], min_length=1)
-    """Edges an island may use, by outward normal. The defaults are the table's sides,
-    which a UR10e beside the table reaches with a horizontal gripper."""
-    overhang_m: tuple[float, float] = (0.05, 0.08)
-    """Range of overhang for proposed islands, metres. Measured: 7 cm held the plate."""
-    min_overhang_m: float = Field(0.04, gt=0)
-    """Least overhang a pinch can use: the lower jaw must stay beyond the edge."""
-    along_range_m: tuple[float, float] = (0.45, 0.85)
-    """Range of the island's position along the edge (x for y-edges, y for x-edges), metres.
-    The default is the part of the table's sides where a UR10e on the pedestal reaches the
-    rim with a horizontal gripper: pre-grasps beyond x = 0.9 had no IK solution."""
-    pad_outside_edge_m: float = Field(0.015, ge=0)
-    """How far beyond the edge the pad centres stay, so the lower jaw clears the table."""
-    approach_m: float = Field(0.08, gt=0)
-    """Length of the straight approach, metres."""
-    lift_m: float = Field(0.12, gt=0)
-    """Height of the lift, metres (12 cm: the lift the picks were measured with)."""
-    jaw_open_m: float = Field(0.025, gt=0)
-    """Opening of each jaw from the centre during the approach, metres."""
-
 
 @SKILLS.register("edge_pick")
 class EdgePick(Generator[EdgePickParams]):
@@ -93,74 +73,106 @@ class EdgePick(Generator[EdgePickParams]):
     Params: ClassVar[type[SkillParams]] = EdgePickParams
     supported_roles: ClassVar[tuple[Role, ...]] = ("generator",)
 
-    def sample_theta(self, rng: np.random.Generator) -> Theta:
-        """Edge index, position along the edge and overhang."""
+    def __init__(self, name: str, context: SkillContext, params: EdgePickParams,
+                 roles: tuple[Role, ...]) -> None:
+        params = resolve_params(params, context.scene.geometry, name)[0]
+        super().__init__(name, context, params, roles)
         p = self.p
-        return {"edge": float(rng.integers(len(p.edges))),
-                "along_m": float(rng.uniform(*p.along_range_m)),
-                "overhang_m": float(rng.uniform(*p.overhang_m))}
+        self.obj: str = p.object or ""
+        self.fixture: str = p.fixture or ""
+        body = context.scene.geometry.object_body(self.obj)
+        self.radius = body.cylinder.radius if body.cylinder is not None else 0.0
+        self.islands = EdgeIslands(context, self.obj, self.fixture, p.edges, p.along_range_m,
+                                   p.overhang_m, self.radius, p.pad_outside_edge_m,
+                                   p.approach_m, p.clearance_m, p.corridor_m,
+                                   p.goal_distance_scale_m)
+
+    def sample_theta(self, rng: np.random.Generator) -> Theta:
+        """Edge index, position along the edge and overhang, weighted by reach, free space
+        and distance to the goal."""
+        edge, along, overhang = self.islands.sample(rng)
+        return {"edge": float(edge), "along_m": along, "overhang_m": overhang}
 
     def theta_space(self) -> ThetaSpace:
         """The ranges :meth:`sample_theta` draws from."""
         p = self.p
+        bounds = [self.islands.along_bounds(e) for e in p.edges]
         return {"edge": ThetaRange(0.0, float(len(p.edges) - 1), integer=True),
-                "along_m": ThetaRange(*p.along_range_m),
+                "along_m": ThetaRange(min(b[0] for b in bounds), max(b[1] for b in bounds)),
                 "overhang_m": ThetaRange(*p.overhang_m)}
 
     # -- geometry -------------------------------------------------------------------------
 
-    def _radius(self) -> float:
-        body = self.context.scene.geometry.object_body(self.p.object)
-        if body.cylinder is None:
-            raise ConfigError(f"edge_pick needs a cylinder object; '{self.p.object}' is "
-                              f"a {body.shape_kind}", code="needs_cylinder")
-        return body.cylinder.radius
-
-    def island(self, theta: Theta) -> WorldState | str:
-        """The task's start with the object overhanging an edge as ``theta`` says, or why not."""
-        p, geometry = self.p, self.context.scene.geometry
-        face = geometry.top_faces[p.fixture]
+    def island(self, theta: Theta, rng: np.random.Generator | None = None) -> WorldState | str:
+        """The task's start with the object overhanging an edge as ``theta`` says, and every
+        movable object in the way moved clear; or why there is no such island."""
+        p, islands = self.p, self.islands
         edge = p.edges[int(theta["edge"]) % len(p.edges)]
-        n = _NORMALS[edge]
-        r = self._radius()
-        start = self.context.scene.start_state()
-        X = np.array(start.X_WO[p.object], dtype=float)
-        axis = 0 if edge[1] == "x" else 1
-        edge_coord = face.hi[axis] if edge[0] == "+" else face.lo[axis]
-        X[axis] = edge_coord + n[axis] * (theta["overhang_m"] - r)
-        X[1 - axis] = theta["along_m"]
+        lo, hi = islands.along_bounds(edge)
+        along = float(np.clip(theta["along_m"], lo, hi))
+        X = np.array(self.context.scene.start_state().X_WO[self.obj], dtype=float)
+        X[:2] = island_xy(islands.face, edge, along, theta["overhang_m"], self.radius)
         X[3:] = [1.0, 0.0, 0.0, 0.0]
-        for other, X_other in start.X_WO.items():
-            if other == p.object:
-                continue
-            gap = float(np.linalg.norm(X_other[:2] - X[:2]))
-            if gap < r + 0.08:
-                return f"the island pose is {gap:.2f} m from '{other}'"
-        return start.with_objects(**{p.object: X})
+        return self._cleared_island(X, edge, along, theta["overhang_m"], rng)
+
+    def _cleared_island(self, X: np.ndarray, edge: str, along: float, overhang: float,
+                        rng: np.random.Generator | None) -> WorldState | str:
+        """The task's start with the object at ``X`` (overhanging ``edge``) and every movable
+        object in the way moved clear; or why there is no such island."""
+        p, islands = self.p, self.islands
+        start = self.context.scene.start_state()
+        geometry = self.context.scene.geometry
+        around = footprints_on(geometry, self.fixture, start.X_WO, exclude=(self.obj,))
+        in_way: list[str] = []
+        while (hit := islands.blocker([f for f in around if f.name not in in_way], edge,
+                                      along, overhang)) is not None:
+            if not hit.movable:
+                return f"the island at {np.round(X[:2], 3).tolist()} is blocked by '{hit.name}'"
+            in_way.append(hit.name)
+        state = start.with_objects(**{self.obj: X})
+        if not in_way:
+            return state
+        # Keep the moved objects off the object's way from where it starts (and off the room
+        # a pusher needs behind it, 15 cm), so that a world cleared like this one admits
+        # the push there (the planner pairs cleared worlds with islands by distance); on a
+        # table too small for that, only off the island and off where the object starts.
+        rng = rng or np.random.default_rng(0)
+        route = swept(f"{self.obj}'s way", start.X_WO[self.obj][:2], self.radius + 0.15,
+                      X[:2], self.radius)
+        here = footprints_on(geometry, self.fixture, {self.obj: X})
+        cleared = clear_blockers(self.context, self.fixture, state, in_way, [*here, route],
+                                 p.clearance_m, rng)
+        if isinstance(cleared, str):
+            where = start.X_WO[self.obj][:2]
+            was = swept(f"where {self.obj} starts", where, self.radius, where, self.radius)
+            cleared = clear_blockers(self.context, self.fixture, state, in_way, [*here, was],
+                                     p.clearance_m, rng)
+        return cleared
+
+    def _in_the_way(self, state: WorldState, edge: str, overhang: float) -> str | None:
+        """What stands in the way of a pick of the object where it lies, in words."""
+        axis = edge_frame(self.islands.face, edge)[0]
+        around = footprints_on(self.context.scene.geometry, self.fixture, state.X_WO,
+                               exclude=(self.obj,))
+        hit = self.islands.blocker(around, edge, float(state.position(self.obj)[1 - axis]),
+                                   overhang)
+        return None if hit is None else (f"'{hit.name}' is in the way of a pick across the "
+                                         f"{edge} edge")
 
     def _best_edge(self, state: WorldState) -> tuple[str, float]:
-        p, geometry = self.p, self.context.scene.geometry
-        face = geometry.top_faces[p.fixture]
-        c, r = state.position(p.object), self._radius()
-        overhangs = {e: r - ((face.hi if e[0] == "+" else face.lo)[0 if e[1] == "x" else 1]
-                             - c[0 if e[1] == "x" else 1]) * (1 if e[0] == "+" else -1)
-                     for e in p.edges}
+        face = self.islands.face
+        c, r = state.position(self.obj), self.radius
+        overhangs = {}
+        for e in self.p.edges:
+            axis, coord, n = edge_frame(face, e)
+            overhangs[e] = r + (c[axis] - coord) * n[axis]
         edge = max(overhangs, key=lambda e: overhangs[e])
         return edge, overhangs[edge]
 
     def grasp_pose(self, state: WorldState, edge: str) -> RigidTransform:
         """Tool pose pinching the rim across ``edge``: pads just beyond the edge, at mid-height."""
-        p, geometry = self.p, self.context.scene.geometry
-        face = geometry.top_faces[p.fixture]
-        n = _NORMALS[edge]
-        axis = 0 if edge[1] == "x" else 1
-        c = state.position(p.object)
-        point = c.copy()
-        edge_coord = face.hi[axis] if edge[0] == "+" else face.lo[axis]
-        point[axis] = edge_coord + n[axis] * p.pad_outside_edge_m
-        z_T, y_T = -n, np.array([0.0, 0.0, 1.0])
-        R_WT = RotationMatrix(np.column_stack([np.cross(y_T, z_T), y_T, z_T]))
-        return RigidTransform(R_WT, point)
+        return grasp_pose(self.islands.face, edge, state.position(self.obj),
+                          self.p.pad_outside_edge_m)
 
     # -- the skill ------------------------------------------------------------------------
 
@@ -173,9 +185,18 @@ class EdgePick(Generator[EdgePickParams]):
             start = self.context.scene.start_state()
             edge, overhang = self._best_edge(start)
             if overhang >= p.min_overhang_m:
-                state = start  # the start itself is an island: the plate is pickable there
+                # The start itself is the island (the plate is pickable there), with anything
+                # movable in the way moved clear.
+                axis = edge_frame(self.islands.face, edge)[0]
+                island = self._cleared_island(np.array(start.X_WO[self.obj]), edge,
+                                              float(start.position(self.obj)[1 - axis]),
+                                              overhang, rng)
+                if isinstance(island, str):
+                    return SkillResult.failure(self.name, Reason.NOT_APPLICABLE, island,
+                                               start, theta)
+                state = island
             else:
-                island = self.island(theta)
+                island = self.island(theta, rng)
                 if isinstance(island, str):
                     return SkillResult.failure(self.name, Reason.NOT_APPLICABLE, island,
                                                start, theta)
@@ -184,15 +205,18 @@ class EdgePick(Generator[EdgePickParams]):
                 overhang = theta["overhang_m"]
         else:
             edge, overhang = self._best_edge(state)
+            hit = self._in_the_way(state, edge, overhang)
+            if hit is not None:
+                return SkillResult.failure(self.name, Reason.NOT_APPLICABLE, hit, state, theta)
         if overhang < p.min_overhang_m:
             return SkillResult.failure(
                 self.name, Reason.NOT_APPLICABLE,
-                f"'{p.object}' overhangs the {edge} edge of '{p.fixture}' by "
+                f"'{self.obj}' overhangs the {edge} edge of '{self.fixture}' by "
                 f"{overhang * 100:.1f} cm; a rim pinch needs at least "
                 f"{p.min_overhang_m * 100:.0f} cm", state, theta)
         motion = self.context.motion
         X_grasp = self.grasp_pose(state, edge)
-        n = _NORMALS[edge]
+        n = NORMALS[edge]
         X_pre = RigidTransform(X_grasp.rotation(), X_grasp.translation() + n * p.approach_m)
         X_lift = RigidTransform(X_grasp.rotation(),
                                 X_grasp.translation() + np.array([0, 0, p.lift_m]))
@@ -229,21 +253,21 @@ class EdgePick(Generator[EdgePickParams]):
                    .build())
         solve_time = time.perf_counter() - t0
         rollout = self.context.sim.run(state, command,
-                                       rules=ContactRules(robot_may_touch=(p.object,)))
+                                       rules=ContactRules(robot_may_touch=(self.obj,)))
         if not rollout.ok:
             return SkillResult.rollout_failed(self.name, state, theta, solve_time, rollout,
                                               command)
         end = rollout.end
-        if end.grasped != p.object:
+        if end.grasped != self.obj:
             return SkillResult.failure(self.name, Reason.OBJECT_DROPPED,
-                                       f"after the lift '{p.object}' is not between the jaws "
-                                       f"(it is at z = {end.position(p.object)[2]:.3f} m)",
+                                       f"after the lift '{self.obj}' is not between the jaws "
+                                       f"(it is at z = {end.position(self.obj)[2]:.3f} m)",
                                        state, theta, solve_time, rollout, command)
-        top = self.context.scene.geometry.top_faces[p.fixture].z
-        bottom = self.context.scene.geometry.lowest_z(p.object, end.X_WO[p.object])
+        top = self.context.scene.geometry.top_faces[self.fixture].z
+        bottom = self.context.scene.geometry.lowest_z(self.obj, end.X_WO[self.obj])
         if bottom < top + 0.5 * p.lift_m:
             return SkillResult.failure(self.name, Reason.TARGET_MISSED,
-                                       f"'{p.object}' is held but only {100 * (bottom - top):.1f}"
-                                       f" cm above '{p.fixture}'", state, theta, solve_time,
+                                       f"'{self.obj}' is held but only {100 * (bottom - top):.1f}"
+                                       f" cm above '{self.fixture}'", state, theta, solve_time,
                                        rollout, command)
         return SkillResult.success(self.name, state, command, rollout, theta, solve_time)

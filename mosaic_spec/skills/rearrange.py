@@ -1,34 +1,44 @@
-"""Rearrange (connector): move other objects out of the way, by pick and place from above.
+"""Rearrange (generator and connector): move other objects out of the way, by pick and place.
 
 Physically: for each movable object that must move, the gripper comes down
 over it with the tool pointing down and the jaws open wider than the object,
 closes, lifts it, carries it to its new pose, sets it down and lets go.
 Objects that are not being moved must stay where they are.
 
-Roles: connector. Targets: a world state (every movable object, except those in
-``params.exclude``, is moved to its pose there) or a condition (the objects in
-``params.objects`` are moved to sampled spots in ``params.parking_region``
-until the condition holds).
+Roles:
+    generator: proposes a *cleared* world: one of the objects it may move (theta's
+        ``object``) is put down at a free spot, in ``params.parking_region`` or else
+        anywhere on the fixture it stands on, clear of everything by
+        ``clearance_m``. From ``state=None`` it starts at the task's start, so its
+        island joins the start directly; the planner then connects from the cleared
+        world to islands that need it (an edge pick behind a can). In a scene with
+        nothing it may move the generator role is switched off (and logged).
+    connector: targets a world state (every movable object, except those in
+        ``params.exclude``, is moved to its pose there) or a condition (the objects in
+        ``params.objects`` are moved to sampled spots in ``params.parking_region``
+        until the condition holds).
 
 Assumptions: the moved objects are upright cylinders or boxes narrower than the
 open gripper (10 cm), standing on a fixture.
 
 Reasons it returns:
-    not_applicable: nothing needs to move, or an object is too wide or not movable.
+    not_applicable: nothing needs to move, an object is too wide or not movable, or
+        there is no free spot to put it.
     ik_failed: no collision-free configuration above, at, or over the new spot.
     trajopt_failed: no collision-free motion between them.
     collision: the simulated arm touched something else, or disturbed a still object.
+    disturbed: an object marked ``movable: false`` moved.
     object_dropped: the object slipped from the gripper on the way.
     target_missed: an object did not end within tolerance of its new pose.
 """
 
 from __future__ import annotations
 
+import logging
 import time
 from typing import ClassVar
 
 import numpy as np
-from pydantic import Field
 from pydrake.math import RigidTransform, RotationMatrix
 
 from mosaic_spec.reasons import Reason
@@ -37,7 +47,9 @@ from mosaic_spec.scene.compiler import HeldObject, pose_to_rigid_transform, rigi
 from mosaic_spec.sim.rollout import ContactRules
 from mosaic_spec.skills.base import (
     Connector,
+    Generator,
     Role,
+    SkillContext,
     SkillParams,
     SkillResult,
     Target,
@@ -46,49 +58,85 @@ from mosaic_spec.skills.base import (
     ThetaSpace,
 )
 from mosaic_spec.skills.command_builder import CommandBuilder
+from mosaic_spec.skills.declarations import RearrangeParams
 from mosaic_spec.spec.compile_conditions import CompiledCondition
+from mosaic_spec.spec.free_space import footprints_on, free_spot, plan_radius
+from mosaic_spec.spec.skill_refs import resolve_params, support_of
 from mosaic_spec.state import WorldState
 
 __all__ = ["Rearrange", "RearrangeParams"]
 
-
-class RearrangeParams(SkillParams):
-    """Parameters of ``rearrange``."""
-
-    exclude: tuple[str, ...] = ("plate",)
-    """Objects this skill never moves (other skills handle them)."""
-    objects: tuple[str, ...] = ()
-    """For a condition target: the objects to move (all movable, not excluded, if empty)."""
-    parking_region: str | None = None
-    """For a condition target: region where moved objects are put down."""
-    position_tol_m: float = Field(0.03, gt=0)
-    """An object within this distance of its new pose counts as placed, metres."""
-    lift_m: float = Field(0.1, gt=0)
-    """Height objects are lifted while carried, metres."""
-    grip_height_m: float = Field(0.02, ge=0)
-    """Height of the tool centre above the object's centre when grasping, metres."""
+_log = logging.getLogger(__name__)
 
 
 @SKILLS.register("rearrange")
-class Rearrange(Connector[RearrangeParams]):
+class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
     """Move movable objects to new poses by top-down pick and place."""
 
     Params: ClassVar[type[SkillParams]] = RearrangeParams
-    supported_roles: ClassVar[tuple[Role, ...]] = ("connector",)
+    supported_roles: ClassVar[tuple[Role, ...]] = ("generator", "connector")
+
+    def __init__(self, name: str, context: SkillContext, params: RearrangeParams,
+                 roles: tuple[Role, ...]) -> None:
+        params = resolve_params(params, context.scene.geometry, name)[0]
+        if "generator" in roles and not self._candidates_of(context, params):
+            _log.info("skill '%s': no object it may move in this scene; generator role off",
+                      name)
+            roles = tuple(r for r in roles if r != "generator")
+        super().__init__(name, context, params, roles)
+
+    @staticmethod
+    def _candidates_of(context: SkillContext, params: RearrangeParams) -> list[str]:
+        objects = context.scene.loaded.task.scene.objects
+        names = params.objects or tuple(objects)
+        return [n for n in names if objects[n].movable and n not in (params.exclude or ())]
+
+    def _movable(self) -> list[str]:
+        return self._candidates_of(self.context, self.p)
 
     def sample_theta(self, rng: np.random.Generator) -> Theta:
-        """Where in the parking region an object goes (fractions), for condition targets."""
-        return {"u": float(rng.uniform()), "v": float(rng.uniform()),
-                "yaw": float(rng.uniform(-np.pi / 2, np.pi / 2))}
+        """Which object the generator moves, where it goes (fractions of the free area or
+        the parking region), and the grasp's yaw."""
+        names = self._movable()
+        theta = {"object": float(rng.integers(max(1, len(names)))), "u": 0.5, "v": 0.5,
+                 "yaw": float(rng.uniform(-np.pi / 2, np.pi / 2))}
+        # Of 16 candidate spots, draw one with weight min(g, 0.1 m)^2 * min(d, 0.2 m)^2:
+        # g the gap to the objects the goal names (other skills need room around them),
+        # d the distance from where the object stands (it is moved to free that space).
+        # Measured on scenario (d): preferring spots merely far away put the can right
+        # behind the plate, where the pusher must go (13 cleared worlds of one solve
+        # admitted almost no push); spots near its old place still blocked the edge.
+        start = self.context.scene.start_state()
+        candidates = rng.uniform(size=(16, 2))
+        weights = np.ones(len(candidates))
+        if names:
+            name = names[int(theta["object"]) % len(names)]
+            for k, (u, v) in enumerate(candidates):
+                spot = self.cleared_pose(start, name, {"u": float(u), "v": float(v)})
+                weights[k] = 0.0 if isinstance(spot, str) else self._openness(start, name, spot)
+        if weights.sum() <= 0:
+            weights[:] = 1.0
+        u, v = candidates[int(rng.choice(len(candidates), p=weights / weights.sum()))]
+        return {**theta, "u": float(u), "v": float(v)}
+
+    def _openness(self, state: WorldState, name: str, X: np.ndarray) -> float:
+        """The weight of putting ``name`` down at pose ``X`` (see :meth:`sample_theta`)."""
+        geometry = self.context.scene.geometry
+        fixture = support_of(geometry, name)
+        if fixture is None:
+            return 0.0
+        goal_objects = {n: state.X_WO[n] for n in self.p.exclude or () if n in state.X_WO}
+        near = footprints_on(geometry, fixture, goal_objects)
+        gap = min((f.distance(X[:2]) for f in near), default=1.0) - plan_radius(geometry, name)
+        moved = float(np.linalg.norm(X[:2] - state.X_WO[name][:2]))
+        return float(min(max(gap, 0.0), 0.1) ** 2 * min(moved, 0.2) ** 2)
 
     def theta_space(self) -> ThetaSpace:
         """The ranges :meth:`sample_theta` draws from."""
-        return {"u": ThetaRange(0.0, 1.0), "v": ThetaRange(0.0, 1.0),
+        n = max(1, len(self._movable()))
+        return {"object": ThetaRange(0.0, float(n - 1), integer=True),
+                "u": ThetaRange(0.0, 1.0), "v": ThetaRange(0.0, 1.0),
                 "yaw": ThetaRange(-np.pi / 2, np.pi / 2)}
-
-    def _movable(self) -> list[str]:
-        objects = self.context.scene.loaded.task.scene.objects
-        return [n for n, o in objects.items() if o.movable and n not in self.p.exclude]
 
     def _goals(self, start: WorldState, target: Target, theta: Theta) -> dict[str, np.ndarray]:
         if isinstance(target, WorldState):
@@ -124,6 +172,46 @@ class Rearrange(Connector[RearrangeParams]):
             if not self._goals(start, target, {}):
                 return Reason.NOT_APPLICABLE, "no movable object differs from the target"
         return None
+
+    def cleared_pose(self, state: WorldState, name: str, theta: Theta) -> np.ndarray | str:
+        """Where the generator puts ``name`` down: a free spot at fractions (u, v) of the
+        parking region or of its fixture's face; or why there is none."""
+        geometry = self.context.scene.geometry
+        fixture = support_of(geometry, name)
+        if fixture is None:
+            return f"'{name}' stands on no fixture"
+        X = np.array(state.X_WO[name], dtype=float)
+        reach = plan_radius(geometry, name)
+        lo = hi = None
+        if self.p.parking_region is not None:
+            box = geometry.regions[self.p.parking_region]
+            lo, hi = box.lo[:2] + reach, box.hi[:2] - reach
+        others = footprints_on(geometry, fixture, state.X_WO, exclude=(name,))
+        spot = free_spot(geometry.top_faces[fixture], others, reach + self.p.clearance_m,
+                         np.array([theta.get("u", 0.5), theta.get("v", 0.5)]), lo=lo, hi=hi)
+        if spot is None:
+            where = self.p.parking_region or f"'{fixture}'"
+            return f"no free spot in {where} for '{name}'"
+        X[:2] = spot
+        return X
+
+    def generate(self, state: WorldState | None, theta: Theta,
+                 rng: np.random.Generator) -> SkillResult:
+        """Move one object (theta's ``object``) to a free spot: a cleared world."""
+        start = state if state is not None else self.context.scene.start_state()
+        names = self._movable()
+        if not names:
+            return SkillResult.failure(self.name, Reason.NOT_APPLICABLE,
+                                       "no object that rearrange may move", start, theta)
+        if start.grasped is not None:
+            return SkillResult.failure(self.name, Reason.NOT_APPLICABLE,
+                                       f"the gripper is holding '{start.grasped}'", start, theta)
+        name = names[int(theta.get("object", 0.0)) % len(names)]
+        goal = self.cleared_pose(start, name, theta)
+        if isinstance(goal, str):
+            return SkillResult.failure(self.name, Reason.NOT_APPLICABLE, goal, start, theta)
+        theta = {**theta, "target_x": float(goal[0]), "target_y": float(goal[1])}
+        return self._execute(start, {name: goal}, None, theta, rng)
 
     def _top_grasp(self, X_WO: np.ndarray, yaw: float) -> RigidTransform:
         R = RotationMatrix.MakeZRotation(yaw) @ RotationMatrix.MakeXRotation(np.pi)
@@ -176,7 +264,6 @@ class Rearrange(Connector[RearrangeParams]):
     def connect(self, start: WorldState, target: Target, theta: Theta,
                 rng: np.random.Generator) -> SkillResult:
         """Pick and place every object that must move, in one simulated rollout."""
-        t0 = time.perf_counter()
         refused = self.precheck(start, target)
         if refused is not None:
             return SkillResult.failure(self.name, refused[0], refused[1], start, theta)
@@ -184,6 +271,11 @@ class Rearrange(Connector[RearrangeParams]):
         if not goals:
             return SkillResult.failure(self.name, Reason.NOT_APPLICABLE,
                                        "no parking region to move objects to", start, theta)
+        return self._execute(start, goals, target, theta, rng)
+
+    def _execute(self, start: WorldState, goals: dict[str, np.ndarray], target: Target | None,
+                 theta: Theta, rng: np.random.Generator) -> SkillResult:
+        t0 = time.perf_counter()
         builder = CommandBuilder(start.q_arm, start.q_gripper)
         state = start
         for name, goal in goals.items():

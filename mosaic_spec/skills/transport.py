@@ -7,14 +7,15 @@ above the target, the jaws open, the object drops the last few centimetres,
 and the arm retreats.
 
 Roles: connector. Targets: a condition (the release point is sampled inside
-the condition's region, ``params.region``) or a world state (released just
-above the object's pose in it).
+``params.region``; when the library leaves it out, the region the goal puts the
+object in) or a world state (released just above the object's pose in it).
 
 Reasons it returns:
     not_applicable: nothing (or something else) is held in the start state.
     ik_failed: no collision-free release or retreat configuration.
     trajopt_failed: no collision-free carrying motion.
     collision: the simulated arm or the carried object hit something.
+    disturbed: an object marked ``movable: false`` moved.
     target_missed: after the release the target does not hold (e.g. the plate bounced out).
 """
 
@@ -24,7 +25,6 @@ import time
 from typing import ClassVar
 
 import numpy as np
-from pydantic import Field
 from pydrake.math import RigidTransform
 
 from mosaic_spec.motion.planner import IkResult
@@ -35,40 +35,20 @@ from mosaic_spec.sim.rollout import ContactRules
 from mosaic_spec.skills.base import (
     Connector,
     Role,
+    SkillContext,
     SkillParams,
     SkillResult,
     Target,
     Theta,
-    ThetaRange,
     ThetaSpace,
 )
 from mosaic_spec.skills.command_builder import CommandBuilder
+from mosaic_spec.skills.declarations import TransportParams, transport_theta_space
 from mosaic_spec.spec.compile_conditions import CompiledCondition
+from mosaic_spec.spec.skill_refs import resolve_params
 from mosaic_spec.state import WorldState, state_distance
 
 __all__ = ["Transport", "TransportParams"]
-
-
-class TransportParams(SkillParams):
-    """Parameters of ``transport``."""
-
-    object: str = "plate"
-    """The object carried."""
-    region: str = "bin_interior"
-    """Region in which release points are sampled when the target is a condition."""
-    release_above_top_m: tuple[float, float] = (0.1, 0.18)
-    """Range of the object's height above the region's top at release, metres: the jaws
-    cannot reach down into a bin past its wall, so the object drops in from above the rim."""
-    region_margin_m: float = Field(0.1, ge=0)
-    """The object's centre at release keeps this far from the region's sides, metres."""
-    retreat_m: float = Field(0.12, gt=0)
-    """Height the tool rises after the release, metres."""
-    match_tolerance_m: float = Field(0.03, gt=0)
-    """For a world-state target: how close the object must land, metres."""
-    place_on_states: bool = False
-    """Whether the skill also connects to world-state targets (placing the object at its
-    pose there). Off by default: transport is for carrying into a goal region, and the
-    oracle then spends no calls on placing plates back onto the table."""
 
 
 @SKILLS.register("transport")
@@ -78,20 +58,35 @@ class Transport(Connector[TransportParams]):
     Params: ClassVar[type[SkillParams]] = TransportParams
     supported_roles: ClassVar[tuple[Role, ...]] = ("connector",)
 
+    def __init__(self, name: str, context: SkillContext, params: TransportParams,
+                 roles: tuple[Role, ...]) -> None:
+        super().__init__(name, context, resolve_params(params, context.scene.geometry, name)[0],
+                         roles)
+
+    @property
+    def obj(self) -> str:
+        """The object carried (resolved when the library leaves it out)."""
+        return str(self.p.object)
+
+    @property
+    def region(self) -> str:
+        """The region released into for condition targets (resolved likewise)."""
+        return str(self.p.region)
+
     def sample_theta(self, rng: np.random.Generator) -> Theta:
         """Height of the release above the region's top, metres."""
         return {"height_m": float(rng.uniform(*self.p.release_above_top_m))}
 
     def theta_space(self) -> ThetaSpace:
-        """The range :meth:`sample_theta` draws from."""
-        return {"height_m": ThetaRange(*self.p.release_above_top_m)}
+        """The range :meth:`sample_theta` draws from (declared without Drake)."""
+        return transport_theta_space(self.p)
 
     def precheck(self, start: WorldState, target: Target) -> tuple[Reason, str] | None:
         """Transport needs the object in the gripper."""
-        if start.grasped != self.p.object:
+        if start.grasped != self.obj:
             held = start.grasped or "nothing"
             return (Reason.NOT_APPLICABLE,
-                    f"transport carries '{self.p.object}', but the gripper holds {held}")
+                    f"transport carries '{self.obj}', but the gripper holds {held}")
         if isinstance(target, WorldState) and not self.p.place_on_states:
             return (Reason.NOT_APPLICABLE,
                     "transport connects to conditions only (params.place_on_states is off)")
@@ -105,10 +100,10 @@ class Transport(Connector[TransportParams]):
         p, motion = self.p, self.context.motion
         X_TO = pose_to_rigid_transform(held.X_TO)
         if isinstance(target, WorldState):
-            X_WO = pose_to_rigid_transform(target.X_WO[p.object])
+            X_WO = pose_to_rigid_transform(target.X_WO[self.obj])
             X_WO = RigidTransform(X_WO.rotation(), X_WO.translation() + np.array([0.0, 0.0, 0.02]))
             return motion.ik(start, X_WO @ X_TO.inverse(), rng, held=held)
-        box = self.context.scene.geometry.regions[p.region]
+        box = self.context.scene.geometry.regions[self.region]
         lo = np.append(box.lo[:2] + p.region_margin_m, box.hi[2] + theta["height_m"])
         hi = np.append(np.maximum(lo[:2], box.hi[:2] - p.region_margin_m),
                        box.hi[2] + theta["height_m"] + 0.02)
@@ -129,8 +124,8 @@ class Transport(Connector[TransportParams]):
             return SkillResult.failure(self.name, refused[0], refused[1], start, theta)
         p, motion = self.p, self.context.motion
         X_WT = motion.tool_pose(start)
-        X_TO = X_WT.inverse() @ pose_to_rigid_transform(start.X_WO[p.object])
-        held = HeldObject(p.object, rigid_transform_to_pose(X_TO))
+        X_TO = X_WT.inverse() @ pose_to_rigid_transform(start.X_WO[self.obj])
+        held = HeldObject(self.obj, rigid_transform_to_pose(X_TO))
         release = self._release(start, target, theta, held, rng)
         if release.q_arm is None:
             return SkillResult.failure(self.name, Reason.IK_FAILED, f"release: {release.message}",
@@ -149,7 +144,7 @@ class Transport(Connector[TransportParams]):
         q_release = release.q_arm
         X_WT_release = motion.tool_pose(start, q_release)
         X_WO_release = rigid_transform_to_pose(X_WT_release @ X_TO)
-        dropped = start.with_objects(**{p.object: X_WO_release}).replace(grasped=None)
+        dropped = start.with_objects(**{self.obj: X_WO_release}).replace(grasped=None)
         rise = np.array([0.0, 0.0, p.retreat_m])
         X_WT_retreat = RigidTransform(X_WT_release.rotation(), X_WT_release.translation() + rise)
         retreat = motion.cartesian(dropped, q_release, X_WT_retreat, speed_m_s=0.15)
@@ -167,7 +162,7 @@ class Transport(Connector[TransportParams]):
                    .build())
         solve_time = time.perf_counter() - t0
         rollout = self.context.sim.run(start, command,
-                                       rules=ContactRules(robot_may_touch=(p.object,)))
+                                       rules=ContactRules(robot_may_touch=(self.obj,)))
         if not rollout.ok:
             return SkillResult.rollout_failed(self.name, start, theta, solve_time, rollout,
                                               command)
@@ -179,11 +174,11 @@ class Transport(Connector[TransportParams]):
                     f"after the release the target '{target.text}' does not hold (distance "
                     f"{target.distance(end):.3f})", start, theta, solve_time, rollout, command)
         else:
-            miss = float(np.linalg.norm(end.position(p.object) - target.position(p.object)))
+            miss = float(np.linalg.norm(end.position(self.obj) - target.position(self.obj)))
             if miss > p.match_tolerance_m or end.grasped != target.grasped:
                 return SkillResult.failure(
                     self.name, Reason.TARGET_MISSED,
-                    f"'{p.object}' landed {miss * 100:.1f} cm from the target "
+                    f"'{self.obj}' landed {miss * 100:.1f} cm from the target "
                     f"(distance {state_distance(end, target):.3f})", start, theta, solve_time,
                     rollout, command)
         return SkillResult.success(self.name, start, command, rollout, theta, solve_time)

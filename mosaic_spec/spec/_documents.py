@@ -151,6 +151,22 @@ class DocumentReader:
         self.rendered_any = False
         self.renumbered: set[str] = set()
         self.main_file = ""
+        self.package_roots: set[Path] = set()
+
+    def resolve(self, named: str, *, base_dir: Path, what: str, location: Location | None,
+                key_path: KeyPath) -> Path:
+        """A name written in a document: relative to ``base_dir``, or ``pkg:NAME/path``.
+
+        A ``pkg:`` reference adds its distribution to :attr:`package_roots`, so the names
+        written inside the files found there stay confined to that distribution.
+        """
+        target = resolve_named(named, base_dir=base_dir, root=self.root,
+                               allow_outside=self.allow_outside, what=what, location=location,
+                               key_path=key_path, package_roots=self.package_roots)
+        if _paths.is_pkg_reference(named):
+            self.package_roots.add(_paths.distribution_root(named[len(_paths.PKG_SCHEME):]
+                                                            .partition("/")[0]))
+        return target
 
     def enter(self, path: Path, root: Path | None, what: str) -> Path:
         """Checks the file a load starts from and settles the root."""
@@ -269,15 +285,8 @@ class DocumentReader:
                 where,
                 (EXTENDS,),
             )
-        base_path = resolve_named(
-            named,
-            base_dir=path.parent,
-            root=self.root,
-            allow_outside=self.allow_outside,
-            what=f"base {what}",
-            location=where,
-            key_path=(EXTENDS,),
-        )
+        base_path = self.resolve(named, base_dir=path.parent, what=f"base {what}",
+                                 location=where, key_path=(EXTENDS,))
         visited = (*chain, path.resolve())
         if base_path in visited:
             loop = [*visited[visited.index(base_path) :], base_path]

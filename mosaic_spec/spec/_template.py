@@ -21,7 +21,7 @@ from jinja2.exceptions import SecurityError
 from jinja2.sandbox import ImmutableSandboxedEnvironment
 
 from mosaic_spec.errors import Issue, Location, SpecError
-from mosaic_spec.spec._yaml import parse_scalar
+from mosaic_spec.spec._yaml import parse_value
 
 _log = logging.getLogger(__name__)
 
@@ -116,8 +116,9 @@ def render_template(source: str, file: str, variables: Mapping[str, str]) -> tup
     Args:
         source: The template text.
         file: The template's name, for locations.
-        variables: ``name -> value`` as given with ``--set``; each is bound to the YAML scalar
-            it spells (``"3"`` to 3), so ``{{ n * 2 }}`` works.
+        variables: ``name -> value`` as given with ``--set``; each is bound to the YAML value
+            it spells (``"3"`` to 3, ``"[1, 2]"`` to a list), so ``{{ n * 2 }}`` and
+            ``{% for s in sizes %}`` work.
 
     Returns:
         The rendered text, and whether its line numbers may differ from the template's.
@@ -161,7 +162,7 @@ def render_template(source: str, file: str, variables: Mapping[str, str]) -> tup
     if unused:
         _log.warning("%s does not use the --set variable(s) %s", file, ", ".join(unused))
 
-    context = {name: parse_scalar(value) for name, value in variables.items()}
+    context = {name: parse_value(value) for name, value in variables.items()}
     try:
         template = environment.from_string(tree)
         parts: list[str] = []

@@ -400,10 +400,24 @@ def parse_scalar(text: str) -> Any:
     Returns:
         The scalar, or ``text`` unchanged when it is empty or not a single scalar.
     """
+    value = parse_value(text)
+    return text if isinstance(value, dict | list) else value
+
+
+def parse_value(text: str) -> Any:
+    """A ``--set`` value as the YAML value it spells: scalars as :func:`parse_scalar`, and
+    flow lists and mappings too (``[0.1, 0.2]``, ``{x: 1}``), so templates can loop over them.
+
+    Args:
+        text: The value as given on the command line (or by a ``--params`` file).
+
+    Returns:
+        The value, or ``text`` unchanged when it is empty or not one YAML value.
+    """
     if not text.strip():
         return text
     try:
         value, _, _ = parse_yaml(text, "<--set>")
     except SpecError:
         return text
-    return text if isinstance(value, dict | list) else value
+    return value

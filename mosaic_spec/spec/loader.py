@@ -7,12 +7,14 @@
     ├── parse safely, recording where every key and value starts (SourceMap)
     ├── extends: base.yaml      deep-merge over the base: mappings merge, lists and scalars replace
     ├── skills: lib.yaml        load_library(...), which may itself extend a base library
+    │   (either may be pkg:NAME/path, a file inside an installed distribution)
     ├── validate with pydantic; every problem becomes an Issue at file:line:col
     └── check that named files (meshes, a robot file) exist inside the library root
 
 Every file a task names resolves relative to the file that names it and must
 stay inside the library root (:func:`find_root`) unless ``allow_outside`` is
-given. All problems of a document are collected and raised as one
+given; a ``pkg:NAME/path`` reference stays inside its distribution instead
+(:mod:`mosaic_spec.spec._paths`). All problems of a document are collected and raised as one
 :class:`~mosaic_spec.errors.SpecError`. Reading one document (rendering,
 parsing, ``extends``) is :mod:`mosaic_spec.spec._documents`; this module
 assembles tasks and libraries from documents.
@@ -21,7 +23,7 @@ assembles tasks and libraries from documents.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -30,18 +32,23 @@ from pydantic import ValidationError
 from mosaic_spec.errors import Issue, Location, SpecError
 from mosaic_spec.spec import _paths
 from mosaic_spec.spec._documents import EXTENDS, DocumentReader, SourceMap
+from mosaic_spec.spec._packages import PackageMap, is_package_uri
 from mosaic_spec.spec._paths import resolve_named
 from mosaic_spec.spec._validation import issues_from_validation
+from mosaic_spec.spec._variables import load_params_file, render_task_template
 from mosaic_spec.spec._yaml import KeyPath
 from mosaic_spec.spec.models import SkillLibrary, Task
+from mosaic_spec.spec.robots import LoadedRobot, resolve_task_robot
 
 __all__ = [
     "LoadedTask",
     "SourceMap",
     "find_root",
     "load_library",
+    "load_params_file",
     "load_task",
     "parse_set_options",
+    "render_task_template",
 ]
 
 _LIBRARY_SUFFIXES = (".yaml", ".yml")
@@ -59,6 +66,11 @@ class LoadedTask:
         library_source: The file the skill library came from; None if it is inline.
         library_map: Positions in the library file; None if the library is inline.
         allow_outside: Whether referenced files may lie outside ``root``.
+        package_roots: Distributions the task reached through ``pkg:`` references; a name
+            written in a file inside one is confined to that one.
+        packages: Where ``package://NAME/...`` names resolve (the task's and its library's
+            ``packages:``).
+        robot: The robot description and where it was written (:mod:`mosaic_spec.spec.robots`).
     """
 
     task: Task
@@ -68,6 +80,9 @@ class LoadedTask:
     library_source: Path | None = None
     library_map: SourceMap | None = None
     allow_outside: bool = False
+    package_roots: tuple[Path, ...] = ()
+    packages: PackageMap = field(default_factory=PackageMap)
+    robot: LoadedRobot | None = None
 
     def locate(self, key_path: Sequence[str | int]) -> Location | None:
         """Where the value at ``key_path`` (a path in the task) was written.
@@ -124,6 +139,7 @@ class LoadedTask:
             location=location or Location(str(self.source)),
             key_path=key_path,
             must_exist=must_exist,
+            package_roots=self.package_roots,
         )
 
 
@@ -148,7 +164,9 @@ def parse_set_options(items: Sequence[str]) -> dict[str, str]:
             same name replaces an earlier one.
 
     Returns:
-        ``name -> value``, the values still strings.
+        ``name -> value``, the values still strings; a template binds each to the YAML value
+        it spells, so ``--set 'sizes=[0.1, 0.2]'`` is a list and ``--set 'at={x: 1}'`` a
+        mapping.
 
     Raises:
         SpecError: ``bad_set_option`` for every item that is not ``name=value`` with a name
@@ -261,15 +279,9 @@ class _Session(DocumentReader):
         if isinstance(named, str) and named.endswith(_LIBRARY_SUFFIXES):
             where = source_map.locate(("skills",))
             try:
-                library_source = resolve_named(
-                    named,
-                    base_dir=_named_in(where, source).parent,
-                    root=self.root,
-                    allow_outside=self.allow_outside,
-                    what="skill library",
-                    location=where,
-                    key_path=("skills",),
-                )
+                library_source = self.resolve(named, base_dir=_named_in(where, source).parent,
+                                              what="skill library", location=where,
+                                              key_path=("skills",))
                 library, library_map = self.load_library(library_source)
             except SpecError as error:
                 issues.extend(error.issues)
@@ -293,6 +305,14 @@ class _Session(DocumentReader):
                 )
             )
         issues.extend(self._check_files(data, source_map, source))
+        packages, robot = PackageMap(), None
+        if task is not None:
+            task, packages, robot, robot_issues = resolve_task_robot(
+                task, source=source, root=self.root, allow_outside=self.allow_outside,
+                locate=source_map.locate, locate_key=source_map.locate_key,
+                library_source=library_source,
+                locate_in_library=library_map.locate if library_map is not None else None)
+            issues.extend(robot_issues)
 
         if self.variables and not self.rendered_any:
             issues.append(
@@ -314,6 +334,9 @@ class _Session(DocumentReader):
             library_source=library_source,
             library_map=library_map if library_source is not None else None,
             allow_outside=self.allow_outside,
+            package_roots=tuple(sorted(self.package_roots)),
+            packages=packages,
+            robot=robot,
         )
 
     def _check_files(
@@ -330,25 +353,17 @@ class _Session(DocumentReader):
                 continue
             for name, body in bodies.items():
                 mesh = body.get("mesh") if isinstance(body, dict) else None
-                if isinstance(mesh, dict) and isinstance(mesh.get("file"), str):
+                if (isinstance(mesh, dict) and isinstance(mesh.get("file"), str)
+                        and not is_package_uri(mesh["file"])):
                     mesh_path: KeyPath = ("scene", group, name, "mesh", "file")
                     named.append((mesh_path, mesh["file"], "mesh file"))
-        robot = scene.get("robot")
-        if isinstance(robot, dict) and isinstance(robot.get("file"), str):
-            named.append((("scene", "robot", "file"), robot["file"], "robot file"))
+        # The robot's files (and package:// names) are checked by spec.robots.resolve_robot.
         issues: list[Issue] = []
         for key_path, relative, what in named:
             where = source_map.locate(key_path)
             try:
-                resolve_named(
-                    relative,
-                    base_dir=_named_in(where, source).parent,
-                    root=self.root,
-                    allow_outside=self.allow_outside,
-                    what=what,
-                    location=where,
-                    key_path=key_path,
-                )
+                self.resolve(relative, base_dir=_named_in(where, source).parent, what=what,
+                             location=where, key_path=key_path)
             except SpecError as error:
                 issues.extend(error.issues)
         return issues

@@ -21,6 +21,7 @@ from pydantic import (
 )
 
 from mosaic_spec.spec.conditions import Condition
+from mosaic_spec.spec.robot_description import PackageSpec, RobotDescription
 
 __all__ = [
     "SPEC_VERSION",
@@ -126,10 +127,12 @@ class OpenBox(_Spec):
 
 
 class Mesh(_Spec):
-    """A mesh file (.obj, .gltf), resolved relative to the task file."""
+    """A mesh file: OBJ, glTF, or any format trimesh reads (STL, DAE, PLY, ...), which is
+    converted to OBJ once and cached."""
 
     file: str
-    """Path of the mesh, relative to the file that names it, inside the library root."""
+    """Path of the mesh, relative to the file that names it, inside the library root, or
+    `package://NAME/...`."""
     scale: PositiveFloat = 1.0
     """Uniform scale factor."""
 
@@ -211,24 +214,41 @@ class ObjectSpec(Body):
     `movable: false` must only move when a goal says so."""
 
 
-class RobotSpec(_Spec):
-    """The manipulator."""
+DEFAULT_ROBOT_HOME_DEG = (0.0, -90.0, 90.0, -90.0, -90.0, 0.0)
+"""Home of the default robot, `ur10e_gripper` (as its description file gives it)."""
 
-    model: str | None = "ur10e_gripper"
-    """A model shipped with mosaic-spec (`mosaic show --models` lists them)."""
+
+class RobotSpec(_Spec):
+    """The manipulator: which robot, where its base is, and how it starts."""
+
+    model: str | None = None
+    """A registered robot (`mosaic show --models` lists them): `ur10e_gripper` (the default
+    when neither `model` nor `description` is given), `panda`, or one an installed package
+    registers."""
+    description: str | RobotDescription | None = None
+    """A robot description instead of a registered one: the path of a description file
+    (relative to this file, or `package://NAME/...`), or the description inline."""
     file: str | None = None
-    """A URDF or SDF file instead of a shipped model, relative to the task file."""
+    """Replaces the description's model file (URDF, SDF or MJCF), relative to this file or
+    `package://NAME/...`; the names the description gives must exist in it."""
     base: Pose = Pose()
     """Pose of the robot base in the world."""
-    home_deg: tuple[float, ...] = (0.0, -90.0, 90.0, -90.0, -90.0, 0.0)
-    """Arm joint positions at home, in degrees, one per arm joint."""
-    gripper_open_m: Annotated[float, Field(ge=0)] = 0.04
-    """Opening of each jaw at home, metres from the centre (the shipped gripper opens to 0.05)."""
+    home_deg: tuple[float, ...] = ()
+    """Arm joint positions at home, degrees, one per arm joint; the description's home when
+    empty."""
+    gripper_open_m: Annotated[float, Field(ge=0)] | None = None
+    """Opening of each jaw at the start, metres from the centre; 80 % of the gripper's stroke
+    when omitted (0.04 m for the shipped gripper)."""
 
     @model_validator(mode="after")
     def _one_source(self) -> RobotSpec:
-        if self.file is not None and self.model not in (None, "ur10e_gripper"):
-            raise ValueError("give either model or file, not both")
+        if self.model is not None and self.description is not None:
+            raise ValueError("give either model (a registered robot) or description, not both")
+        if not self.home_deg and self.description is None and \
+                self.model in (None, "ur10e_gripper"):
+            # The default robot's home, so that a task validated without the loader (which
+            # reads the description file) has one too; a test checks the file agrees.
+            object.__setattr__(self, "home_deg", DEFAULT_ROBOT_HOME_DEG)
         return self
 
 
@@ -315,6 +335,8 @@ class SkillLibrary(_Spec):
     """What the library is for."""
     skills: dict[str, SkillSpec] = Field(min_length=1)
     """Skills by the name plans refer to them by."""
+    packages: dict[str, PackageSpec] = {}
+    """Packages that `package://NAME/...` names resolve to (see the task's `packages`)."""
 
 
 class PlannerConfig(_Spec):
@@ -344,7 +366,9 @@ class Scene(_Spec):
     regions: dict[str, Region] = {}
     """Named volumes that conditions and skills refer to."""
     directives: list[dict[str, Any]] = []
-    """Extra Drake model directives (the `.dmd.yaml` format), passed to Drake's parser as-is."""
+    """Extra Drake model directives (the `.dmd.yaml` format). Model files are named relative
+    to this file (inside the library root) or `package://NAME/...`; a body a directive leaves
+    free becomes an object named after its model instance (see docs/robots.md)."""
     physics: PhysicsConfig = PhysicsConfig()
     """Simulation settings."""
 
@@ -373,10 +397,14 @@ class Task(_Spec):
     goal: Condition
     """The goal condition (xi_g), a boundary condition."""
     skills: str | SkillLibrary
-    """A skill library: a path relative to this file (e.g. `../skills/tabletop.yaml`) or
-    inline."""
+    """A skill library: a path relative to this file (e.g. `../skills/tabletop.yaml`), a file
+    inside an installed distribution (`pkg:mosaic-spec/data/skills/tabletop.yaml`), or inline."""
     planner: PlannerConfig = PlannerConfig()
     """Planner settings."""
+    packages: dict[str, PackageSpec] = {}
+    """Packages that `package://NAME/...` names (the robot, meshes, directives) resolve to:
+    a folder relative to this file inside the library root, or
+    `{distribution: NAME, path: ...}` for a folder of an installed Python distribution."""
 
     @field_validator("skills")
     @classmethod

@@ -70,6 +70,31 @@ def _section(name: str, schema: dict[str, Any]) -> list[str]:
     return [*lines, ""]
 
 
+def _skill_sections() -> list[str]:
+    """One section per registered skill type: its params, from its ``Params`` model."""
+    from mosaic_spec.registry import SKILLS, builtin_origin
+    from mosaic_spec.spec.skill_refs import param_rows
+
+    lines = ["# Skill types", "",
+             "The `params:` block of each built-in skill type (`mosaic skills list --params`)."
+             " A parameter that names an object, a fixture or a region is checked against the "
+             "task's scene by `mosaic validate`; one left out is resolved as its default says.",
+             ""]
+    for name in SKILLS.names():
+        declared = SKILLS.declaration(name)
+        if SKILLS.entry(name).origin != builtin_origin(declared):
+            continue  # a plug-in installed here is not part of this reference
+        lines += [f"## {name}", "", declared.summary, "",
+                  f"Roles: {', '.join(declared.roles)}.", "",
+                  "| param | type | unit | default | meaning |", "|---|---|---|---|---|"]
+        for row in param_rows(declared.params):
+            cells = [f"`{row['name']}`", row["type"], row["unit"], row["default"],
+                     row["meaning"]]
+            lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+        lines.append("")
+    return lines
+
+
 def render_reference() -> str:
     """The whole reference as Markdown."""
     out = [_HEADER]
@@ -84,4 +109,5 @@ def render_reference() -> str:
             if name not in seen:
                 out += _section(name, defs[name])
                 seen.add(name)
+    out += _skill_sections()
     return "\n".join(out).rstrip() + "\n"

@@ -29,7 +29,8 @@ def test_a_killed_worker_is_replaced_and_its_trial_retried_once(tmp_path: Path):
     assert summary.run == 4 and summary.errors == 1
     by_seed = {r["seed"]: r for r in load_records(settings.out / RAW_FILE)}
     assert sorted(by_seed) == [0, 1, 2, 3]
-    assert "crashed: its worker process died 2 times" in by_seed[1]["error"]
+    assert "crashed: its worker process died" in by_seed[1]["error"]
+    assert "lost 2 times" in by_seed[1]["error"]
     assert by_seed[2]["success"] and by_seed[2]["error"] is None  # the retry succeeded
     assert by_seed[0]["success"] and by_seed[3]["success"]
 

@@ -1,4 +1,4 @@
-# yaml-language-server: $schema=../../schemas/task.schema.json
+# yaml-language-server: $schema=../../mosaic_spec/data/schemas/task.schema.json
 # A small end-to-end task for the test suite: the plate already overhangs the
 # table edge beside the bin, so the plan is pick -> transport.
 extends: ../../tasks/plate_transport.yaml

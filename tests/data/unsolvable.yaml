@@ -1,4 +1,4 @@
-# yaml-language-server: $schema=../../schemas/task.schema.json
+# yaml-language-server: $schema=../../mosaic_spec/data/schemas/task.schema.json
 # A task no plan can solve (the library can pick the plate but never let go of it), for
 # tests of interrupted and timed-out solves: the planner keeps working until stopped.
 extends: plate_at_edge.yaml

@@ -1,4 +1,4 @@
-"""The shipped UR10e + parallel-jaw gripper model and its metadata in ``scene.robots``."""
+"""The shipped UR10e + parallel-jaw gripper model and its description (``ur10e_gripper``)."""
 
 from __future__ import annotations
 
@@ -16,8 +16,9 @@ from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.primitives import TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-from mosaic_spec.errors import PluginError
-from mosaic_spec.scene.robots import RobotModel, get_model, shipped_models
+from mosaic_spec.errors import SpecError
+from mosaic_spec.scene import get_model
+from mosaic_spec.scene.robots import RobotModel, shipped_models
 
 # Published UR10e standard-DH parameters (m, rad).
 DH_D = (0.1807, 0.0, 0.0, 0.17415, 0.11985, 0.11655)
@@ -35,6 +36,14 @@ PUBLISHED_LIMITS = {
     "wrist_3_joint": (TWO_PI, 3.1416, 56.0),
 }
 TIME_STEP = 2e-3
+# Names and sizes of this model's URDF that the description does not carry.
+FLANGE_FRAME = "flange"
+TCP_OFFSET_M = 0.111
+
+
+def is_pad_geometry(geometry_name: str) -> bool:
+    """Whether a (possibly scoped) collision geometry name is one of the jaw pads."""
+    return geometry_name.rsplit("::", 1)[-1].startswith("jaw_pad")
 
 
 def dh_flange_pose(q: np.ndarray) -> np.ndarray:
@@ -137,15 +146,16 @@ def body_name_of(built: Built, geometry_id: GeometryId) -> str:
 
 
 def test_registry_holds_the_shipped_model(robot: RobotModel) -> None:
-    assert shipped_models() == {"ur10e_gripper": robot}
+    assert {"ur10e_gripper", "panda"} <= set(shipped_models())
+    assert shipped_models()["ur10e_gripper"].name == "ur10e_gripper.robot.yaml"
     assert robot.file.is_absolute() and robot.file.is_file()
     assert len(robot.arm_kp) == len(robot.arm_kd) == len(robot.arm_joints) == 6
     assert len(robot.home_q) == 6
 
 
 def test_unknown_model_lists_valid_names() -> None:
-    with pytest.raises(PluginError, match=r"ur10e_grippr.*Valid names are: ur10e_gripper.*Did "
-                                          r"you mean 'ur10e_gripper'"):
+    with pytest.raises(SpecError, match=r"unknown robot model 'ur10e_grippr'; did you mean "
+                                        r"'ur10e_gripper'\? registered robots: .*panda"):
         get_model("ur10e_grippr")
 
 
@@ -154,7 +164,7 @@ def test_unknown_model_lists_valid_names() -> None:
 
 def test_flange_matches_standard_dh(built: Built, robot: RobotModel) -> None:
     rng = np.random.default_rng(20240611)
-    flange = built.plant.GetFrameByName(robot.flange_frame, built.instance)
+    flange = built.plant.GetFrameByName(FLANGE_FRAME, built.instance)
     for _ in range(20):
         q = rng.uniform(-math.pi, math.pi, 6)
         built.plant.SetPositions(built.plant_context, built.q_full(q, 0.02))
@@ -167,15 +177,15 @@ def test_flange_matches_standard_dh(built: Built, robot: RobotModel) -> None:
 def test_tcp_sits_on_the_flange_axis_between_the_pads(built: Built, robot: RobotModel) -> None:
     plant, context = built.plant, built.plant_context
     plant.SetPositions(context, built.q_full(np.array(robot.home_q), 0.03))
-    flange = plant.GetFrameByName(robot.flange_frame, built.instance)
+    flange = plant.GetFrameByName(FLANGE_FRAME, built.instance)
     tcp = plant.GetFrameByName(robot.tcp_frame, built.instance)
     X_FT = tcp.CalcPose(context, flange)
-    np.testing.assert_allclose(X_FT.translation(), [0, 0, robot.tcp_offset_m], atol=1e-12)
+    np.testing.assert_allclose(X_FT.translation(), [0, 0, TCP_OFFSET_M], atol=1e-12)
     np.testing.assert_allclose(X_FT.rotation().matrix(), np.eye(3), atol=1e-12)
 
     inspector = built.scene_graph.model_inspector()
     pads = [g for g in inspector.GetAllGeometryIds(Role.kProximity)
-            if robot.is_pad_geometry(inspector.GetName(g))]
+            if is_pad_geometry(inspector.GetName(g))]
     by_jaw: dict[str, list[np.ndarray]] = {}
     for g in pads:
         body = plant.GetBodyFromFrameId(inspector.GetFrameId(g))
@@ -198,7 +208,7 @@ def test_tcp_sits_on_the_flange_axis_between_the_pads(built: Built, robot: Robot
 def test_jaw_pads_are_small_spheres(built: Built, robot: RobotModel) -> None:
     inspector = built.scene_graph.model_inspector()
     pads = [g for g in inspector.GetAllGeometryIds(Role.kProximity)
-            if robot.is_pad_geometry(inspector.GetName(g))]
+            if is_pad_geometry(inspector.GetName(g))]
     assert len(pads) == 8
     for g in pads:
         shape = inspector.GetShape(g)

@@ -37,10 +37,9 @@ from __future__ import annotations
 
 import math
 import time
-from typing import ClassVar, Literal
+from typing import ClassVar
 
 import numpy as np
-from pydantic import Field
 
 from mosaic_spec.errors import PluginError
 from mosaic_spec.geometry import rotation_from_quat, yaw_of
@@ -51,47 +50,29 @@ from mosaic_spec.skills.base import (
     Connector,
     Generator,
     Role,
+    SkillContext,
     SkillParams,
     SkillResult,
     Target,
     Theta,
-    ThetaRange,
     ThetaSpace,
 )
-from mosaic_spec.skills.push._private import PushController, PushSettings, target_box
+from mosaic_spec.skills.declarations import PushParams, push_theta_space
+from mosaic_spec.skills.push._private import (
+    PushController,
+    PushSettings,
+    PushSpace,
+    target_box,
+)
 from mosaic_spec.skills.push.executor import PushExecutor
 from mosaic_spec.spec.compile_conditions import CompiledCondition
+from mosaic_spec.spec.skill_refs import resolve_params
 from mosaic_spec.state import WorldState
 
 __all__ = ["Push", "PushParams"]
 
-Edge = Literal["+x", "-x", "+y", "-y"]
-
-
-class PushParams(SkillParams):
-    """Parameters of ``push``."""
-
-    object: str = "plate"
-    """The flat cylinder to push."""
-    fixture: str = "table"
-    """The box fixture it slides on."""
-    policy: Literal["diffusion", "scripted"] = "diffusion"
-    """Who names the pusher positions: the learned policy or the scripted MPC expert."""
-    checkpoint: str = "push_policy.pt"
-    """The diffusion policy's checkpoint, relative to the skill library file."""
-    tolerance_m: float = Field(0.02, gt=0)
-    """A connection succeeds when the plate ends this close to the target, metres."""
-    stop_tolerance_m: float = Field(0.01, gt=0)
-    """The push stops once the plate centre is this close; below ``tolerance_m`` because
-    the plate coasts 1-2 mm and the back-off can nudge it."""
-    max_ticks: int = Field(150, gt=0)
-    """Step budget in 0.1 s ticks: 15 s, twice the longest demonstration."""
-    overhang_edges: list[Edge] = Field(default=["-y", "+y"])
-    """Edges that sampled (generator) targets may overhang: the sides Pick grasps from."""
-    max_overhang_m: float = Field(0.08, ge=0)
-    """Largest overhang of a sampled target, metres (Pick uses 5-8 cm)."""
-    min_progress_m: float = Field(0.02, gt=0)
-    """A generated push must move the plate at least this far, metres."""
+# Draws of a generator target before one with a free straight push is given up on.
+_TARGET_DRAWS = 32
 
 
 @SKILLS.register("push")
@@ -103,6 +84,17 @@ class Push(Generator[PushParams], Connector[PushParams]):
 
     _executor: PushExecutor | None = None
     _controller: PushController | None = None
+    _space: PushSpace | None = None
+
+    def __init__(self, name: str, context: SkillContext, params: PushParams,
+                 roles: tuple[Role, ...]) -> None:
+        params = resolve_params(params, context.scene.geometry, name)[0]
+        super().__init__(name, context, params, roles)
+        self.obj: str = self.p.object or ""
+        self.fixture: str = self.p.fixture or ""
+        # Whether some table pose satisfies a condition, by condition and the other
+        # objects' poses (1 cm): the planner asks about the goal for every node.
+        self._reachable_conditions: dict[tuple[object, ...], bool] = {}
 
     @property
     def executor(self) -> PushExecutor:
@@ -110,8 +102,18 @@ class Push(Generator[PushParams], Connector[PushParams]):
         if self._executor is None:
             settings = PushSettings(stop_tolerance_m=self.p.stop_tolerance_m,
                                     max_ticks=self.p.max_ticks)
-            self._executor = PushExecutor(self.context, self.p.object, self.p.fixture, settings)
+            self._executor = PushExecutor(self.context, self.obj, self.fixture, settings)
         return self._executor
+
+    @property
+    def space(self) -> PushSpace:
+        """The free-space test of straight pushes (built on first use)."""
+        if self._space is None:
+            ex = self.executor
+            self._space = PushSpace(self.context.scene.geometry, self.obj, self.fixture,
+                                    ex.radius, ex.contact_distance, ex.settings.approach_gap_m,
+                                    self.p.clearance_m)
+        return self._space
 
     def controller(self) -> PushController:
         """The policy or the expert; the checkpoint is loaded on first use.
@@ -140,33 +142,45 @@ class Push(Generator[PushParams], Connector[PushParams]):
         return self._controller
 
     def sample_theta(self, rng: np.random.Generator) -> Theta:
-        """A target on the table as fractions of the target region, and a yaw."""
-        return {"u": float(rng.uniform()), "v": float(rng.uniform()),
-                "yaw": float(rng.uniform(-math.pi, math.pi))}
+        """A target on the table as fractions of the target region, and a yaw: the first of
+        up to 32 draws whose straight push from the task's start is free."""
+        start = self.context.scene.start_state()
+        theta: Theta = {}
+        for _ in range(_TARGET_DRAWS):
+            theta = {"u": float(rng.uniform()), "v": float(rng.uniform()),
+                     "yaw": float(rng.uniform(-math.pi, math.pi))}
+            if self.space.blocked(start, self._generator_goal(theta)[:2]) is None:
+                break
+        return theta
+
+    def _generator_goal(self, theta: Theta) -> np.ndarray:
+        ex = self.executor
+        lo, hi = target_box(ex.face, ex.radius, self.p.overhang_edges, self.p.max_overhang_m)
+        return np.array([lo[0] + theta["u"] * (hi[0] - lo[0]),
+                         lo[1] + theta["v"] * (hi[1] - lo[1]), theta["yaw"]])
 
     def theta_space(self) -> ThetaSpace:
-        """The ranges :meth:`sample_theta` draws from."""
-        return {"u": ThetaRange(0.0, 1.0), "v": ThetaRange(0.0, 1.0),
-                "yaw": ThetaRange(-math.pi, math.pi)}
+        """The ranges :meth:`sample_theta` draws from (declared without Drake)."""
+        return push_theta_space(self.p)
 
     # -- checks ---------------------------------------------------------------------------
 
     def _resting(self, X: np.ndarray, what: str) -> str | None:
         """Why pose ``X`` is not the plate lying flat on the fixture, or None."""
         ex = self.executor
-        cylinder = self.context.scene.geometry.object_body(self.p.object).cylinder
+        cylinder = self.context.scene.geometry.object_body(self.obj).cylinder
         half = 0.5 * cylinder.length if cylinder is not None else 0.0
         tilt = math.degrees(math.acos(float(np.clip(rotation_from_quat(X[3:])[2, 2], -1, 1))))
         if abs(X[2] - half - ex.face.z) > 0.01 or tilt > 10.0:
-            return (f"{what} '{self.p.object}' is not lying flat on '{self.p.fixture}' "
+            return (f"{what} '{self.obj}' is not lying flat on '{self.fixture}' "
                     f"(z = {X[2]:.3f} m, tilt {tilt:.0f} deg)")
         if np.any(X[:2] < ex.face.lo) or np.any(X[:2] > ex.face.hi):
-            return f"{what} '{self.p.object}' at {np.round(X[:2], 3).tolist()} is off the table"
+            return f"{what} '{self.obj}' at {np.round(X[:2], 3).tolist()} is off the table"
         return None
 
     def precheck(self, start: WorldState, target: Target) -> tuple[Reason, str] | None:
         """Push needs the plate lying on the table, not held, and a target on the table."""
-        obj = self.p.object
+        obj = self.obj
         if start.grasped is not None:
             return (Reason.NOT_APPLICABLE,
                     f"push needs free hands, but the gripper holds '{start.grasped}'")
@@ -176,18 +190,47 @@ class Push(Generator[PushParams], Connector[PushParams]):
                 why = f"the target holds '{target.grasped}'; a push cannot grasp"
             else:
                 why = self._resting(np.asarray(target.X_WO[obj]), "the target's")
+            if why is None:
+                why = self.space.blocked(start, np.asarray(target.X_WO[obj][:2]))
+        elif why is None and isinstance(target, CompiledCondition) \
+                and not self._some_pose_satisfies(start, target):
+            why = f"no pose of '{obj}' on '{self.fixture}' satisfies '{target.text}'"
         return None if why is None else (Reason.NOT_APPLICABLE, why)
+
+    def _some_pose_satisfies(self, start: WorldState, target: CompiledCondition) -> bool:
+        """Whether any plate pose a push can reach (a 24 x 24 grid over the target area,
+        the other objects where ``start`` has them) satisfies the condition; cached."""
+        obj = self.obj
+        key = (target.text, tuple((n, tuple(np.round(X[:3], 2)))
+                                  for n, X in sorted(start.X_WO.items()) if n != obj))
+        if key not in self._reachable_conditions:
+            ex = self.executor
+            lo, hi = target_box(ex.face, ex.radius, self.p.overhang_edges,
+                                self.p.max_overhang_m)
+            X = np.array(start.X_WO[obj], dtype=float)
+            found = False
+            for x in np.linspace(lo[0], hi[0], 24):
+                for y in np.linspace(lo[1], hi[1], 24):
+                    X[:2] = (x, y)
+                    if target.holds(start.with_objects(**{obj: X})):
+                        found = True
+                        break
+                if found:
+                    break
+            self._reachable_conditions[key] = found
+        return self._reachable_conditions[key]
 
     def _condition_target(self, start: WorldState, target: CompiledCondition,
                           rng: np.random.Generator) -> np.ndarray | None:
         """The sampled table pose nearest the plate that satisfies a condition target."""
-        ex, obj = self.executor, self.p.object
+        ex, obj = self.executor, self.obj
         lo, hi = target_box(ex.face, ex.radius, self.p.overhang_edges, self.p.max_overhang_m)
         X = np.array(start.X_WO[obj], dtype=float)
         best, best_d = None, math.inf
         for xy in rng.uniform(lo, hi, size=(256, 2)):
             X[:2] = xy
-            if target.holds(start.with_objects(**{obj: X})):
+            if target.holds(start.with_objects(**{obj: X})) \
+                    and self.space.blocked(start, xy) is None:
                 d = float(np.linalg.norm(xy - start.X_WO[obj][:2]))
                 if d < best_d:
                     best, best_d = np.array([xy[0], xy[1], yaw_of(X[3:])]), d
@@ -202,13 +245,13 @@ class Push(Generator[PushParams], Connector[PushParams]):
         if refused is not None:
             return SkillResult.failure(self.name, refused[0], refused[1], start, theta)
         if isinstance(target, WorldState):
-            X = target.X_WO[self.p.object]
+            X = target.X_WO[self.obj]
             goal = np.array([X[0], X[1], yaw_of(X[3:])])
         else:
             found = self._condition_target(start, target, rng)
             if found is None:
                 return SkillResult.failure(self.name, Reason.NOT_APPLICABLE,
-                                           f"no pose of '{self.p.object}' on the table "
+                                           f"no pose of '{self.obj}' on the table "
                                            f"satisfies '{target.text}'", start, theta)
             goal = found
         return self._push(start, goal, theta, rng, connector=True)
@@ -217,16 +260,15 @@ class Push(Generator[PushParams], Connector[PushParams]):
                  rng: np.random.Generator) -> SkillResult:
         """Push the plate towards the target ``theta`` names; the island is where it ends."""
         start = state if state is not None else self.context.scene.start_state()
-        ex = self.executor
-        lo, hi = target_box(ex.face, ex.radius, self.p.overhang_edges, self.p.max_overhang_m)
-        goal = np.array([lo[0] + theta["u"] * (hi[0] - lo[0]),
-                         lo[1] + theta["v"] * (hi[1] - lo[1]), theta["yaw"]])
+        goal = self._generator_goal(theta)
         refused = self.precheck(start, target=start)
-        if refused is None and np.linalg.norm(goal[:2] - start.X_WO[self.p.object][:2]) \
+        if refused is None and np.linalg.norm(goal[:2] - start.X_WO[self.obj][:2]) \
                 < 2 * self.p.min_progress_m:
             refused = (Reason.NOT_APPLICABLE,
                        f"the sampled target {np.round(goal[:2], 3).tolist()} is where "
-                       f"'{self.p.object}' already lies")
+                       f"'{self.obj}' already lies")
+        if refused is None and (blocked := self.space.blocked(start, goal[:2])) is not None:
+            refused = (Reason.NOT_APPLICABLE, blocked)
         if refused is not None:
             return SkillResult.failure(self.name, refused[0], refused[1], start, theta)
         return self._push(start, goal, theta, rng, connector=False)
@@ -234,7 +276,7 @@ class Push(Generator[PushParams], Connector[PushParams]):
     def _push(self, start: WorldState, goal: np.ndarray, theta: Theta,
               rng: np.random.Generator, *, connector: bool) -> SkillResult:
         t0 = time.perf_counter()
-        obj = self.p.object
+        obj = self.obj
         others = tuple(n for n in start.X_WO if n != obj)
         rules = ContactRules(robot_may_touch=(obj,), objects_must_stay=others)
         out = self.executor.run(start, goal, self.controller(), rng, approach=True,

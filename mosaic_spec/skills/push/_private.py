@@ -11,7 +11,7 @@ x, y, cos yaw, sin yaw; pusher (fingertip centre) x, y.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -21,10 +21,11 @@ from pydrake.math import RotationMatrix
 from mosaic_spec.geometry import FloatArray, yaw_of
 from mosaic_spec.reasons import Reason
 from mosaic_spec.sim.rollout import Rollout
-from mosaic_spec.spec.task_geometry import TopFace
+from mosaic_spec.spec.free_space import Footprint, blocking, footprints_on, path_blocker
+from mosaic_spec.spec.task_geometry import TaskGeometry, TopFace
 from mosaic_spec.state import WorldState
 
-__all__ = ["OBS_DIM", "PushController", "PushOutcome", "PushSettings", "face_yaw",
+__all__ = ["OBS_DIM", "PushController", "PushOutcome", "PushSettings", "PushSpace", "face_yaw",
            "observation", "target_box", "tool_down", "unit"]
 
 OBS_DIM = 10
@@ -156,3 +157,71 @@ def face_yaw(pusher_xy: FloatArray, plate_xy: FloatArray, near: float) -> float:
     base = math.atan2(d[1], d[0])
     quarter = math.pi / 2
     return base + quarter * round((near - base) / quarter)
+
+
+@dataclass
+class PushSpace:
+    """Whether a straight push is free: the plate's target and path, and the pusher's.
+
+    The expert and the policy push the plate roughly along the straight line from where it
+    lies to its target, with the pusher behind it; a push whose line passes through a
+    fixture or another object fails in the simulation (in scenario (b), 12 of 40 pushes
+    before this check ended in a collision or a disturbed mug). Answers are cached by the
+    poses involved, rounded to 1 mm: the planner asks the same pairs again and again.
+
+    Attributes:
+        geometry: The task's geometry.
+        obj: The plate.
+        fixture: The table.
+        radius: The plate's radius, metres.
+        contact_distance: Plate centre to pusher centre at contact, metres.
+        approach_gap: Gap between pusher and rim at the first contact point, metres.
+        clearance_m: Least gap between the plate (or the pusher's wrist) and anything else.
+        wrist_radius_m: Radius around the pusher that must pass free, metres: the palm is
+            15 cm long across the closed jaws (7.5 cm each side), and IK keeps 1 cm more; a
+            can 9 cm from the first contact point left no collision-free IK above it.
+    """
+
+    geometry: TaskGeometry
+    obj: str
+    fixture: str
+    radius: float
+    contact_distance: float
+    approach_gap: float
+    clearance_m: float
+    wrist_radius_m: float = 0.09
+    _cache: dict[tuple[object, ...], str | None] = field(default_factory=dict)
+
+    def _others(self, X_WO: Mapping[str, FloatArray]) -> list[Footprint]:
+        return footprints_on(self.geometry, self.fixture, X_WO, exclude=(self.obj,))
+
+    def blocked(self, state: WorldState, target_xy: FloatArray) -> str | None:
+        """Why a straight push of the plate from where it lies in ``state`` to
+        ``target_xy`` cannot be free, naming what is in the way; None if it can."""
+        plate = np.asarray(state.X_WO[self.obj][:2], dtype=float)
+        target = np.asarray(target_xy, dtype=float)
+        key = (tuple(np.round(target, 3)),
+               tuple((n, tuple(np.round(X[:2], 3))) for n, X in sorted(state.X_WO.items())))
+        if key not in self._cache:
+            if len(self._cache) > 20000:
+                self._cache.clear()
+            self._cache[key] = self._blocked(state.X_WO, plate, target)
+        return self._cache[key]
+
+    def _blocked(self, X_WO: Mapping[str, FloatArray], plate: FloatArray,
+                 target: FloatArray) -> str | None:
+        others = self._others(X_WO)
+        where = np.round(target, 3).tolist()
+        hit = blocking(others, target, self.radius + self.clearance_m)
+        if hit is not None:
+            return f"the target {where} puts '{self.obj}' where '{hit.name}' stands"
+        hit = path_blocker(others, plate, target, self.radius + self.clearance_m)
+        if hit is not None:
+            return f"'{hit.name}' stands in the straight push of '{self.obj}' to {where}"
+        u = unit(target - plate)
+        behind = self.contact_distance + self.approach_gap
+        hit = path_blocker(others, plate - behind * u, target - self.contact_distance * u,
+                           self.wrist_radius_m)
+        if hit is not None:
+            return f"'{hit.name}' stands in the pusher's way for a push to {where}"
+        return None

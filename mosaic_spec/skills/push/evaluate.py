@@ -131,7 +131,8 @@ class EvalRunner:
 
 
 def evaluate_push(config: EvalConfig, policy: PolicyKind = "diffusion",
-                  checkpoint: Path = Path("skills/push_policy.pt"), *, threads: int = 1,
+                  checkpoint: Path = Path("mosaic_spec/data/skills/push_policy.pt"), *,
+                  threads: int = 1,
                   progress: Progress | None = None) -> dict[str, Any]:
     """Evaluate a push controller on held-out pairs (``mosaic eval push``).
 

@@ -25,6 +25,9 @@ checkpoint carries the config that built it; ``load_policy`` uses
 from __future__ import annotations
 
 import math
+import pickletools
+import warnings
+import zipfile
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -33,11 +36,11 @@ import numpy as np
 import torch
 from torch import Tensor, nn
 
-from mosaic_spec.errors import CheckpointError, Location
+from mosaic_spec.errors import CheckpointError
 from mosaic_spec.geometry import FloatArray
 
 __all__ = ["DiffusionController", "DiffusionPolicy", "Normalizer", "PolicyConfig",
-           "contact_frame", "load_policy", "save_policy"]
+           "check_checkpoint", "contact_frame", "load_policy", "save_policy"]
 
 FEATURE_DIM = 10
 CHECKPOINT_FORMAT = 1
@@ -266,20 +269,89 @@ def save_policy(policy: DiffusionPolicy, path: Path, extra: dict[str, Any] | Non
                 "state_dict": state, "extra": dict(extra or {})}, path)
 
 
+def _refused(path: Path, problem: str, code: str = "bad_checkpoint") -> CheckpointError:
+    return CheckpointError(
+        f"{path}: {problem}; make a good one with `mosaic train push --checkpoint {path}`",
+        code=code)
+
+
+def _pickled_globals(path: Path) -> list[str]:
+    """The Python objects a pickle (bare, or a torch zip's ``data.pkl``) asks for, read
+    statically from its opcodes: nothing in it is run."""
+    try:
+        if zipfile.is_zipfile(path):
+            with zipfile.ZipFile(path) as archive:
+                name = next((n for n in archive.namelist() if n.endswith("data.pkl")), None)
+                raw = archive.read(name) if name else b""
+        else:
+            raw = path.read_bytes()
+        names: list[str] = []
+        strings: list[str] = []
+        for opcode, arg, _ in pickletools.genops(raw):
+            if opcode.name in ("GLOBAL", "INST") and isinstance(arg, str):
+                names.append(arg.replace(" ", "."))
+            elif opcode.name == "STACK_GLOBAL" and len(strings) >= 2:
+                names.append(f"{strings[-2]}.{strings[-1]}")
+            elif isinstance(arg, str):
+                strings.append(arg)
+        return names
+    except Exception:  # not a pickle at all: nothing it could ask for
+        return []
+
+
+def _why_unreadable(path: Path, error: Exception) -> str:
+    """What torch's refusal means, in our words; torch's own text ends with advice to
+    switch the safe loader off, which must never be passed on."""
+    foreign = [n for n in _pickled_globals(path)
+               if not n.startswith(("torch.", "collections.OrderedDict", "_codecs."))]
+    if foreign:
+        return (f"it holds Python objects besides tensors and plain data (it asks for "
+                f"{foreign[0]}), so it was not written by `mosaic train push`; it was "
+                "refused without running it")
+    return f"torch cannot read it as a checkpoint ({type(error).__name__})"
+
+
 def load_policy(path: Path) -> DiffusionPolicy:
     """Read a checkpoint written by :func:`save_policy` (tensors and plain data only).
 
+    The file is read with ``torch.load(weights_only=True)``: a pickle that asks for any
+    other Python object is refused without running it.
+
     Raises:
-        CheckpointError: The file is not a push-policy checkpoint of a known format.
+        CheckpointError: One line naming the file, what is wrong with it (missing, not a
+            checkpoint, holding other objects, another format, weights that do not fit
+            its config) and how to make a good one.
     """
-    data = torch.load(path, map_location="cpu", weights_only=True)
+    if not path.is_file():
+        raise _refused(path, "no checkpoint file there", "checkpoint_not_found")
+    try:
+        with warnings.catch_warnings():  # torch warns about pickle protocols on stderr
+            warnings.simplefilter("ignore")
+            data = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as error:  # torch raises many types here; each means "not loadable"
+        raise _refused(path, _why_unreadable(path, error)) from error
     if not isinstance(data, dict) or data.get("format") != CHECKPOINT_FORMAT:
-        raise CheckpointError(f"not a push-policy checkpoint of format {CHECKPOINT_FORMAT}",
-                              code="unknown_checkpoint_format", location=Location(str(path)))
-    policy = DiffusionPolicy(PolicyConfig(**data["config"]))
-    policy.load_state_dict(data["state_dict"])
+        found = data.get("format") if isinstance(data, dict) else type(data).__name__
+        raise _refused(path, f"not a push-policy checkpoint of format {CHECKPOINT_FORMAT} "
+                       f"(found {found!r})", "unknown_checkpoint_format")
+    try:
+        policy = DiffusionPolicy(PolicyConfig(**data["config"]))
+        policy.load_state_dict(data["state_dict"])
+    except (KeyError, TypeError, ValueError, RuntimeError) as error:
+        detail = " ".join(str(error).split())[:200]
+        raise _refused(path, f"its weights do not match the policy its config describes "
+                       f"({type(error).__name__}: {detail})", "checkpoint_mismatch") from error
     policy.eval()
     return policy
+
+
+def check_checkpoint(path: Path) -> None:
+    """Load a checkpoint as the push skill will, for ``mosaic validate``.
+
+    Raises:
+        CheckpointError: As :func:`load_policy`.
+    """
+    load_policy(path)
 
 
 class DiffusionController:

@@ -200,7 +200,7 @@ class TrainPushOptions:
     data: DatasetConfig = field(default_factory=DatasetConfig)
     train: TrainConfig = field(default_factory=TrainConfig)
     data_dir: Path = Path("out/push_data")
-    checkpoint: Path = Path("skills/push_policy.pt")
+    checkpoint: Path = Path("mosaic_spec/data/skills/push_policy.pt")
     eval_pairs: int = 20
     threads: int = 1
 

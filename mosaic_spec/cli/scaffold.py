@@ -1,0 +1,30 @@
+"""``mosaic init``: scaffold a task-library repository."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from mosaic_spec.cli._common import fail, say
+from mosaic_spec.errors import MosaicError
+
+__all__ = ["init"]
+
+
+def init(
+    directory: Annotated[Path, typer.Argument(help="Folder of the new repository.")],
+    name: Annotated[str | None, typer.Option(
+        help="Distribution name (default: the folder's name).")] = None,
+) -> None:
+    """Scaffold a task-library repository: pyproject, tasks, skills, pre-commit and CI."""
+    from mosaic_spec.scaffold import scaffold_library
+
+    try:
+        written = scaffold_library(directory, name)
+    except MosaicError as exc:
+        raise fail(exc) from None
+    for path in written:
+        say(f"wrote {path}")
+    say(f"next: cd {directory} && pip install -e . && mosaic validate .")

@@ -1,0 +1,200 @@
+"""The built-in skill types, as declarations: params models, roles, parameter spaces.
+
+Everything ``mosaic skills list`` and ``mosaic validate --no-scene`` need to know
+of a skill type lives here, so that neither imports pydrake nor torch: each
+skill's ``Params`` model (the library's ``params:`` block, with units), its
+roles, its parameter space where the params alone fix it, and the checkpoint
+files it loads. The implementations (``pick``, ``push``, ``transport``,
+``rearrange``) import their ``Params`` from here and still export them, so
+``from mosaic_spec.skills.pick import EdgePickParams`` keeps working. A
+third-party package declares its skills the same way (see ``examples/``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Annotated, Literal
+
+from pydantic import Field
+
+from mosaic_spec.registry import SKILLS, SkillDeclaration, builtin_origin
+from mosaic_spec.skills.base import SkillParams, ThetaRange, ThetaSpace
+from mosaic_spec.spec.skill_refs import SceneRef
+
+__all__ = [
+    "BUILTIN_SKILLS",
+    "Edge",
+    "EdgePickParams",
+    "PushParams",
+    "RearrangeParams",
+    "TransportParams",
+    "push_theta_space",
+    "transport_theta_space",
+]
+
+Edge = Literal["+x", "-x", "+y", "-y"]
+"""A table edge, by its outward normal."""
+
+
+class EdgePickParams(SkillParams):
+    """Parameters of ``edge_pick``."""
+
+    object: Annotated[str | None, SceneRef("object", resolve="goal_object",
+                                           shape="cylinder")] = None
+    """The flat object to pick (a cylinder lying on the fixture); when omitted, the object
+    the goal puts in a region."""
+    fixture: Annotated[str | None, SceneRef("fixture", resolve="support")] = None
+    """The box fixture whose edge the object overhangs; when omitted, the one the object
+    rests on at the start."""
+    edges: list[Edge] = Field(default=["-y", "+y"], min_length=1)
+    """Edges an island may use, by outward normal. The defaults are the table's sides,
+    which a UR10e beside the table reaches with a horizontal gripper."""
+    overhang_m: tuple[float, float] = (0.05, 0.08)
+    """Range of overhang for proposed islands, metres. Measured: 7 cm held the plate."""
+    min_overhang_m: float = Field(0.04, gt=0)
+    """Least overhang a pinch can use: the lower jaw must stay beyond the edge."""
+    along_range_m: tuple[float, float] | None = None
+    """Where along an edge islands may be (x for y-edges, y for x-edges), metres; anywhere
+    the object rests on the fixture when omitted. Cells the robot cannot reach get no
+    islands either way (measured: pre-grasps beyond x = 0.9 m have no IK for a UR10e on
+    the pedestal)."""
+    pad_outside_edge_m: float = Field(0.015, ge=0)
+    """How far beyond the edge the pad centres stay, so the lower jaw clears the table."""
+    approach_m: float = Field(0.08, gt=0)
+    """Length of the straight approach, metres."""
+    lift_m: float = Field(0.12, gt=0)
+    """Height of the lift, metres (12 cm: the lift the picks were measured with)."""
+    jaw_open_m: float = Field(0.025, gt=0)
+    """Opening of each jaw from the centre during the approach, metres."""
+    clearance_m: float = Field(0.03, ge=0)
+    """Least gap between the island's footprint and anything standing on the fixture,
+    metres: the rim rises 12 cm in the lift, and the upper jaw lies on it."""
+    corridor_m: float = Field(0.05, gt=0)
+    """Half-width of the gripper's path beyond the edge that must be free, metres: the
+    wrist is a 4.5 cm cylinder and the palm 6 cm wide."""
+    goal_distance_scale_m: float = Field(0.5, ge=0)
+    """Islands are weighted by exp(-d / scale), d the object's distance to the region the
+    goal puts it in, metres; 0 turns the weight off. At 0.5 m an island on the side of the
+    table nearer the bin is drawn about 4 times as often as one on the far side (0.4 m
+    against 1.2 m from the bin in scenario (a))."""
+
+
+class PushParams(SkillParams):
+    """Parameters of ``push``."""
+
+    object: Annotated[str | None, SceneRef("object", resolve="goal_object",
+                                           shape="cylinder")] = None
+    """The flat cylinder to push; when omitted, the object the goal puts in a region."""
+    fixture: Annotated[str | None, SceneRef("fixture", resolve="support")] = None
+    """The box fixture it slides on; when omitted, the one the object rests on at the
+    start."""
+    policy: Literal["diffusion", "scripted"] = "diffusion"
+    """Who names the pusher positions: the learned policy or the scripted MPC expert."""
+    checkpoint: str = "push_policy.pt"
+    """The diffusion policy's checkpoint, relative to the skill library file."""
+    tolerance_m: float = Field(0.02, gt=0)
+    """A connection succeeds when the plate ends this close to the target, metres."""
+    stop_tolerance_m: float = Field(0.01, gt=0)
+    """The push stops once the plate centre is this close; below ``tolerance_m`` because
+    the plate coasts 1-2 mm and the back-off can nudge it."""
+    max_ticks: int = Field(150, gt=0)
+    """Step budget in 0.1 s ticks: 15 s, twice the longest demonstration."""
+    overhang_edges: list[Edge] = Field(default=["-y", "+y"])
+    """Edges that sampled (generator) targets may overhang: the sides Pick grasps from."""
+    max_overhang_m: float = Field(0.08, ge=0)
+    """Largest overhang of a sampled target, metres (Pick uses 5-8 cm)."""
+    min_progress_m: float = Field(0.02, gt=0)
+    """A generated push must move the plate at least this far, metres."""
+    clearance_m: float = Field(0.03, ge=0)
+    """Least gap between the plate's straight path to its target (and the target) and any
+    fixture or other object on the table, metres: pushes end up to ``tolerance_m`` off the
+    line, and a push whose line passes closer is not tried."""
+
+
+class TransportParams(SkillParams):
+    """Parameters of ``transport``."""
+
+    object: Annotated[str | None, SceneRef("object", resolve="goal_object")] = None
+    """The object carried; when omitted, the object the goal puts in a region."""
+    region: Annotated[str | None, SceneRef("region", resolve="goal_region")] = None
+    """Region in which release points are sampled when the target is a condition; when
+    omitted, the region the goal puts the object in."""
+    release_above_top_m: tuple[float, float] = (0.1, 0.18)
+    """Range of the object's height above the region's top at release, metres: the jaws
+    cannot reach down into a bin past its wall, so the object drops in from above the rim."""
+    region_margin_m: float = Field(0.1, ge=0)
+    """The object's centre at release keeps this far from the region's sides, metres."""
+    retreat_m: float = Field(0.12, gt=0)
+    """Height the tool rises after the release, metres."""
+    match_tolerance_m: float = Field(0.03, gt=0)
+    """For a world-state target: how close the object must land, metres."""
+    place_on_states: bool = False
+    """Whether the skill also connects to world-state targets (placing the object at its
+    pose there). Off by default: transport is for carrying into a goal region, and the
+    oracle then spends no calls on placing plates back onto the table."""
+
+
+class RearrangeParams(SkillParams):
+    """Parameters of ``rearrange``."""
+
+    exclude: Annotated[tuple[str, ...] | None, SceneRef("object", resolve="goal_objects")] = None
+    """Objects this skill never moves (other skills handle them); when omitted, every
+    object the goal names."""
+    objects: Annotated[tuple[str, ...], SceneRef("object", movable=True)] = ()
+    """The objects it may move (every movable object not excluded, if empty)."""
+    parking_region: Annotated[str | None, SceneRef("region")] = None
+    """Where moved objects are put down: for a condition target, required; for the
+    generator, a free spot of the fixture the object stands on when omitted."""
+    clearance_m: float = Field(0.06, ge=0)
+    """Least gap between a put-down object and anything standing near it, metres: the
+    open jaws reach 5 cm from the tool centre."""
+    position_tol_m: float = Field(0.03, gt=0)
+    """An object within this distance of its new pose counts as placed, metres."""
+    lift_m: float = Field(0.1, gt=0)
+    """Height objects are lifted while carried, metres."""
+    grip_height_m: float = Field(0.02, ge=0)
+    """Height of the tool centre above the object's centre when grasping, metres."""
+
+
+def push_theta_space(p: PushParams) -> ThetaSpace:
+    """A target on the table as fractions of the target region, and a yaw."""
+    return {"u": ThetaRange(0.0, 1.0), "v": ThetaRange(0.0, 1.0),
+            "yaw": ThetaRange(-math.pi, math.pi)}
+
+
+def _push_checkpoints(p: PushParams) -> Mapping[str, str]:
+    """The scripted expert loads nothing; the diffusion policy its checkpoint."""
+    return {"checkpoint": p.checkpoint} if p.policy == "diffusion" else {}
+
+
+def transport_theta_space(p: TransportParams) -> ThetaSpace:
+    """The height of the release above the region's top, metres."""
+    return {"height_m": ThetaRange(*p.release_above_top_m)}
+
+
+BUILTIN_SKILLS: dict[str, SkillDeclaration] = {
+    # edge_pick's space along an edge and rearrange's object index depend on the scene
+    # (reach, free space, movable objects): no params-only space is declared for them,
+    # the skill's own theta_space() gives it.
+    "edge_pick": SkillDeclaration(
+        "mosaic_spec.skills.pick:EdgePick", EdgePickParams, ("generator",),
+        "Pinch the rim of a plate that overhangs a table edge, and lift it."),
+    "push": SkillDeclaration(
+        "mosaic_spec.skills.push:Push", PushParams, ("generator", "connector"),
+        "Push a plate on the table with the closed gripper, by diffusion policy or MPC expert.",
+        theta_space=push_theta_space, checkpoints=_push_checkpoints,
+        check_checkpoint="mosaic_spec.skills.push.policy:check_checkpoint",
+        checkpoint_help="make one with `mosaic train push --checkpoint PATH`"),
+    "transport": SkillDeclaration(
+        "mosaic_spec.skills.transport:Transport", TransportParams, ("connector",),
+        "Carry a held object along a collision-free motion and release it at a target.",
+        theta_space=transport_theta_space),
+    "rearrange": SkillDeclaration(
+        "mosaic_spec.skills.rearrange:Rearrange", RearrangeParams, ("generator", "connector"),
+        "Move movable objects to new poses by top-down pick and place."),
+}
+"""The built-in skill types by their YAML ``type:`` name."""
+
+for _name, _declaration in BUILTIN_SKILLS.items():
+    SKILLS.add(_name, _declaration, builtin_origin(_declaration))

@@ -1,0 +1,394 @@
+"""Skill parameters that name things of the scene: marked, checked, and resolved.
+
+A skill's ``Params`` field that names an object, a fixture or a region carries a
+:class:`SceneRef` in its annotation::
+
+    object: Annotated[str | None, SceneRef("object", resolve="goal_object")] = None
+
+``mosaic validate`` then checks every such name against the task's scene
+(:func:`skill_param_issues`: ``file:line:col``, a did-you-mean and the valid
+names, in the validator's words), and a skill built on a scene fills the names
+left out from the goal or the scene (:func:`resolve_params`), saying what it
+chose. Nothing here imports Drake.
+"""
+
+from __future__ import annotations
+
+import difflib
+import json
+import logging
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from typing import Any, Literal, TypeVar
+
+import numpy as np
+from pydantic import BaseModel, ValidationError
+
+from mosaic_spec.errors import Issue, MosaicError, SpecError
+from mosaic_spec.spec import conditions as c
+from mosaic_spec.spec._names import listing
+from mosaic_spec.spec._validation import issues_from_validation
+from mosaic_spec.spec._yaml import dotted
+from mosaic_spec.spec.loader import LoadedTask
+from mosaic_spec.spec.task_geometry import TaskGeometry
+
+__all__ = [
+    "Resolution",
+    "SceneRef",
+    "goal_objects",
+    "goal_regions",
+    "library_resolutions",
+    "param_rows",
+    "resolve_params",
+    "scene_refs",
+    "skill_param_issues",
+    "support_of",
+    "validate_library_params",
+]
+
+_log = logging.getLogger(__name__)
+
+Kind = Literal["object", "fixture", "region"]
+Rule = Literal["goal_object", "support", "goal_region", "goal_objects"]
+
+_RULE_WORDS = {
+    "goal_object": "the object the goal puts in a region",
+    "support": "the fixture under that object at the start",
+    "goal_region": "the region the goal puts that object in",
+    "goal_objects": "the objects the goal names",
+}
+
+
+@dataclass(frozen=True)
+class SceneRef:
+    """Marks a ``Params`` field whose value names scene things (one name or a list).
+
+    Attributes:
+        kind: What the names must be: an object, a fixture or a region of the scene.
+        resolve: How a value left out (None) is filled from the task, if it may be left out.
+        shape: The shape the named objects must have (``cylinder``), if any.
+        movable: Whether the named objects must be ``movable: true``.
+        of: The field naming the object that ``support`` and ``goal_region`` are about.
+    """
+
+    kind: Kind
+    resolve: Rule | None = None
+    shape: str | None = None
+    movable: bool = False
+    of: str = "object"
+
+
+@dataclass(frozen=True)
+class Resolution:
+    """A parameter value a skill chose because the library left it out.
+
+    Attributes:
+        field: The parameter.
+        value: What was chosen.
+        why: Where it came from, in words.
+    """
+
+    field: str
+    value: Any
+    why: str
+
+    def __str__(self) -> str:
+        return f"params.{self.field} = {self.value!r} ({self.why})"
+
+
+def scene_refs(model: type[BaseModel]) -> dict[str, SceneRef]:
+    """The fields of a ``Params`` model that name scene things, with their markers."""
+    out = {}
+    for name, info in model.model_fields.items():
+        for meta in info.metadata:
+            if isinstance(meta, SceneRef):
+                out[name] = meta
+    return out
+
+
+# -- what the goal says ---------------------------------------------------------------------
+
+
+def _positive(cond: c.Condition, negated: bool = False) -> Iterator[tuple[Any, bool]]:
+    """Every leaf condition of a goal, with whether it sits under an odd number of ``not``."""
+    if isinstance(cond, c.All):
+        for sub in cond.all:
+            yield from _positive(sub, negated)
+    elif isinstance(cond, c.Any_):
+        for sub in cond.any:
+            yield from _positive(sub, negated)
+    elif isinstance(cond, c.Not):
+        yield from _positive(cond.not_, not negated)
+    else:
+        yield cond, negated
+
+
+def goal_regions(task: Any, obj: str) -> list[str]:
+    """The regions the goal puts ``obj`` in (``object_in_region``, not negated), in order."""
+    return [leaf.object_in_region.region for leaf, negated in _positive(task.goal)
+            if not negated and isinstance(leaf, c.ObjectInRegion)
+            and leaf.object_in_region.object == obj]
+
+
+def goal_objects(task: Any) -> list[str]:
+    """Every object the goal names (placed, held, kept still, ...), in order, once each."""
+    names: list[str] = []
+    for leaf, _ in _positive(task.goal):
+        args = next(iter(leaf.model_dump(by_alias=True).values()))
+        found = args.get("objects") or ([args["object"]] if "object" in args else [])
+        names += [n for n in found if n not in names]
+    return names
+
+
+def support_of(geometry: TaskGeometry, obj: str) -> str | None:
+    """The fixture under ``obj`` at the start: of the top faces below its centre's x-y,
+    the one nearest in height to its lowest point (it need not rest there yet: ``mosaic
+    validate`` reports a floating or sunken object on its own); None if there is none."""
+    X = geometry.X_WO_start.get(obj)
+    if X is None:
+        return None
+    bottom = geometry.lowest_z(obj, X)
+    under = [(abs(face.z - bottom), name) for name, face in geometry.top_faces.items()
+             if np.all(X[:2] >= face.lo) and np.all(X[:2] <= face.hi)]
+    return min(under)[1] if under else None
+
+
+def _resolve_one(rule: Rule, ref: SceneRef, values: Mapping[str, Any],
+                 geometry: TaskGeometry) -> tuple[Any, str] | str:
+    """The value a rule gives, with the words for it, or why there is none."""
+    task = geometry.task
+    if rule == "goal_objects":
+        return tuple(goal_objects(task)), _RULE_WORDS[rule]
+    if rule == "goal_object":
+        placed = [leaf.object_in_region.object for leaf, negated in _positive(task.goal)
+                  if not negated and isinstance(leaf, c.ObjectInRegion)]
+        placed = list(dict.fromkeys(placed))
+        if len(placed) == 1:
+            return placed[0], _RULE_WORDS[rule]
+        if not placed:
+            return "the goal puts no object in a region"
+        return f"the goal puts several objects in regions ({', '.join(placed)})"
+    obj = values.get(ref.of)
+    if not isinstance(obj, str) or obj not in task.scene.objects:
+        return f"params.{ref.of} names no object of the scene"
+    if rule == "support":
+        support = support_of(geometry, obj)
+        if support is None:
+            return f"no fixture is under '{obj}' at the start"
+        return support, f"the fixture under '{obj}' at the start"
+    regions = goal_regions(task, obj)
+    if not regions:
+        return f"the goal puts '{obj}' in no region"
+    return regions[0], f"the region the goal puts '{obj}' in"
+
+
+def _resolved_values(params: BaseModel, geometry: TaskGeometry
+                     ) -> tuple[dict[str, Any], list[Resolution], list[tuple[str, str]]]:
+    values = params.model_dump()
+    chosen: list[Resolution] = []
+    problems: list[tuple[str, str]] = []
+    # "goal_object" first: "support" and "goal_region" are about the object it fills in.
+    refs = sorted(scene_refs(type(params)).items(), key=lambda kv: kv[1].resolve != "goal_object")
+    for name, ref in refs:
+        if values.get(name) is not None or ref.resolve is None:
+            continue
+        answer = _resolve_one(ref.resolve, ref, values, geometry)
+        if isinstance(answer, str):
+            problems.append((name, answer))
+            continue
+        values[name] = answer[0]
+        chosen.append(Resolution(name, answer[0], answer[1]))
+    return values, chosen, problems
+
+
+ParamsT = TypeVar("ParamsT", bound=BaseModel)
+
+
+def resolve_params(params: ParamsT, geometry: TaskGeometry, skill: str
+                   ) -> tuple[ParamsT, list[Resolution]]:
+    """The params with every name left out filled from the goal or the scene (each choice
+    is logged at INFO, and ``mosaic show`` prints it).
+
+    Args:
+        params: A skill's validated params.
+        geometry: The task's geometry.
+        skill: The skill's name, for messages.
+
+    Returns:
+        The filled params and what was chosen.
+
+    Raises:
+        SpecError: A name cannot be resolved (``mosaic validate`` reports where).
+    """
+    values, chosen, problems = _resolved_values(params, geometry)
+    for resolution in chosen:
+        _log.info("skill '%s': %s", skill, resolution)
+    if problems:
+        name, why = problems[0]
+        raise SpecError.single("unresolved_param",
+                               f"skills.{skill}.params.{name} is not given and cannot be "
+                               f"resolved: {why}; name it in the library")
+    return type(params).model_validate(values), chosen
+
+
+# -- what mosaic validate says ----------------------------------------------------------------
+
+
+def _names_of(kind: Kind, task: Any, geometry: TaskGeometry) -> list[str]:
+    if kind == "object":
+        return list(task.scene.objects)
+    if kind == "fixture":
+        return list(task.scene.fixtures)
+    return list(geometry.regions)
+
+
+def _a(noun: str) -> str:
+    return f"an {noun}" if noun[0] in "aeiou" else f"a {noun}"
+
+
+def _name_issue(kind: Kind, ref: SceneRef, value: str, where: str, task: Any,
+                geometry: TaskGeometry) -> tuple[str, str] | None:
+    valid = _names_of(kind, task, geometry)
+    if value not in valid:
+        for other in ("object", "fixture", "region"):
+            if other != kind and value in _names_of(other, task, geometry):
+                return (f"unknown_{kind}", f"{where}: '{value}' is {_a(other)}, not "
+                                           f"{_a(kind)}; {kind}s are: {listing(valid)}")
+        close = difflib.get_close_matches(value, valid, n=1)
+        hint = (f"; did you mean '{close[0]}'? {kind.capitalize()}s are: " if close
+                else f"; {kind}s are: ")
+        return (f"unknown_{kind}", f"{where}: no {kind} named '{value}'{hint}{listing(valid)}")
+    if kind == "object":
+        spec = task.scene.objects[value]
+        if ref.shape is not None and spec.shape_kind != ref.shape:
+            return ("wrong_shape", f"{where}: '{value}' is a {spec.shape_kind}; this skill "
+                                   f"needs a {ref.shape}")
+        if ref.movable and not spec.movable:
+            return ("not_movable", f"{where}: '{value}' is movable: false, so no skill may "
+                                   "move it on purpose")
+    return None
+
+
+def skill_param_issues(loaded: LoadedTask, geometry: TaskGeometry, skill: str,
+                       model: type[BaseModel], raw: Mapping[str, Any]) -> list[Issue]:
+    """Every problem of one skill's ``params:`` block, located in the library.
+
+    Unknown keys and wrong values are reported as the loader reports them (did-you-mean,
+    valid keys); names of scene things are checked against the scene, and names left out
+    must be resolvable.
+    """
+    base: tuple[str | int, ...] = ("skills", "skills", skill, "params")
+    where = f"skills.{skill}.params"
+
+    def locate_key(path: Any) -> Any:
+        full = (*base, *path)
+        if loaded.library_map is not None:
+            return loaded.library_map.locate_key(full[1:])
+        return loaded.source_map.locate_key(full)
+
+    try:
+        params = model.model_validate(dict(raw))
+    except ValidationError as exc:
+        found = issues_from_validation(exc, model, dict(raw),
+                                       locate_value=lambda p: loaded.locate((*base, *p)),
+                                       locate_key=locate_key, root_name=where)
+        out = []
+        for issue in found:
+            message, inner = issue.message, dotted(issue.key_path)
+            if issue.key_path and message.startswith(inner):
+                message = f"{where}.{message}"  # pydantic's paths start inside params
+            out.append(Issue(issue.code, message, issue.location, (*base, *issue.key_path)))
+        return out
+    task = loaded.task
+    issues: list[Issue] = []
+    for name, ref in scene_refs(model).items():
+        value = getattr(params, name)
+        names = [value] if isinstance(value, str) else list(value or ())
+        for k, item in enumerate(names):
+            key = (*base, name) if isinstance(value, str) else (*base, name, k)
+            text = f"{where}.{name}" + ("" if isinstance(value, str) else f"[{k}]")
+            problem = _name_issue(ref.kind, ref, item, text, task, geometry)
+            if problem is not None:
+                issues.append(Issue(problem[0], problem[1], loaded.locate(key), key))
+    if not issues:
+        _, _, problems = _resolved_values(params, geometry)
+        for name, why in problems:
+            issues.append(Issue("unresolved_param",
+                                f"{where}.{name} is not given and cannot be resolved: {why}; "
+                                "name it", loaded.locate(base), (*base, name)))
+    return issues
+
+
+def validate_library_params(loaded: LoadedTask, geometry: TaskGeometry) -> list[Issue]:
+    """:func:`skill_param_issues` for every skill of a task's library whose type is known."""
+    from mosaic_spec.registry import SKILLS
+
+    issues: list[Issue] = []
+    for name, spec in loaded.task.library().skills.items():
+        try:  # the declaration, not the class: no Drake for --no-scene
+            model: Any = SKILLS.declaration(spec.type).params
+        except MosaicError:
+            continue  # reported as unknown_skill_type
+        issues += skill_param_issues(loaded, geometry, name, model, spec.params)
+    return issues
+
+
+def library_resolutions(loaded: LoadedTask, geometry: TaskGeometry
+                        ) -> dict[str, list[Resolution]]:
+    """For every skill of a task's library, the names it leaves out and what they resolve
+    to (``mosaic show`` reports them); skills whose params do not validate are skipped."""
+    from mosaic_spec.registry import SKILLS
+
+    out: dict[str, list[Resolution]] = {}
+    for name, spec in loaded.task.library().skills.items():
+        try:
+            model: Any = SKILLS.declaration(spec.type).params
+            params = model.model_validate(spec.params)
+        except (MosaicError, ValidationError):
+            continue
+        out[name] = _resolved_values(params, geometry)[1]
+    return out
+
+
+# -- documentation ----------------------------------------------------------------------------
+
+_UNITS = {"_m": "m", "_s": "s", "_deg": "deg", "_rad": "rad", "_n": "N", "_m_s": "m/s",
+          "_rad_m": "rad/m"}
+
+
+def param_rows(model: type[BaseModel]) -> list[dict[str, str]]:
+    """One row per parameter of a ``Params`` model: name, type, unit, default and meaning,
+    from its annotations and attribute docstrings (``mosaic skills list``, the reference)."""
+    schema = model.model_json_schema()
+    refs = scene_refs(model)
+    rows = []
+    for name, info in model.model_fields.items():
+        prop = schema.get("properties", {}).get(name, {})
+        ref = refs.get(name)
+        unit = next((u for suffix, u in sorted(_UNITS.items(), key=lambda kv: -len(kv[0]))
+                     if name.endswith(suffix)), "")
+        if ref is not None:
+            kind = f"{ref.kind} name" + ("s" if "array" in str(prop) else "")
+            default = ("required" if info.is_required() else
+                       f"{_RULE_WORDS[ref.resolve]}" if ref.resolve and info.default is None
+                       else json.dumps(info.default))
+        else:
+            kind = _short_type(prop)
+            default = "required" if info.is_required() else json.dumps(info.default)
+        rows.append({"name": name, "type": kind, "unit": unit, "default": default,
+                     "meaning": " ".join((info.description or "").split())})
+    return rows
+
+
+def _short_type(prop: Mapping[str, Any]) -> str:
+    if "enum" in prop:
+        return " | ".join(str(v) for v in prop["enum"])
+    if "anyOf" in prop:
+        return " or ".join(_short_type(p) for p in prop["anyOf"])
+    kind = prop.get("type", "any")
+    if kind == "array":
+        items = prop.get("prefixItems")
+        if items:
+            return "[" + ", ".join(_short_type(p) for p in items) + "]"
+        return f"list of {_short_type(prop.get('items', {}))}"
+    return str(kind)
