@@ -210,6 +210,16 @@ class Registry(Generic[T, D]):
                           "uninstall one of them", code="duplicate_plugin")
 
     @contextmanager
+    def registered(self, name: str, obj: object, origin: str) -> Iterator[None]:
+        """``obj`` registered under ``name`` for the duration of a ``with`` block (a test's
+        own plug-in), so that it never leaks into listings and references made later."""
+        self.add(name, obj, origin)
+        try:
+            yield
+        finally:
+            self._entries.pop(name, None)
+
+    @contextmanager
     def _registering_as(self, origin: str) -> Iterator[None]:
         previous, self._origin = self._origin, origin
         try:

@@ -53,8 +53,13 @@ class _Misconfigured(_AlwaysKeyError):
         raise ConfigError("this skill needs a cylinder object", code="needs_cylinder")
 
 
-SKILLS.register("test_always_key_error")(_AlwaysKeyError)
-SKILLS.register("test_misconfigured")(_Misconfigured)
+@pytest.fixture
+def crashing_skills():
+    """The two skills, registered for one test only: registered at import, they would show
+    in the skill listings and the generated spec reference of every later test."""
+    with SKILLS.registered("test_always_key_error", _AlwaysKeyError, "tests (built-in)"), \
+            SKILLS.registered("test_misconfigured", _Misconfigured, "tests (built-in)"):
+        yield
 
 
 def _task(tmp_path: Path, skill_type: str) -> Path:
@@ -80,7 +85,8 @@ skills:
     ("test_always_key_error", 3, "raised the same exception 3 times: KeyError"),
     ("test_misconfigured", 1, "is misconfigured: ConfigError"),
 ])
-def test_a_raising_skill_stops_the_solve_and_names_itself(tmp_path, skill_type, repeats, said):
+def test_a_raising_skill_stops_the_solve_and_names_itself(tmp_path, skill_type, repeats, said,
+                                                          crashing_skills):
     plan = tmp_path / "plan.json"
     t0 = time.perf_counter()
     result = runner.invoke(app, ["solve", str(_task(tmp_path, skill_type)), "--quiet",

@@ -221,7 +221,10 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
                   goal: np.ndarray, yaw: float, rng: np.random.Generator) -> str | None:
         """Append pick-and-place of one object; returns why not, or None."""
         motion, p = self.context.motion, self.p
-        opened = state.replace(q_gripper=np.full(len(state.q_gripper), 0.05),
+        # The jaws open as wide as the robot's stroke allows (0.05 m each on the UR10e
+        # gripper, 0.04 m on the Panda hand).
+        stroke = self.context.scene.robot.gripper_open_max_m
+        opened = state.replace(q_gripper=np.full(len(state.q_gripper), stroke),
                                q_arm=builder.q_arm)
         X_grasp = self._top_grasp(state.X_WO[name], yaw)
         up = np.array([0.0, 0.0, p.lift_m])
@@ -256,9 +259,9 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
         leave = motion.cartesian(moved, lower.trajectory.q[-1], X_place_above)
         if leave.trajectory is None:
             return f"leaving '{name}': {leave.message}"
-        (builder.grip(0.05, 0.3).move(reach.trajectory).move(down.trajectory)
+        (builder.grip(stroke, 0.3).move(reach.trajectory).move(down.trajectory)
          .grip(0.0, 0.4).hold(0.3).move(lift.trajectory).move(carry.trajectory)
-         .move(lower.trajectory).grip(0.05, 0.4).hold(0.2).move(leave.trajectory))
+         .move(lower.trajectory).grip(stroke, 0.4).hold(0.2).move(leave.trajectory))
         return None
 
     def connect(self, start: WorldState, target: Target, theta: Theta,

@@ -135,11 +135,18 @@ class PushExecutor:
         return answer.q_arm
 
     def nominal(self, world: WorldState, rng: np.random.Generator) -> FloatArray:
-        """An elbow-up arm configuration with the tool down above the table centre (IK seed)."""
+        """An elbow-up arm configuration with the tool down above the table centre (IK seed).
+
+        It is computed once, in the task's start state and with a generator of its own:
+        built from the first caller's world and generator, it made every later push of the
+        process depend on which push came first, so that two workers, which see the calls
+        in different orders, gave different results for the same call.
+        """
         if self._nominal is None:
             centre = 0.5 * (self.face.lo + self.face.hi)
-            seed = np.asarray(self.context.scene.start_state().q_arm)
-            q = self._ik(world, centre, self.push_z + 0.1, 0.0, seed, rng, collision_free=True)
+            start = self.context.scene.start_state()
+            q = self._ik(start, centre, self.push_z + 0.1, 0.0, np.asarray(start.q_arm),
+                         np.random.default_rng(0), collision_free=True)
             if q is None:
                 raise ConfigError("no IK for the tool above the table centre",
                                   code="fixture_unreachable")
