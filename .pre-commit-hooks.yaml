@@ -12,6 +12,9 @@
     skill library (mosaic validate --no-scene: no Drake, a second or so per file).
   entry: mosaic validate --no-scene
   language: python
+  # The registered robot `panda` (tasks/panda_plate_transport.yaml) is example-robot-data's;
+  # a library without Panda tasks can set `additional_dependencies: []` to skip it.
+  additional_dependencies: ["example-robot-data==6.0.0"]
   files: '(^|/)(tasks|skills)/.*\.(ya?ml|yaml\.j2)$'
   require_serial: true
 - id: mosaic-validate-scene
@@ -21,5 +24,6 @@
     (penetration, joint limits, objects at rest); a few seconds per task.
   entry: mosaic validate
   language: python
+  additional_dependencies: ["example-robot-data==6.0.0"]
   files: '(^|/)(tasks|skills)/.*\.(ya?ml|yaml\.j2)$'
   require_serial: true
