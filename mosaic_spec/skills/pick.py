@@ -66,6 +66,7 @@ from mosaic_spec.state import WorldState
 
 __all__ = ["EdgePick", "EdgePickParams"]
 
+
 @SKILLS.register("edge_pick")
 class EdgePick(Generator[EdgePickParams]):
     """Pinch the rim of a plate that overhangs a table edge, and lift it."""

@@ -17,16 +17,24 @@ Roles:
     generator: towards a target sampled on the table (``theta``); the island is
         where the plate actually ended.
 
+Only straight pushes that are free are tried (``_private.PushSpace``): the target,
+the plate's path and the pusher's clear of fixtures and other objects, by
+``clearance_m``; sampled targets are drawn until one is. A condition that no pose
+on the table satisfies (the goal "in the bin") is refused by the precheck, and
+both answers are cached, so the planner spends no call on them.
+
 Assumptions: the object is a flat cylinder lying on a box fixture; the closed jaws
 are the pusher (tool +z out of the flange); the plate is axisymmetric, so its yaw
 is neither controlled nor checked.
 
 Reasons it returns:
     not_applicable: the plate is held or not lying flat on the fixture, the target
-        holds it or is off the fixture, or no table pose satisfies a condition target.
+        holds it or is off the fixture, something stands in the straight push (named),
+        or no table pose satisfies a condition target.
     ik_failed: no IK for the first contact point, or along the push (out of reach).
     trajopt_failed: no collision-free motion to the first contact point.
     collision: the arm touched something but the plate, or another object moved.
+    disturbed: an object marked ``movable: false`` moved.
     object_dropped: the plate fell off the table.
     target_missed: the push ended farther than ``tolerance_m`` from the target
         (connector), or the plate moved less than ``min_progress_m`` (generator).
