@@ -134,6 +134,7 @@ def trial_record(spec: TrialSpec, result: PlanResult, trial_wall_s: float) -> di
         "verifications": stats.verifications,
         "verification_failures": len(stats.verification_failures),
         "stats": stats.to_json(),
+        "trace": [call.model_dump(mode="json") for call in result.trace],
         "trial_wall_s": round(trial_wall_s, 3),
         "host": socket.gethostname(),
         "pid": os.getpid(),

@@ -20,13 +20,14 @@ from __future__ import annotations
 import abc
 import time
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import ClassVar, Generic, Literal, Protocol, TypeVar
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict
 
 from mosaic_spec.planners.stats import Stats
+from mosaic_spec.planners.trace import TracedCall
 from mosaic_spec.reasons import Reason
 from mosaic_spec.skills.base import Role, SkillResult, Target, Theta, ThetaSpace
 from mosaic_spec.spec.compile_conditions import CompiledCondition
@@ -247,6 +248,9 @@ class PlanResult:
     interrupted: bool = False
     error: dict[str, object] | None = None
     """Why the solve was stopped (:class:`SolveStopped` details), if it was."""
+    trace: list[TracedCall] = field(default_factory=list)
+    """Every skill call whose result the planner used, in order (see
+    :mod:`~mosaic_spec.planners.trace`)."""
 
     @property
     def cost(self) -> float:

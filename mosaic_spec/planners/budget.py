@@ -3,7 +3,9 @@
 :class:`Clock` holds a solve's deadline and evaluation budget. It says why the
 budget is spent, and it runs skill calls in chunks of ``evaluator.workers``,
 stopping between chunks, so that no planner overshoots its limit by more than one
-chunk of calls. :func:`finish` stamps the wall time and builds the
+chunk of calls. Every result it hands over is recorded in its
+:class:`~mosaic_spec.planners.trace.CallTrace`. :func:`finish` stamps the wall time,
+marks the plan's calls in the trace and builds the
 :class:`~mosaic_spec.planners.base.PlanResult`.
 """
 
@@ -21,7 +23,9 @@ from mosaic_spec.planners.base import (
     SkillCall,
     SolveStopped,
 )
+from mosaic_spec.planners.trace import CallPurpose, CallTrace
 from mosaic_spec.skills.base import SkillResult
+from mosaic_spec.state import WorldState
 from mosaic_spec.verification import Verification
 
 __all__ = ["Clock", "finish", "finish_stopped"]
@@ -33,11 +37,15 @@ class Clock:
     Args:
         evaluator: Where calls run (its statistics count the evaluations).
         budget: The solve's budget; the clock starts when it is built.
+        origin: The task's start state, for the trace (see :class:`CallTrace`).
     """
 
-    def __init__(self, evaluator: Evaluator, budget: Budget) -> None:
+    def __init__(self, evaluator: Evaluator, budget: Budget,
+                 origin: WorldState | None = None) -> None:
         self.evaluator = evaluator
         self.budget = budget
+        self.trace = CallTrace(origin)
+        """Every call whose result the clock handed over, in order."""
         self.t_start = time.perf_counter()
         self.deadline = self.t_start + budget.time_limit_s
 
@@ -63,26 +71,39 @@ class Clock:
         return (evaluator.in_flight < max(1, evaluator.workers) and room
                 and time.perf_counter() <= self.deadline)
 
+    def submit(self, call: SkillCall, purpose: CallPurpose | None = None) -> None:
+        """Start one call (see :meth:`can_submit`), noting what it is for in the trace."""
+        self.evaluator.submit(call)
+        self.trace.submitted(purpose)
+
     def next_result(self) -> tuple[SkillCall, SkillResult] | None:
-        """The oldest call in flight and its result; None when the deadline passes first,
-        and then every call in flight is abandoned, so that the solve ends on time."""
+        """The oldest call in flight and its result, traced; None when the deadline passes
+        first, and then every call in flight is abandoned, so that the solve ends on time."""
         got = self.evaluator.next_result(self.deadline)
         if got is None:
             self.evaluator.abandon()
+            self.trace.abandoned()
+            return None
+        self.trace.taken(*got)
         return got
 
-    def run(self, calls: Sequence[SkillCall]) -> list[SkillResult]:
+    def run(self, calls: Sequence[SkillCall],
+            purposes: Sequence[CallPurpose | None] | None = None) -> list[SkillResult]:
         """Evaluate calls in order, ``workers`` in flight, while the budget lasts.
+
+        Args:
+            calls: The calls.
+            purposes: What each call is for, for the trace (graph planners).
 
         Returns:
             The results of a prefix of ``calls``: all of them, or fewer when the budget ran
             out. A caller treats calls past the prefix as never made.
         """
         results: list[SkillResult] = []
-        queue = list(calls)
+        queue = list(zip(calls, purposes or [None] * len(calls), strict=True))
         while queue or self.evaluator.in_flight:
             while queue and self.can_submit():
-                self.evaluator.submit(queue.pop(0))
+                self.submit(*queue.pop(0))
             if not self.evaluator.in_flight:
                 break
             got = self.next_result()
@@ -95,10 +116,13 @@ class Clock:
 def finish(evaluator: Evaluator, clock: Clock, *, solved: bool, message: str,
            steps: list[PlanStep] | None = None, verification: Verification | None = None,
            graph: GraphSummary | None = None, interrupted: bool = False) -> PlanResult:
-    """Stamp the solve's wall time into the evaluator's statistics and build the result."""
+    """Stamp the solve's wall time into the evaluator's statistics, mark the plan's calls in
+    the clock's trace and build the result."""
     evaluator.stats.wall_time_s = time.perf_counter() - clock.t_start
-    return PlanResult(solved, list(steps or []) if solved else [], evaluator.stats, message,
-                      verification, graph, interrupted)
+    plan = list(steps or []) if solved else []
+    clock.trace.mark_path(plan)
+    return PlanResult(solved, plan, evaluator.stats, message, verification, graph,
+                      interrupted, trace=clock.trace.calls)
 
 
 def finish_stopped(evaluator: Evaluator, clock: Clock, stop: KeyboardInterrupt | SolveStopped,

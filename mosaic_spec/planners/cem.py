@@ -149,7 +149,7 @@ class Cem(Planner[CemOptions]):
               rng: np.random.Generator,
               progress: ProgressCallback | None = None) -> PlanResult:
         """Optimise, commit and re-plan until a candidate passes the replay or the budget ends."""
-        clock = Clock(evaluator, budget)
+        clock = Clock(evaluator, budget, problem.start)
         if problem.goal.holds(problem.start):
             verification = evaluator.verify([])
             if verification.ok:

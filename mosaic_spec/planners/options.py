@@ -110,7 +110,7 @@ class SkillsAsOptions(Planner[SkillsAsOptionsOptions]):
               rng: np.random.Generator,
               progress: ProgressCallback | None = None) -> PlanResult:
         """Run episodes until one reaches the goal and passes the replay, or the budget ends."""
-        clock = Clock(evaluator, budget)
+        clock = Clock(evaluator, budget, problem.start)
         options = self.options
         search = _Search(problem, options, rng)
         if problem.goal.holds(problem.start):

@@ -58,6 +58,7 @@ from mosaic_spec.planners.graph import (
     SkillGraph,
     same_state,
 )
+from mosaic_spec.planners.trace import CallPurpose
 from mosaic_spec.registry import PLANNERS
 from mosaic_spec.skills.base import SkillResult, Target
 from mosaic_spec.state import WorldState, state_distance
@@ -88,6 +89,14 @@ class _Job:
     target: str = ""
     edge_result: SkillResult | None = None
 
+    def purpose(self) -> CallPurpose:
+        """What the job is for, as the trace records it; a roadmap connects only nodes
+        the start reaches."""
+        if self.kind == "island":
+            return CallPurpose("island")
+        return CallPurpose("connect" if self.kind == "connect" else "revalidate",
+                           self.source, self.target, True)
+
 
 @PLANNERS.register("roadmap")
 class Roadmap(Planner[RoadmapOptions]):
@@ -102,7 +111,7 @@ class Roadmap(Planner[RoadmapOptions]):
               rng: np.random.Generator,
               progress: ProgressCallback | None = None) -> PlanResult:
         """Add batches to the roadmap until it holds a verified path or the budget ends."""
-        clock = Clock(evaluator, budget)
+        clock = Clock(evaluator, budget, problem.start)
         graph = SkillGraph(problem.start, key_prefix="r")
         builder = _Builder(problem, self.options, graph, evaluator, clock, rng, progress,
                            self.online)
@@ -222,7 +231,7 @@ class _Builder:
                 return None
             chunk = [self.queue.popleft()
                      for _ in range(min(len(self.queue), max(1, self.evaluator.workers)))]
-            results = self.clock.run([j.call for j in chunk])
+            results = self.clock.run([j.call for j in chunk], [j.purpose() for j in chunk])
             reruns = []
             for job, result in zip(chunk, results, strict=False):
                 rerun = self._fold(job, result)
@@ -246,9 +255,11 @@ class _Builder:
             return None
         if job.kind == "island":
             key = graph.add_node(result, island=True)
+            self.clock.trace.made_node(result, key)
         elif job.kind == "rerun":
             assert job.edge_result is not None
             key = graph.add_node(result, island=False, validates=job.target)
+            self.clock.trace.made_node(result, key)
             graph.add_edge(job.source, key, job.edge_result)
         elif job.target == GOAL:
             graph.add_edge(job.source, GOAL, result)

@@ -1,7 +1,8 @@
 """The plan file, written and read here only: a solved (or partial) plan as JSON.
 
 It holds the skill sequence with parameters, the commanded joint trajectories,
-the expected states, the verification outcome and the planner's statistics;
+the expected states, the verification outcome, the planner's statistics and the
+trace of every skill call;
 a partial result (timeout, Ctrl-C) also carries the graph's summary. The file has
 its own JSON Schema (``mosaic schema``). :func:`plan_file_from` writes a
 ``PlanResult`` into the record, :func:`load_plan` reads a file back, and
@@ -21,6 +22,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from mosaic_spec.errors import PlanFileError
 from mosaic_spec.planners.base import PlanResult, PlanStep
+from mosaic_spec.planners.trace import TracedCall
 from mosaic_spec.skills.base import SkillResult
 from mosaic_spec.spec.schema import SCHEMA_BASE_URL
 from mosaic_spec.state import WorldState
@@ -117,6 +119,10 @@ class PlanFile(_Record):
     """Evaluations per skill, failure reasons, wall-time split."""
     graph: dict[str, Any] | None = None
     """Summary of the final mosaic graph (nodes, edges, failed pairs)."""
+    trace: list[TracedCall] = []
+    """Every skill call of the solve, in the order the planner used its result: skill,
+    role, object, boundaries, outcome, reason, wall time, and whether it is on the plan
+    (`mosaic explain` reads it). Empty in files written before the trace existed."""
     error: dict[str, Any] | None = None
     """Why the solve was stopped early, if it was: the skill, its params, the exception,
     where it was raised, how often, and the traceback."""
@@ -158,7 +164,8 @@ def plan_file_from(result: PlanResult, *, task_path: Path, task_name: str, plann
                     interrupted=result.interrupted,
                     cost=float(result.cost) if result.solved else None, steps=steps,
                     verification=verification, stats=result.stats.to_json(), graph=graph,
-                    error=result.error, robot=robot, joints=list(joints or []))
+                    trace=list(result.trace), error=result.error, robot=robot,
+                    joints=list(joints or []))
 
 
 def load_plan(path: Path) -> PlanFile:

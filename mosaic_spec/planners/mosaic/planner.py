@@ -42,6 +42,7 @@ from mosaic_spec.planners.budget import Clock, finish, finish_stopped
 from mosaic_spec.planners.graph import GraphEdge, GraphNode
 from mosaic_spec.planners.mosaic.graph import GOAL, START, MosaicGraph
 from mosaic_spec.planners.mosaic.oracle import Arm, BoundaryPair, Oracle, OracleConfig
+from mosaic_spec.planners.trace import CallPurpose
 from mosaic_spec.registry import PLANNERS
 from mosaic_spec.skills.base import SkillResult
 from mosaic_spec.verification import Verification
@@ -63,6 +64,8 @@ class _Proposal:
     call: SkillCall
     kind: str
     pair: BoundaryPair | None
+    # What the call is for, as the trace records it.
+    purpose: CallPurpose
     # For a re-validation: the node re-run, and the connector result that reached it.
     validates: GraphNode | None = None
     edge_result: SkillResult | None = None
@@ -80,7 +83,7 @@ class Mosaic(Planner[MosaicOptions]):
               rng: np.random.Generator,
               progress: ProgressCallback | None = None) -> PlanResult:
         """Run Algorithm 1 until a verified path exists or the budget is spent."""
-        clock = Clock(evaluator, budget)
+        clock = Clock(evaluator, budget, problem.start)
         arms = [Arm(name, kind) for name, skill in problem.skills.items()
                 for kind in skill.roles]
         oracle = Oracle(self.options.oracle, arms, problem.goal.distance)
@@ -148,7 +151,7 @@ class _SolveState:
         skill = self.problem.skills[name]
         theta = skill.sample_theta(self.rng)
         return _Proposal(SkillCall(name, "generator", None, None, theta, self._seed()),
-                         "generator", None)
+                         "generator", None, CallPurpose("island"))
 
     def queue_seed_generators(self) -> None:
         """Algorithm 1, lines 2-7: one call of every generator, drawn now, run first."""
@@ -187,7 +190,9 @@ class _SolveState:
                     theta = self.problem.skills[arm.skill].sample_theta(self.rng)
                     call = SkillCall(arm.skill, "connector", source, target, theta,
                                      self._seed())
-                    return _Proposal(call, "connector", pair)
+                    reached = pair.source in self.graph.reachable_from_start()
+                    return _Proposal(call, "connector", pair,
+                                     CallPurpose("connect", pair.source, pair.target, reached))
                 tried.append(arm.skill)
         arm = self.oracle.choose_skill("generator", self.rng)
         return None if arm is None else self._generator_call(arm.skill)
@@ -218,7 +223,7 @@ class _SolveState:
             proposal = self._next_proposal()
             if proposal is None:
                 break
-            self.evaluator.submit(proposal.call)
+            self.clock.submit(proposal.call, proposal.purpose)
             self.in_flight.append(proposal)
         if not self.in_flight:
             if self.clock.spent() is not None:
@@ -241,6 +246,7 @@ class _SolveState:
             self.oracle.record(call.skill, "generator", result.ok)
             if result.ok:
                 key = graph.add_node(result, island=False, validates=proposal.validates.key)
+                self.clock.trace.made_node(result, key)
                 self._join_goal(key)
                 assert proposal.edge_result is not None
                 graph.add_edge(proposal.pair.source, key, proposal.edge_result)
@@ -250,7 +256,9 @@ class _SolveState:
         self.oracle.record(call.skill, proposal.kind, result.ok)  # type: ignore[arg-type]
         if proposal.kind == "generator":
             if result.ok:
-                self._join_goal(graph.add_node(result, island=True))
+                key = graph.add_node(result, island=True)
+                self.clock.trace.made_node(result, key)
+                self._join_goal(key)
             return
         assert proposal.pair is not None
         if not result.ok:
@@ -261,9 +269,11 @@ class _SolveState:
             return
         node = graph.nodes[proposal.pair.target]
         assert node.skill is not None and node.result is not None and result.end is not None
+        purpose = CallPurpose("revalidate", proposal.pair.source, node.key,
+                              proposal.pair.source in graph.reachable_from_start())
         revalidate.append(_Proposal(SkillCall(node.skill, "generator", result.end, None,
                                               node.result.theta, self._seed()),
-                                    "generator", proposal.pair, validates=node,
+                                    "generator", proposal.pair, purpose, validates=node,
                                     edge_result=result))
 
     def _join_goal(self, key: str) -> None:
