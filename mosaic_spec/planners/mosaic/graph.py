@@ -42,6 +42,20 @@ class MosaicGraph(SkillGraph):
         """Keys of the nodes a path from the start reaches (the start included)."""
         return set(self.reachable())
 
+    def reaching_goal(self) -> set[str]:
+        """Keys of the nodes from which a path reaches the goal, and ``GOAL`` itself."""
+        into: dict[str, list[str]] = {}
+        for edge in self.edges():
+            into.setdefault(edge.target, []).append(edge.source)
+        seen = {GOAL}
+        stack = [GOAL]
+        while stack:
+            for source in into.get(stack.pop(), []):
+                if source not in seen:
+                    seen.add(source)
+                    stack.append(source)
+        return seen
+
     def to_json(self) -> dict[str, Any]:
         """A JSON summary (nodes, edges, failures) for partial results and drawings."""
         summary = super().to_json()

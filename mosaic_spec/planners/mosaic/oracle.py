@@ -48,6 +48,26 @@ class OracleConfig(BaseModel):
     """Added to a pair's pairing distance per previous failure, so repeated failures fade."""
     max_pair_failures: Annotated[int, Field(ge=1)] = 3
     """A boundary pair that failed this often is not proposed again."""
+    # The switches below are issue 20's changes; each is off by default, which is the
+    # paper's oracle as it was, and each is tested by showing the call it saves.
+    bridge_components: bool = False
+    """Prefer pairs that join the start's component to the goal's: from a node the start
+    reaches to the goal, or to an island that already reaches the goal. When any connector
+    admits such a pair, only such pairs are proposed (the skill is still chosen by U among
+    the connectors that admit one); otherwise pairing is as the paper's. Off by default:
+    the paper's oracle pairs without regard to the components."""
+    reachable_sources_first: bool = False
+    """Connect out of nodes the start reaches while any connector admits such a pair.
+    An edge out of an island the start does not reach is never on a path here: a
+    connection into an island re-runs its generator from the state reached, and that
+    re-run is a new node without the island's out-edges (seen: 7 of 8 Transport calls of
+    scenario (d) seed 0 were from such islands). Off by default: the paper's oracle pairs
+    any node's end with any target."""
+    retire_reached_islands: bool = False
+    """Stop offering an island as a connector target once a connection reached it (its
+    re-validated copy is in the graph and the start reaches that copy). Off by default,
+    which offers the island again, so that a second connection into it from the start
+    can repeat the first one."""
 
 Kind = Literal["generator", "connector"]
 
@@ -163,8 +183,12 @@ class Oracle:
         """
         limit = self.config.max_pair_failures
         reached = graph.reachable_from_start()
+        retired = reached
+        if self.config.retire_reached_islands:
+            retired = reached | {n.validates for n in graph.generator_nodes()
+                                 if n.validates is not None and n.key in reached}
         targets = [n.key for n in graph.generator_nodes()
-                   if n.validates is None and n.key not in reached] + [GOAL]
+                   if n.validates is None and n.key not in retired] + [GOAL]
         pairs = []
         for source in graph.nodes:
             if graph.has_edge(source, GOAL):
@@ -181,6 +205,31 @@ class Oracle:
                     pairs.append(pair)
         return pairs
 
+    @property
+    def focuses_pairs(self) -> bool:
+        """Whether a switch narrows the pairs across connectors (:meth:`focus_pairs`)."""
+        return self.config.bridge_components or self.config.reachable_sources_first
+
+    def focus_pairs(self, graph: MosaicGraph, pairs_of: dict[str, list[BoundaryPair]]
+                    ) -> dict[str, list[BoundaryPair]]:
+        """The candidate pairs of every connector, narrowed by the switches that are on.
+
+        Each switch keeps, for every connector, only the pairs it prefers, and only when
+        some connector has one; when none has, it leaves the pairs as they are.
+
+        Args:
+            graph: The graph.
+            pairs_of: Each connector's candidate pairs (:meth:`candidate_pairs`).
+        """
+        reached = graph.reachable_from_start()
+        if self.config.reachable_sources_first:
+            pairs_of = _keep_if_any(pairs_of, lambda p: p.source in reached)
+        if self.config.bridge_components:
+            joined = graph.reaching_goal()
+            pairs_of = _keep_if_any(pairs_of,
+                                    lambda p: p.source in reached and p.target in joined)
+        return pairs_of
+
     def choose_boundaries(self, graph: MosaicGraph, pairs: Sequence[BoundaryPair],
                           rng: np.random.Generator) -> BoundaryPair | None:
         """Nearest neighbour with probability ``nearest_neighbour_prob``, else random."""
@@ -190,3 +239,10 @@ class Oracle:
             distances = [self.pair_distance(graph, p) for p in pairs]
             return pairs[int(np.argmin(distances))]
         return pairs[int(rng.integers(len(pairs)))]
+
+
+def _keep_if_any(pairs_of: dict[str, list[BoundaryPair]],
+                 keep: Callable[[BoundaryPair], bool]) -> dict[str, list[BoundaryPair]]:
+    """Every connector's pairs that ``keep`` admits, if any connector has one; else all."""
+    kept = {skill: [p for p in pairs if keep(p)] for skill, pairs in pairs_of.items()}
+    return kept if any(kept.values()) else pairs_of

@@ -172,28 +172,56 @@ class _SolveState:
 
         return admissible
 
+    def _pairs(self, skill: str, taken: set[BoundaryPair]) -> list[BoundaryPair]:
+        return [p for p in self.oracle.candidate_pairs(self.graph, self._admissible(skill))
+                if p not in taken]
+
+    def _connection(self, arm: Arm, pair: BoundaryPair) -> _Proposal:
+        source = self.graph.nodes[pair.source].end
+        target = None if pair.target == GOAL else self.graph.nodes[pair.target].start
+        theta = self.problem.skills[arm.skill].sample_theta(self.rng)
+        call = SkillCall(arm.skill, "connector", source, target, theta, self._seed())
+        reached = pair.source in self.graph.reachable_from_start()
+        return _Proposal(call, "connector", pair,
+                         CallPurpose("connect", pair.source, pair.target, reached))
+
+    def _propose_connection(self, taken: set[BoundaryPair]) -> _Proposal | None:
+        """The paper's choice: the connector with the highest U that has a pair, and its
+        pair; connectors without one are passed over in turn."""
+        tried: list[str] = []
+        while True:
+            arm = self.oracle.choose_skill("connector", self.rng, exclude=tried)
+            if arm is None:
+                return None
+            pair = self.oracle.choose_boundaries(self.graph, self._pairs(arm.skill, taken),
+                                                 self.rng)
+            if pair is not None:
+                taken.add(pair)
+                return self._connection(arm, pair)
+            tried.append(arm.skill)
+
+    def _propose_focused_connection(self, taken: set[BoundaryPair]) -> _Proposal | None:
+        """With a pair-narrowing switch on: every connector's pairs first, narrowed across
+        connectors (:meth:`Oracle.focus_pairs`), then the connector with the highest U
+        among those left a pair."""
+        arms = [a for a in self.oracle.arms if a.kind == "connector"]
+        pairs_of = self.oracle.focus_pairs(
+            self.graph, {a.skill: self._pairs(a.skill, taken) for a in arms})
+        arm = self.oracle.choose_skill("connector", self.rng,
+                                       exclude=[a.skill for a in arms if not pairs_of[a.skill]])
+        if arm is None:
+            return None
+        pair = self.oracle.choose_boundaries(self.graph, pairs_of[arm.skill], self.rng)
+        assert pair is not None  # the arm was chosen among those with a pair
+        taken.add(pair)
+        return self._connection(arm, pair)
+
     def _propose(self, taken: set[BoundaryPair]) -> _Proposal | None:
-        kind = self.oracle.choose_kind(self.graph)
-        if kind == "connector":
-            tried: list[str] = []
-            while True:
-                arm = self.oracle.choose_skill("connector", self.rng, exclude=tried)
-                if arm is None:
-                    break
-                pairs = [p for p in self.oracle.candidate_pairs(
-                    self.graph, self._admissible(arm.skill)) if p not in taken]
-                pair = self.oracle.choose_boundaries(self.graph, pairs, self.rng)
-                if pair is not None:
-                    taken.add(pair)
-                    source = self.graph.nodes[pair.source].end
-                    target = None if pair.target == GOAL else self.graph.nodes[pair.target].start
-                    theta = self.problem.skills[arm.skill].sample_theta(self.rng)
-                    call = SkillCall(arm.skill, "connector", source, target, theta,
-                                     self._seed())
-                    reached = pair.source in self.graph.reachable_from_start()
-                    return _Proposal(call, "connector", pair,
-                                     CallPurpose("connect", pair.source, pair.target, reached))
-                tried.append(arm.skill)
+        if self.oracle.choose_kind(self.graph) == "connector":
+            proposal = (self._propose_focused_connection(taken) if self.oracle.focuses_pairs
+                        else self._propose_connection(taken))
+            if proposal is not None:
+                return proposal
         arm = self.oracle.choose_skill("generator", self.rng)
         return None if arm is None else self._generator_call(arm.skill)
 
