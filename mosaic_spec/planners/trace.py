@@ -192,7 +192,7 @@ class Spend(StrEnum):
     REVALIDATION = "re-validations off the path"
     NOT_APPLICABLE = "not-applicable proposals"
     UNREACHED_SOURCE = "connectors from a source the start did not reach"
-    REPEATED_PAIR = "connectors repeating a failed pair"
+    REPEATED_PAIR = "connectors failing again on a failed pair"
     UNCONNECTED_ISLAND = "islands no connector reached"
     FAILED_ISLAND = "island proposals that failed"
     FAILED_CONNECTION = "other failed connections"
@@ -214,8 +214,9 @@ def spending(calls: Sequence[TracedCall]) -> dict[Spend, list[TracedCall]]:
     """The calls of a trace by what they were spent on (every kind, maybe empty).
 
     Each call gets the first kind of :class:`Spend` that fits, so the kinds add up to the
-    number of calls. A pair repeats a failure when an earlier connection, or the
-    re-validation after one, between the same two boundaries failed.
+    number of calls. A connection that fails is a repeat when an earlier connection, or
+    the re-validation after one, between the same two boundaries failed; one that
+    succeeds on a pair that failed before was worth repeating and is not counted so.
     """
     out: dict[Spend, list[TracedCall]] = {kind: [] for kind in Spend}
     connected = _connected_islands(calls)
@@ -237,7 +238,7 @@ def _kind_of(call: TracedCall, repeats_failure: bool, connected: set[str]) -> Sp
         return Spend.NOT_APPLICABLE
     if call.role == "connector" and call.source_reached is False:
         return Spend.UNREACHED_SOURCE
-    if call.purpose == "connect" and repeats_failure:
+    if call.purpose == "connect" and repeats_failure and not call.ok:
         return Spend.REPEATED_PAIR
     if call.role == "generator":
         if not call.ok:
