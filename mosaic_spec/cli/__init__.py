@@ -9,7 +9,7 @@ One module per command group:
 
 * :mod:`~mosaic_spec.cli.spec`: ``validate``, ``template``, ``schema``, ``show``, ``render``;
 * :mod:`~mosaic_spec.cli.scaffold`: ``init``;
-* :mod:`~mosaic_spec.cli.solve`: ``solve``, ``verify``, ``replay``;
+* :mod:`~mosaic_spec.cli.solve`: ``solve``, ``verify``, ``replay``, ``explain``;
 * :mod:`~mosaic_spec.cli.bench`: ``bench``;
 * :mod:`~mosaic_spec.cli.skills`: ``skills list``, ``skills bench``;
 * :mod:`~mosaic_spec.cli.learn`: ``train push``, ``eval push``;
@@ -37,7 +37,7 @@ app = typer.Typer(
     add_completion=False,
 )
 for command in (spec.validate, spec.template, spec.schema, spec.show, spec.render,
-                solve.solve, solve.verify, solve.replay, bench.bench, scaffold.init):
+                solve.solve, solve.verify, solve.replay, solve.explain, bench.bench, scaffold.init):
     app.command()(command)
 app.add_typer(skills.app, name="skills")
 

@@ -1,4 +1,5 @@
-"""``mosaic solve``, ``verify`` and ``replay``: plans, their files and their replays."""
+"""``mosaic solve``, ``verify``, ``replay`` and ``explain``: plans, their files, their
+replays, and where their skill calls went."""
 
 from __future__ import annotations
 
@@ -12,7 +13,7 @@ import typer
 from mosaic_spec.cli._common import AllowOutside, SetOption, err, fail, load, say, variables
 from mosaic_spec.errors import MosaicError
 
-__all__ = ["replay", "solve", "verify"]
+__all__ = ["explain", "replay", "solve", "verify"]
 
 
 def _progress_table(snapshot: Any, time_limit: float) -> Any:
@@ -49,7 +50,8 @@ def solve(
     html: Annotated[
         Path | None, typer.Option("--html", help="Also write a Meshcat animation.")] = None,
     graph: Annotated[
-        Path | None, typer.Option("--graph", help="Also draw the mosaic graph (PNG).")] = None,
+        Path | None, typer.Option("--graph", help="Also draw every skill call on a top view "
+                                  "of the scene (PNG); see mosaic explain.")] = None,
     set_: SetOption = None,
     allow_outside: AllowOutside = False,
     quiet: Annotated[bool, typer.Option("--quiet", help="No live progress.")] = False,
@@ -122,17 +124,12 @@ def solve(
         say("plan: " + " -> ".join(s.skill for s in result.steps) +
             f"  (cost {result.cost:.1f})")
     if graph is not None:
-        from mosaic_spec.planners.graph import SkillGraph
+        from mosaic_spec.spec.task_geometry import TaskGeometry
+        from mosaic_spec.viz.graph import draw_top_view
 
-        if isinstance(result.graph, SkillGraph):
-            from mosaic_spec.viz.graph import draw_graph
-
-            draw_graph(result.graph, graph, title=f"{loaded.task.name}, seed {used['seed']}")
-            say(f"wrote {graph}")
-        else:
-            # CEM and skills-as-options search over sequences, not a graph of skills.
-            say(f"--graph: planner '{used['planner']}' builds no skill graph; nothing drawn",
-                error=True)
+        draw_top_view(TaskGeometry.from_task(loaded.task), plan.trace, graph,
+                      title=f"{loaded.task.name}, {used['planner']}, seed {used['seed']}")
+        say(f"wrote {graph}")
     if html is not None and result.solved and result.verification is not None:
         from mosaic_spec.viz.meshcat import animate_states_html
 
@@ -183,3 +180,39 @@ def replay(
     output.write_text(html, encoding="utf-8")
     say(f"wrote {output} ({len(verification.states)} frames; goal "
         f"{'holds' if verification.ok else 'does not hold'})")
+
+
+def explain(
+    plan: Annotated[Path, typer.Argument(help="A plan file from mosaic solve.")],
+    graph: Annotated[
+        Path | None, typer.Option("--graph", help="Also draw every call on a top view of the "
+                                  "scene (PNG): the plan's calls in colour, the rest grey.")
+    ] = None,
+    calls: Annotated[bool, typer.Option(
+        "--calls/--no-calls", help="List each call off the path under its kind.")] = True,
+    as_json: Annotated[bool, typer.Option("--json", help="Print the counts as JSON.")] = False,
+) -> None:
+    """Print where a solve's skill calls went: on the path, or off it by kind."""
+    from mosaic_spec.cli._common import print_json
+    from mosaic_spec.runtime.explain import explain_plan, render_explanation
+
+    try:
+        explanation = explain_plan(plan)
+        if graph is not None:
+            from mosaic_spec.runtime.solve import task_of_plan
+            from mosaic_spec.spec.task_geometry import TaskGeometry
+            from mosaic_spec.viz.graph import draw_top_view
+
+            record = explanation.plan
+            task = task_of_plan(plan, record).load().task
+            draw_top_view(TaskGeometry.from_task(task), record.trace, graph,
+                          title=f"{record.task_name}, {record.planner}, seed {record.seed}")
+    except MosaicError as exc:
+        raise fail(exc) from None
+    if as_json:
+        print_json(explanation.to_json())
+    else:
+        for line in render_explanation(explanation, calls=calls):
+            say(line)
+    if graph is not None:
+        say(f"wrote {graph}", error=as_json)

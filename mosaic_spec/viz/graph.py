@@ -1,58 +1,109 @@
-"""A drawing of a planner's skill graph: nodes by skill, connector edges, the solution path."""
+"""Where a solve's skill calls went, drawn on a top view of the scene.
+
+Fixtures are their top faces as rectangles, regions dashed rectangles, objects their
+start positions. Each traced call (:mod:`mosaic_spec.planners.trace`) is drawn where
+its object was: a generator call as a marker at the object's position at its start
+(an island is where its generator put the object), a connector call as a line from
+the object's start to its end. The calls of the returned plan are in their skill's
+colour; every other call is grey, so that the picture shows where each skill
+succeeded and where the budget went.
+"""
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
 
 import matplotlib
 
 matplotlib.use("Agg")  # files only; no display here or in CI
 import matplotlib.pyplot as plt
-import networkx as nx
+from matplotlib.axes import Axes
+from matplotlib.lines import Line2D
+from matplotlib.patches import Circle, Rectangle
 
-from mosaic_spec.planners.graph import GOAL, START, SkillGraph
+from mosaic_spec.planners.trace import TracedCall
+from mosaic_spec.spec.task_geometry import TaskGeometry
 
-__all__ = ["draw_graph"]
+__all__ = ["draw_top_view"]
 
-
-def _networkx(graph: SkillGraph) -> nx.MultiDiGraph:
-    g = nx.MultiDiGraph()
-    g.add_nodes_from([*graph.nodes, GOAL])
-    for edge in graph.edges():
-        g.add_edge(edge.source, edge.target, edge=edge)
-    return g
+_OFF_PATH = "0.7"
 
 
-def draw_graph(graph: SkillGraph, path: Path, title: str = "") -> None:
-    """Write a PNG of the graph; the best start-to-goal path, if any, is drawn thick and red."""
-    g = _networkx(graph)
-    skills = sorted({n.skill for n in graph.generator_nodes() if n.skill})
+def _draw_scene(ax: Axes, geometry: TaskGeometry) -> None:
+    for name, face in geometry.top_faces.items():
+        size = face.hi - face.lo
+        ax.add_patch(Rectangle((face.lo[0], face.lo[1]), size[0], size[1], facecolor="0.93",
+                               edgecolor="0.45", linewidth=1.0, zorder=0))
+        ax.annotate(name, (face.hi[0], face.hi[1]), fontsize=7, color="0.35",
+                    ha="right", va="top", zorder=1)
+    for name, box in geometry.regions.items():
+        ax.add_patch(Rectangle((box.lo[0], box.lo[1]), box.hi[0] - box.lo[0],
+                               box.hi[1] - box.lo[1], fill=False, edgecolor="goldenrod",
+                               linestyle="--", linewidth=1.2, zorder=1))
+        ax.annotate(name, (box.lo[0], box.lo[1]), fontsize=7, color="darkgoldenrod",
+                    va="bottom", zorder=1)
+    for name, X in geometry.X_WO_start.items():
+        ax.add_patch(Circle((X[0], X[1]), 0.02, facecolor="black", zorder=2))
+        ax.annotate(name, (X[0], X[1]), xytext=(4, 4), textcoords="offset points",
+                    fontsize=7, zorder=2)
+
+
+def _draw_call(ax: Axes, call: TracedCall, colour: object) -> None:
+    if call.xy_start is None:
+        return
+    x, y = call.xy_start
+    on = call.on_path
+    zorder = 5 if on else 3
+    if call.role == "connector":
+        if call.xy_end is not None:
+            ax.annotate("", xy=call.xy_end, xytext=call.xy_start, zorder=zorder,
+                        arrowprops={"arrowstyle": "->", "color": colour,
+                                    "lw": 2.2 if on else 0.8})
+        else:
+            ax.plot([x], [y], marker="x", color=colour, markersize=5, zorder=zorder)
+        return
+    marker = "o" if call.ok else "x"
+    if call.purpose == "revalidate":
+        marker = "s" if call.ok else "x"
+    ax.plot([x], [y], marker=marker, color=colour, markersize=8 if on else 5,
+            markeredgecolor="black" if on else colour, zorder=zorder, linestyle="none")
+
+
+def draw_top_view(geometry: TaskGeometry, calls: Sequence[TracedCall], path: Path,
+                  title: str = "") -> None:
+    """Write a PNG of the scene from above with every traced call where its object was.
+
+    Args:
+        geometry: The task's scene (fixtures, regions, objects' start poses).
+        calls: The solve's trace.
+        path: The PNG to write.
+        title: A title; the counts of calls on and off the path are appended.
+    """
+    skills = list(dict.fromkeys(c.skill for c in calls))
     palette = plt.get_cmap("tab10")
-    colour = {s: palette(i % 10) for i, s in enumerate(skills)}
-    pos: dict[str, Any] = nx.spring_layout(nx.Graph(g), seed=0, k=0.8)
-    fig, ax = plt.subplots(figsize=(9, 7), dpi=110)
-    chain = graph.cheapest_chain() or []
-    on_path = {(e.source, e.target) for e in chain}
-    edge_list = list(g.edges(data=True))
-    plain = [(u, v) for u, v, _ in edge_list if (u, v) not in on_path]
-    nx.draw_networkx_edges(g, pos, edgelist=plain, ax=ax, edge_color="0.6", arrows=True,
-                           arrowsize=10, width=1.0, connectionstyle="arc3,rad=0.08")
-    nx.draw_networkx_edges(g, pos, edgelist=list(on_path), ax=ax, edge_color="crimson",
-                           arrows=True, arrowsize=16, width=3.0)
-    for skill in skills:
-        keys = [n.key for n in graph.generator_nodes() if n.skill == skill]
-        nx.draw_networkx_nodes(g, pos, nodelist=keys, ax=ax, node_color=[colour[skill]],
-                               node_size=160, label=f"{skill} node")
-    nx.draw_networkx_nodes(g, pos, nodelist=[START], ax=ax, node_color="black", node_size=320,
-                           node_shape="s", label="start")
-    nx.draw_networkx_nodes(g, pos, nodelist=[GOAL], ax=ax, node_color="gold", node_size=420,
-                           node_shape="*", label="goal")
-    labels = {(u, v): d["edge"].skill or "" for u, v, d in edge_list if (u, v) in on_path}
-    nx.draw_networkx_edge_labels(g, pos, edge_labels=labels, ax=ax, font_size=8)
-    ax.set_title(title or "mosaic graph")
-    ax.legend(loc="best", fontsize=8, scatterpoints=1)
-    ax.axis("off")
+    colour_of = {skill: palette(i % 10) for i, skill in enumerate(skills)}
+    fig, ax = plt.subplots(figsize=(9, 8), dpi=110)
+    _draw_scene(ax, geometry)
+    for call in sorted(calls, key=lambda c: c.on_path):  # the path on top
+        _draw_call(ax, call, colour_of[call.skill] if call.on_path else _OFF_PATH)
+    handles = [Line2D([], [], color=colour_of[s], marker="o", linestyle="-", label=s)
+               for s in skills]
+    handles += [Line2D([], [], color=_OFF_PATH, marker="o", linestyle="-",
+                       label="off the path"),
+                Line2D([], [], color="0.3", marker="o", linestyle="none", label="island"),
+                Line2D([], [], color="0.3", marker="s", linestyle="none",
+                       label="re-validation"),
+                Line2D([], [], color="0.3", marker="x", linestyle="none", label="failed")]
+    ax.legend(handles=handles, loc="best", fontsize=7)
+    on_path = sum(c.on_path for c in calls)
+    counts = f"{len(calls)} calls, {on_path} on the path"
+    ax.set_title(f"{title}: {counts}" if title else counts, fontsize=10)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    ax.margins(0.05)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
