@@ -56,6 +56,10 @@ def test_a_sweep_writes_one_line_per_trial_and_a_rerun_skips_them(tmp_path: Path
     assert len(records) == 6 and all(r["success"] for r in records)
     assert {(r["planner"], r["seed"]) for r in records} == {
         (p, k) for p in ("mosaic", "options") for k in range(3)}
+    for record in records:  # the trace of every call, in order, with the plan's marked
+        trace = record["trace"]
+        assert [c["index"] for c in trace] == list(range(record["evaluations"]))
+        assert [c["skill"] for c in trace if c["on_path"]] == record["plan"]
     again = sweep(s)
     assert (again.skipped, again.run) == (6, 0)
     assert len(load_records(s.out / RAW_FILE)) == 6
