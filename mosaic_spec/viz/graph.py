@@ -3,8 +3,9 @@
 Fixtures are their top faces as rectangles, regions dashed rectangles, objects their
 start positions. Each traced call (:mod:`mosaic_spec.planners.trace`) is drawn where
 its object was: a generator call as a marker at the object's position at its start
-(an island is where its generator put the object), a connector call as a line from
-the object's start to its end. The calls of the returned plan are in their skill's
+(an island is where its generator put the object), with an arrow to its end when it
+moved the object across the table, and a connector call as an arrow from the object's
+start to its end. The calls of the returned plan are in their skill's
 colour; every other call is grey, so that the picture shows where each skill
 succeeded and where the budget went.
 """
@@ -18,6 +19,7 @@ import matplotlib
 
 matplotlib.use("Agg")  # files only; no display here or in CI
 import matplotlib.pyplot as plt
+import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Rectangle
@@ -28,6 +30,9 @@ from mosaic_spec.spec.task_geometry import TaskGeometry
 __all__ = ["draw_top_view"]
 
 _OFF_PATH = "0.7"
+# A generator that moves its object farther than this (metres; a push island, not the
+# centimetre of a pick's lift) is drawn as an arrow as well as a marker.
+_MOVED_M = 0.02
 
 
 def _draw_scene(ax: Axes, geometry: TaskGeometry) -> None:
@@ -55,14 +60,17 @@ def _draw_call(ax: Axes, call: TracedCall, colour: object) -> None:
     x, y = call.xy_start
     on = call.on_path
     zorder = 5 if on else 3
-    if call.role == "connector":
+    moved = call.xy_end is not None and float(np.hypot(
+        call.xy_end[0] - x, call.xy_end[1] - y)) > _MOVED_M
+    if call.role == "connector" or moved:
         if call.xy_end is not None:
             ax.annotate("", xy=call.xy_end, xytext=call.xy_start, zorder=zorder,
                         arrowprops={"arrowstyle": "->", "color": colour,
                                     "lw": 2.2 if on else 0.8})
-        else:
+        elif call.role == "connector":
             ax.plot([x], [y], marker="x", color=colour, markersize=5, zorder=zorder)
-        return
+        if call.role == "connector":
+            return
     marker = "o" if call.ok else "x"
     if call.purpose == "revalidate":
         marker = "s" if call.ok else "x"
