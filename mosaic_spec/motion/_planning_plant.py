@@ -1,14 +1,15 @@
-"""Small planning plants: the task's plant with the objects welded where a state puts them.
+"""Planning plants: the task's plant with the objects welded where a state puts them.
 
 A plant whose positions are exactly the robot's joints is what IK and
-trajectory optimisation need; the object poses come from a ``WorldState``
-and are welded (rebuilt when they change, ~20 ms), and a held object is
-welded to the tool frame and carried along.
+trajectory optimisation need. Each object is welded to a frame of its own whose
+pose is a parameter of the context, so one plant per held object (or none) serves
+every world: a query sets the frames from its ``WorldState``. Building a plant per
+set of object poses cost 50-100 ms, and almost every call met new poses (a held
+plate's grasp differs by millimetres from call to call).
 """
 
 from __future__ import annotations
 
-from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
@@ -16,7 +17,12 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import Context, Diagram
 
 from mosaic_spec.geometry import FloatArray
-from mosaic_spec.scene.compiler import HeldObject, PlantParts, build_planning_plant
+from mosaic_spec.scene.compiler import (
+    HeldObject,
+    PlantParts,
+    build_planning_plant,
+    pose_to_rigid_transform,
+)
 from mosaic_spec.spec.loader import LoadedTask
 from mosaic_spec.spec.task_geometry import TaskGeometry
 from mosaic_spec.state import WorldState
@@ -69,44 +75,42 @@ def _rounded(X: FloatArray) -> FloatArray:
 
 
 class PlanningPlantCache:
-    """The planning plants of the most recent object poses, least recently used dropped.
+    """One planning plant per held object (and one for empty jaws), built on first use.
 
     Args:
         loaded: The task.
         geometry: Its resolved geometry.
-        capacity: How many plants to keep.
     """
 
-    def __init__(self, loaded: LoadedTask, geometry: TaskGeometry, capacity: int = 16) -> None:
+    def __init__(self, loaded: LoadedTask, geometry: TaskGeometry) -> None:
         self.loaded = loaded
         self.geometry = geometry
-        self.capacity = capacity
-        self._plants: OrderedDict[tuple[object, ...], PlanningPlant] = OrderedDict()
+        self._plants: dict[str | None, PlanningPlant] = {}
 
     def get(self, state: WorldState, held: HeldObject | None) -> PlanningPlant:
-        """The plant with every object but ``held`` welded where ``state`` puts it.
+        """The plant with every object but ``held`` where ``state`` puts it, ``held`` on the tool.
 
-        Poses are compared rounded to 0.1 mm (and 1e-4 in quaternion components).
+        Poses are set rounded to 0.1 mm (and 1e-4 in quaternion components), so that an
+        answer does not depend on which calls its process ran before (states micrometres
+        apart, an object that settled on the table) and two workers reproduce one solve.
         """
-        # The plant is built from the rounded poses, not from the first state that maps to
-        # the key: otherwise a call's answer would depend on which calls its process ran
-        # before (states that differ by micrometres, an object that settled on the table,
-        # share a key), and two workers would not reproduce one solve.
-        poses = {n: _rounded(X) for n, X in state.X_WO.items()
-                 if held is None or n != held.name}
-        held = None if held is None else HeldObject(held.name, _rounded(held.X_TO))
-        key = (tuple((n, tuple(X)) for n, X in sorted(poses.items())),
-               None if held is None else (held.name, tuple(held.X_TO)))
-        planning = self._plants.get(key)
+        name = None if held is None else held.name
+        planning = self._plants.get(name)
         if planning is None:
-            diagram, parts = build_planning_plant(self.loaded, self.geometry, poses, held=held)
+            diagram, parts = build_planning_plant(self.loaded, self.geometry, held=name)
             planning = PlanningPlant(diagram, parts, diagram.CreateDefaultContext())
-            self._plants[key] = planning
-            if len(self._plants) > self.capacity:
-                self._plants.popitem(last=False)
-        self._plants.move_to_end(key)
+            self._plants[name] = planning
+        plant_context = planning.plant_context
+        for obj, frame in planning.parts.object_frames.items():
+            if held is not None and obj == held.name:
+                X = held.X_TO
+            elif obj in state.X_WO:
+                X = state.X_WO[obj]
+            else:
+                continue
+            frame.SetPoseInParentFrame(plant_context, pose_to_rigid_transform(_rounded(X)))
         return planning
 
     def any(self) -> PlanningPlant | None:
-        """The least recently used plant, or None before the first query."""
+        """A plant built so far, or None before the first query."""
         return next(iter(self._plants.values()), None)

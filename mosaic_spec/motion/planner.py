@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import logging
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,7 +22,9 @@ from pydrake.multibody.inverse_kinematics import InverseKinematics
 from pydrake.solvers import SnoptSolver, SolverOptions
 
 from mosaic_spec.geometry import FloatArray
-from mosaic_spec.motion._planning_plant import PlanningPlantCache
+from mosaic_spec.motion._clearance import ClearanceChecker
+from mosaic_spec.motion._planning_plant import PlanningPlant, PlanningPlantCache
+from mosaic_spec.motion._timing import time_path
 from mosaic_spec.motion._trajopt import solve_kto
 from mosaic_spec.motion.settings import MotionSettings
 from mosaic_spec.reasons import Reason
@@ -109,18 +112,8 @@ class MotionPlanner:
                   max_distance: float = 0.05) -> tuple[float, str]:
         """The smallest signed distance between the robot (or held object) and anything else,
         and which pair it is, at one configuration."""
-        planning = self._plants.get(state, held)
-        planning.plant.SetPositions(planning.plant_context,
-                                    planning.q_full(q_arm, state.q_gripper))
-        sg = planning.parts.scene_graph
-        query = sg.get_query_output_port().Eval(sg.GetMyContextFromRoot(planning.context))
-        best, pair = max_distance, ""
-        owner = planning.parts.geometry_owner
-        for d in query.ComputeSignedDistancePairwiseClosestPoints(max_distance):
-            if d.distance < best:
-                best = d.distance
-                pair = f"{owner.get(d.id_A, '?')} / {owner.get(d.id_B, '?')}"
-        return float(best), pair
+        checker = ClearanceChecker(self._plants.get(state, held), state.q_gripper)
+        return checker.clearance(q_arm, max_distance)
 
     def check_path(self, state: WorldState, traj: JointTrajectory,
                    held: HeldObject | None = None, samples: int | None = None
@@ -130,8 +123,9 @@ class MotionPlanner:
         times = np.linspace(traj.t[0], traj.t[-1], n)
         arm = np.column_stack([np.interp(times, traj.t, traj.q[:, j])
                                for j in range(traj.n_arm)])
+        checker = ClearanceChecker(self._plants.get(state, held), state.q_gripper)
         for t, q in zip(times, arm, strict=True):
-            d, pair = self.clearance(state, q, held, max_distance=0.02)
+            d, pair = checker.clearance(q, max_distance_m=0.02)
             if d < self.settings.check_distance_m:
                 return False, (f"{pair} come within {d * 1000:.1f} mm at t = {t:.2f} s "
                                f"(at least {self.settings.check_distance_m * 1000:.0f} mm needed)")
@@ -266,11 +260,14 @@ class MotionPlanner:
              via: list[FloatArray] | None = None) -> MotionResult:
         """A collision-free arm trajectory from the state's arm (or ``q_start``) to ``q_goal``.
 
-        Solves KinematicTrajectoryOptimization with duration and path-length costs,
-        position and velocity limits and minimum-distance constraints at
-        ``collision_samples`` points, warm-started from the straight line (or through
-        ``via``), then checks the result densely. A second attempt lifts the guess
-        away from the table when the first fails.
+        Tries, in order, joint paths that are cheap to check: through ``via`` when given,
+        the straight line, and a detour through a configuration with the tool half-way and
+        20 cm higher. The first that keeps its clearance everywhere (checked every
+        ``path_step_rad``) is timed by the joint limits. Only when none is clear does
+        KinematicTrajectoryOptimization run (with duration and path-length costs and
+        minimum-distance constraints), warm-started from those paths, and its result is
+        checked densely. Measured on the shipped tasks, the cheap paths serve most calls,
+        in tens of milliseconds against about a second for the optimiser.
 
         Returns:
             An arm-only trajectory (gripper columns are appended by the skill).
@@ -282,23 +279,79 @@ class MotionPlanner:
             still = JointTrajectory(np.array([0.0, 0.2]), np.vstack([q0, q1]), len(q0))
             return MotionResult(still, solve_time_s=time.perf_counter() - t0)
         planning = self._plants.get(state, held)
-        guesses: list[list[FloatArray] | None] = [via or [], None]
-        message = ""
-        for waypoints in guesses:
-            if waypoints is None:
-                lifted = self._lifted_via(state, q0, q1, held)
-                if lifted is None:
-                    break
-                waypoints = [lifted]
-            traj, message = solve_kto(planning, self.settings, state.q_gripper, q0, q1,
-                                      waypoints, max_duration_s)
-            if traj is None:
-                continue
-            ok, why = self.check_path(state, traj, held)
-            if ok:
+        checker = ClearanceChecker(planning, state.q_gripper)
+        tried: list[str] = []
+        guesses: list[list[FloatArray]] = []
+        for name, path in self._candidate_paths(state, q0, q1, held, via):
+            check = checker.path(path, clearance_m=self.settings.min_distance_m,
+                                 end_clearance_m=self.settings.check_distance_m,
+                                 end_zone_rad=self.settings.end_zone_rad,
+                                 step_rad=self.settings.path_step_rad)
+            if check.ok:
+                _log.debug("motion: the %s joint path is clear (%.1f mm)", name,
+                           check.distance_m * 1000)
+                traj = time_path(path, *self._limits(planning))
                 return MotionResult(traj, solve_time_s=time.perf_counter() - t0)
+            # The optimiser starts from via (or the line), then from the lifted detour.
+            if name in ("given", "lifted") or (name == "straight" and not via):
+                guesses.append(path[1:-1])
+            tried.append(f"the {name} path brings {check.pair} within "
+                         f"{check.distance_m * 1000:.1f} mm at {check.fraction:.0%} of the way")
+        message = "; ".join(tried)
+        if not self.settings.kto_fallback:
+            return MotionResult(None, Reason.TRAJOPT_FAILED, message, time.perf_counter() - t0)
+        for waypoints in guesses:
+            optimised, why = solve_kto(planning, self.settings, state.q_gripper, q0, q1,
+                                       waypoints, max_duration_s)
+            if optimised is None:
+                message = why
+                continue
+            ok, why = self.check_path(state, optimised, held)
+            if ok:
+                return MotionResult(optimised, solve_time_s=time.perf_counter() - t0)
             message = f"the optimised path fails the dense check: {why}"
         return MotionResult(None, Reason.TRAJOPT_FAILED, message, time.perf_counter() - t0)
+
+    def _candidate_paths(self, state: WorldState, q0: FloatArray, q1: FloatArray,
+                         held: HeldObject | None, via: list[FloatArray] | None
+                         ) -> Iterator[tuple[str, list[FloatArray]]]:
+        """Joint paths worth a clearance check, cheapest first; each detour costs an IK.
+
+        Tabletop motions are mostly blocked from below (the table, the object beside the
+        target), so the detours go up: over the middle, down onto the goal from above, and
+        up from the start, across, and down.
+        """
+        if via:
+            yield "given", [q0, *via, q1]
+        yield "straight", [q0, q1]
+        lifted = self._lifted_via(state, q0, q1, held)
+        if lifted is not None:
+            yield "lifted", [q0, lifted, q1]
+        above_goal = self._raised(state, q1, held)
+        if above_goal is not None:
+            yield "down-onto-goal", [q0, above_goal, q1]
+            above_start = self._raised(state, q0, held)
+            if above_start is not None:
+                yield "up-across-down", [q0, above_start, above_goal, q1]
+
+    def _raised(self, state: WorldState, q: FloatArray, held: HeldObject | None,
+                rise_m: float = 0.1) -> FloatArray | None:
+        """The arm with the tool ``rise_m`` straight above where it is at ``q``, or None."""
+        X = self.tool_pose(state, q)
+        X_up = RigidTransform(X.rotation(), X.translation() + np.array([0.0, 0.0, rise_m]))
+        answer = self.ik(state, X_up, np.random.default_rng(0), held=held, q_seed=q,
+                         position_tol_m=0.01, angle_tol_rad=0.1, restarts=0)
+        return answer.q_arm
+
+    def _limits(self, planning: PlanningPlant) -> tuple[FloatArray, FloatArray]:
+        """Velocity and acceleration limits of the arm joints for timed paths."""
+        arm = planning.arm_indices()
+        plant = planning.plant
+        v = np.asarray(plant.GetVelocityUpperLimits())[arm]
+        v = self.settings.velocity_fraction * np.where(np.isfinite(v), v, 1.0)
+        a = np.asarray(plant.GetAccelerationUpperLimits())[arm]
+        a = np.where(np.isfinite(a), a, self.settings.acceleration_rad_s2)
+        return v, a
 
     def _lifted_via(self, state: WorldState, q0: FloatArray, q1: FloatArray,
                     held: HeldObject | None) -> FloatArray | None:

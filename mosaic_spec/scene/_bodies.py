@@ -80,15 +80,24 @@ def support_spheres(body: Body) -> list[tuple[RigidTransform, Shape]]:
     overhangs (measured: 3 cm in 0.2 s at 6 cm overhang). Spheres at the rims
     of the faces give it a stable ring of contacts (0.3 mm in 0.2 s). They are
     flush, not proud: 0.5 mm proud made the resting plate pop and slide 1.7 cm.
-    A cylinder gets 24 per face: with 8, the centre of mass sits on the edge of the
-    support polygon once the plate overhangs 4.5 cm, and in 2 s holds it fell at 7, 8,
-    9 and 10 cm overhang depending on its yaw; with 24 it held at every yaw up to 9 cm.
+
+    A cylinder gets, per face, an outer ring of 12 at 0.9 of its radius and an inner
+    triangle at a quarter of it. The triangle keeps the centre of mass inside the
+    support polygon whatever the yaw, as long as the table edge is farther from the
+    centre than the triangle (overhangs up to 0.75 of the radius); a ring alone needs
+    24 spheres for that at 9 cm overhang of a 12 cm plate (with 8 it fell at 7-10 cm,
+    depending on its yaw). Every resting contact costs the contact solver at each step:
+    15 spheres on the table instead of 24 cut a resting plate's simulation cost by a
+    third (measured at a 4 ms step), and a 2 s hold at 5-9 cm overhang at 16 yaws
+    still moved the plate by less than 0.1 mm.
     """
     proud = 0.0
     if body.cylinder is not None:
         r, h = body.cylinder.radius, body.cylinder.length
         ring = [(0.9 * r * np.cos(a), 0.9 * r * np.sin(a))
-                for a in np.linspace(0, 2 * np.pi, 24, endpoint=False)]
+                for a in np.linspace(0, 2 * np.pi, 12, endpoint=False)]
+        ring += [(0.25 * r * np.cos(a), 0.25 * r * np.sin(a))
+                 for a in np.linspace(0, 2 * np.pi, 3, endpoint=False)]
     elif body.box is not None:
         sx, sy, h = body.box
         ring = [(0.45 * sx * i, 0.45 * sy * j) for i in (-1, 1) for j in (-1, 1)]

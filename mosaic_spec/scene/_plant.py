@@ -7,7 +7,6 @@ planning plants of :func:`build_planning_plant` share it.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -21,7 +20,7 @@ from pydrake.geometry import (
 from pydrake.math import RigidTransform
 from pydrake.multibody.parsing import LoadModelDirectivesFromString, Parser, ProcessModelDirectives
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlant, MultibodyPlantConfig
-from pydrake.multibody.tree import ModelInstanceIndex, RigidBody
+from pydrake.multibody.tree import FixedOffsetFrame, ModelInstanceIndex, RigidBody
 from pydrake.systems.framework import Diagram, DiagramBuilder
 
 from mosaic_spec.errors import SceneError
@@ -93,21 +92,24 @@ class PlantParts:
     geometry_owner: dict[GeometryId, str] = field(default_factory=dict)
     # Objects that are free bodies of the task's directives (see scene._directives).
     directive_objects: tuple[str, ...] = ()
+    # Planning plants only: the frame each object is welded to (the world's or, for the held
+    # object, the tool's), whose pose in its parent is a parameter of the context.
+    object_frames: dict[str, FixedOffsetFrame] = field(default_factory=dict)
 
 
 
 def populate_plant(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGeometry, *,
-                   held: HeldObject | None = None,
-                   weld_objects_at: Mapping[str, FloatArray] | None = None) -> PlantParts:
+                   planning: bool = False, held: str | None = None) -> PlantParts:
     """Add the task's plant and scene graph to a builder; the plant is finalised.
 
     Args:
         builder: The builder.
         loaded: The task.
         geometry: Its resolved geometry.
-        held: An object to weld to the tool frame instead of leaving it free.
-        weld_objects_at: Weld the other objects to the world at these poses (planning
-            plants, whose positions must be the robot's joints only).
+        planning: Weld every object to a frame of its own instead of leaving it free, so
+            that the plant's positions are the robot's joints only; the frames' poses are
+            parameters of the context (see :func:`build_planning_plant`).
+        held: With ``planning``, the object whose frame hangs from the tool frame.
     """
     task = loaded.task
     physics = task.scene.physics
@@ -140,6 +142,7 @@ def populate_plant(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGe
                       name, fixture, physics, loaded, owner, ("scene", "fixtures", name))
 
     object_bodies: dict[str, RigidBody] = {}
+    frames: dict[str, FixedOffsetFrame] = {}
     for name, obj in task.scene.objects.items():
         if isinstance(obj, DirectiveObject):
             continue  # its body comes from the directive below
@@ -152,7 +155,7 @@ def populate_plant(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGe
                                                   proximity(obj.friction, physics))
             owner[gid] = name
         object_bodies[name] = rb
-        _place(plant, robot, robot_instance, rb, name, geometry, held, weld_objects_at)
+        _place(plant, robot, robot_instance, rb, name, geometry, planning, held, frames)
 
     free: dict[str, RigidBody] = {}
     if task.scene.directives:
@@ -172,12 +175,12 @@ def populate_plant(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGe
             for gid in plant.GetCollisionGeometriesForBody(rb):
                 owner[gid] = name
             if name in geometry.X_WO_start:
-                _place(plant, robot, robot_instance, rb, name, geometry, held, weld_objects_at)
+                _place(plant, robot, robot_instance, rb, name, geometry, planning, held, frames)
 
     plant.Finalize()
 
     parts = PlantParts(plant, scene_graph, robot, robot_instance, object_bodies, owner,
-                       directive_objects=tuple(free))
+                       directive_objects=tuple(free), object_frames=frames)
     for body_index in plant.GetBodyIndices(robot_instance):
         for gid in plant.GetCollisionGeometriesForBody(plant.get_body(body_index)):
             owner[gid] = "robot"
@@ -191,18 +194,22 @@ def populate_plant(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGe
 
 
 def _place(plant: MultibodyPlant, robot: RobotModel, robot_instance: ModelInstanceIndex,
-           rb: RigidBody, name: str, geometry: TaskGeometry, held: HeldObject | None,
-           weld_objects_at: Mapping[str, FloatArray] | None) -> None:
-    """Weld an object to the tool (held), to the world (planning plants), or leave it free."""
-    if held is not None and held.name == name:
-        plant.WeldFrames(plant.GetFrameByName(robot.tcp_frame, robot_instance),
-                         rb.body_frame(), pose_to_rigid_transform(held.X_TO))
-    elif weld_objects_at is not None:
-        plant.WeldFrames(plant.world_frame(), rb.body_frame(),
-                         pose_to_rigid_transform(weld_objects_at[name]))
-    else:
+           rb: RigidBody, name: str, geometry: TaskGeometry, planning: bool, held: str | None,
+           frames: dict[str, FixedOffsetFrame]) -> None:
+    """Weld an object to a frame of its own (planning plants), or leave it free at its start.
+
+    The frame hangs from the tool frame for the held object and from the world for the
+    others; its pose is set per query in the context, so one plant serves every world.
+    """
+    if not planning:
         plant.SetDefaultFloatingBaseBodyPose(
             rb, pose_to_rigid_transform(geometry.X_WO_start[name]))
+        return
+    parent = (plant.GetFrameByName(robot.tcp_frame, robot_instance) if held == name
+              else plant.world_frame())
+    frame = plant.AddFrame(FixedOffsetFrame(f"{name}_planning_pose", parent, RigidTransform()))
+    plant.WeldFrames(frame, rb.body_frame(), RigidTransform())
+    frames[name] = frame
 
 
 
@@ -229,30 +236,30 @@ def _filter_base_contacts(plant: MultibodyPlant, scene_graph: SceneGraph, robot:
 
 
 
-def build_planning_plant(loaded: LoadedTask, geometry: TaskGeometry,
-                         object_poses: Mapping[str, FloatArray], *,
-                         held: HeldObject | None = None) -> tuple[Diagram, PlantParts]:
+def build_planning_plant(loaded: LoadedTask, geometry: TaskGeometry, *,
+                         held: str | None = None) -> tuple[Diagram, PlantParts]:
     """A plant for IK and trajectory optimisation whose positions are the robot's joints only.
 
-    Objects are welded where ``object_poses`` puts them, and ``held`` is welded to the tool
-    frame so that it is carried along. Only pairs that involve the robot or the held object
-    are checked for collision: objects resting on the table touch it by design.
+    Every object is welded to a frame of its own (``PlantParts.object_frames``); set their
+    poses in a context with ``frame.SetPoseInParentFrame`` before a query: in the world for
+    the objects, in the tool frame for ``held``, which is carried along. Only pairs that
+    involve the robot or the held object are checked for collision: objects resting on the
+    table touch it by design.
 
     Args:
         loaded: The task.
         geometry: Its resolved geometry.
-        object_poses: World pose of every object that is not held.
         held: The object in the gripper, if any.
     """
     builder = DiagramBuilder()
-    parts = populate_plant(builder, loaded, geometry, held=held, weld_objects_at=object_poses)
-    moving = {"robot"} | ({held.name} if held is not None else set())
+    parts = populate_plant(builder, loaded, geometry, planning=True, held=held)
+    moving = {"robot"} | ({held} if held is not None else set())
     still = GeometrySet([g for g, owner in parts.geometry_owner.items() if owner not in moving])
     robot = GeometrySet([g for g, owner in parts.geometry_owner.items() if owner == "robot"])
     manager = parts.scene_graph.collision_filter_manager()
     manager.Apply(CollisionFilterDeclaration().ExcludeWithin(still))
     if held is not None:
-        carried = GeometrySet([g for g, o in parts.geometry_owner.items() if o == held.name])
+        carried = GeometrySet([g for g, o in parts.geometry_owner.items() if o == held])
         # The held object touches the jaws by design.
         manager.Apply(CollisionFilterDeclaration().ExcludeBetween(carried, robot))
     diagram = builder.Build()

@@ -1,0 +1,70 @@
+"""MotionPlanner.plan: cheap joint paths first, checked for clearance along the way."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
+
+
+@pytest.fixture(scope="module")
+def motion(plate_task):
+    from mosaic_spec.motion.planner import MotionPlanner
+    from mosaic_spec.spec.task_geometry import TaskGeometry
+
+    return MotionPlanner(plate_task, TaskGeometry.from_task(plate_task.task))
+
+
+@pytest.fixture(scope="module")
+def start(plate_scene):
+    return plate_scene.start_state()
+
+
+def _tool_over_plate(motion, start):
+    from pydrake.math import RigidTransform, RotationMatrix
+
+    p = start.position("plate") + np.array([0.0, 0.0, 0.25])
+    return RigidTransform(RotationMatrix.MakeXRotation(np.pi), p)
+
+
+def test_free_move_is_a_checked_straight_path_without_the_optimiser(motion, start):
+    target = motion.ik(start, _tool_over_plate(motion, start), np.random.default_rng(0))
+    assert target.ok, target.message
+    no_kto = dataclasses.replace(motion.settings, kto_fallback=False)
+    motion.settings = no_kto
+    try:
+        result = motion.plan(start, target.q_arm)
+    finally:
+        motion.settings = dataclasses.replace(no_kto, kto_fallback=True)
+    assert result.ok, result.message
+    traj = result.trajectory
+    np.testing.assert_allclose(traj.q[0], start.q_arm)
+    np.testing.assert_allclose(traj.q[-1], target.q_arm, atol=1e-9)
+    ok, why = motion.check_path(start, traj)
+    assert ok, why
+
+
+def test_a_path_into_the_table_is_refused_with_the_pair_named(motion, start):
+    from pydrake.math import RigidTransform, RotationMatrix
+
+    # The tool 3 cm below the table top beside the plate: reachable, but inside the table.
+    inside = start.position("plate") + np.array([0.0, 0.2, -0.04])
+    answer = motion.ik(start, RigidTransform(RotationMatrix.MakeXRotation(np.pi), inside),
+                       np.random.default_rng(0), min_distance_m=0.0)
+    assert answer.ok, answer.message
+    motion.settings = dataclasses.replace(motion.settings, kto_fallback=False)
+    try:
+        result = motion.plan(start, answer.q_arm)
+    finally:
+        motion.settings = dataclasses.replace(motion.settings, kto_fallback=True)
+    assert not result.ok
+    assert "table" in result.message and "straight path" in result.message
+
+
+def test_checker_reports_the_closest_pair(motion, start):
+    d, pair = motion.clearance(start, start.q_arm, max_distance=2.0)
+    assert d > 0.0
+    assert pair.startswith("robot") or pair.endswith("robot")
