@@ -23,6 +23,7 @@ from pydrake.solvers import SnoptSolver, SolverOptions
 
 from mosaic_spec.geometry import FloatArray
 from mosaic_spec.motion._clearance import ClearanceChecker
+from mosaic_spec.motion._newton_ik import newton_pose_ik
 from mosaic_spec.motion._planning_plant import PlanningPlant, PlanningPlantCache
 from mosaic_spec.motion._timing import time_path
 from mosaic_spec.motion._trajopt import solve_kto
@@ -170,6 +171,10 @@ class MotionPlanner:
         """
         t0 = time.perf_counter()
         planning = self._plants.get(state, held)
+        beyond = self._beyond_reach(planning, np.asarray(lo_W, float), np.asarray(hi_W, float),
+                                    float(np.linalg.norm(p_TQ)))
+        if beyond is not None:
+            return IkResult(None, Reason.IK_FAILED, beyond, time.perf_counter() - t0)
         plant = planning.plant
         frame = plant.GetFrameByName(planning.parts.robot.tcp_frame,
                                      planning.parts.robot_instance)
@@ -220,37 +225,68 @@ class MotionPlanner:
                         f"no collision-free IK for the tool at {centre} after {len(seeds)} "
                         "seeds", time.perf_counter() - t0)
 
+    def _beyond_reach(self, planning: PlanningPlant, lo_W: FloatArray, hi_W: FloatArray,
+                      offset_m: float) -> str | None:
+        """Why a target box is out of the arm's reach, or None: a hopeless IK fails in
+        microseconds instead of running every restart (about 0.1 s)."""
+        reach = planning.parts.robot.reach_m
+        if reach <= 0.0:
+            return None
+        plant, inst = planning.plant, planning.parts.robot_instance
+        shoulder = plant.GetJointByName(planning.parts.robot.arm_joints[0], inst)
+        p_WS = shoulder.frame_on_child().CalcPoseInWorld(planning.plant_context).translation()
+        nearest = np.clip(p_WS, lo_W, hi_W)
+        distance = float(np.linalg.norm(nearest - p_WS)) - offset_m
+        # 2 % above the sampled reach, which approaches the true reach from below.
+        if distance <= 1.02 * reach:
+            return None
+        return (f"the tool target {np.round(nearest, 3).tolist()} is {distance:.2f} m from the "
+                f"shoulder, beyond the arm's reach of {reach:.2f} m")
+
     def cartesian(self, state: WorldState, q_start: FloatArray, X_WT_end: RigidTransform, *,
                   held: HeldObject | None = None, steps: int = 8, speed_m_s: float = 0.05,
                   min_distance_m: float = 0.0) -> MotionResult:
         """A straight tool-frame line from the tool pose at ``q_start`` to ``X_WT_end``.
 
-        IK is solved point by point, each warm-started from the previous one (about
-        50 ms for 30 points, measured); joints may not jump between points.
+        Each point is reached by Newton steps from the previous one (see
+        :mod:`mosaic_spec.motion._newton_ik`), and by the full IK where those do not
+        converge or a clearance is asked for; joints may not jump between points. The
+        line takes ``length / speed_m_s``, or longer where a joint's velocity limit
+        (the settings' share of it) asks for more.
         """
         t0 = time.perf_counter()
         X_start = self.tool_pose(state, q_start)
         poses = straight_line_poses(X_start, X_WT_end, steps)
         rng = np.random.default_rng(0)  # deterministic: restarts are not used along a line
+        planning = self._plants.get(state, held)
         q_prev = np.asarray(q_start, dtype=float)
         knots = [q_prev]
         for X in poses:
-            answer = self.ik(state, X, rng, held=held, q_seed=q_prev, min_distance_m=min_distance_m,
-                             restarts=0)
-            if answer.q_arm is None:
-                return MotionResult(None, Reason.IK_FAILED,
-                                    f"the straight tool path breaks off at "
-                                    f"{np.round(X.translation(), 3).tolist()}: {answer.message}",
-                                    time.perf_counter() - t0)
-            jump = float(np.max(np.abs(answer.q_arm - q_prev)))
+            q_next = None
+            if min_distance_m <= 0.0:
+                q_next = newton_pose_ik(planning, q_prev, state.q_gripper, X)
+            if q_next is None:
+                answer = self.ik(state, X, rng, held=held, q_seed=q_prev,
+                                 min_distance_m=min_distance_m, restarts=0)
+                if answer.q_arm is None:
+                    return MotionResult(None, Reason.IK_FAILED,
+                                        f"the straight tool path breaks off at "
+                                        f"{np.round(X.translation(), 3).tolist()}: "
+                                        f"{answer.message}", time.perf_counter() - t0)
+                q_next = answer.q_arm
+            jump = float(np.max(np.abs(q_next - q_prev)))
             if jump > 0.5:
                 return MotionResult(None, Reason.IK_FAILED,
                                     "the straight tool path needs a joint to flip "
                                     f"({jump:.2f} rad in one step)", time.perf_counter() - t0)
-            knots.append(answer.q_arm)
-            q_prev = answer.q_arm
+            knots.append(q_next)
+            q_prev = q_next
         length = float(np.linalg.norm(X_WT_end.translation() - X_start.translation()))
-        duration = max(0.3, length / speed_m_s)
+        v_max, _ = self._limits(planning)
+        joint_travel = np.sum(np.abs(np.diff(np.array(knots), axis=0)), axis=0)
+        # 1.5: the line's knots are eased by the command's interpolation, whose peak speed
+        # is about half again its mean.
+        duration = max(0.3, length / speed_m_s, 1.5 * float(np.max(joint_travel / v_max)))
         times = np.linspace(0.0, duration, len(knots))
         return MotionResult(JointTrajectory(times, np.array(knots), len(q_prev)),
                             solve_time_s=time.perf_counter() - t0)

@@ -235,7 +235,10 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
         reach = motion.plan(opened, above.q_arm)
         if reach.trajectory is None:
             return f"to '{name}': {reach.message}"
-        down = motion.cartesian(opened, above.q_arm, X_grasp)
+        # Straight moves at 10 cm/s in free space and while carrying, 6 cm/s while setting the
+        # object down (it lands at that speed), 15 cm/s away: at the former 5 cm/s for
+        # every move, these four took 8 of a call's 12 simulated seconds.
+        down = motion.cartesian(opened, above.q_arm, X_grasp, speed_m_s=0.1)
         if down.trajectory is None:
             return f"down to '{name}': {down.message}"
         q_grasp = down.trajectory.q[-1]
@@ -246,17 +249,18 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
         held = HeldObject(name, rigid_transform_to_pose(X_TO))
         carrying = opened.replace(grasped=name)
         moved = opened.with_objects(**{name: goal})
-        lift = motion.cartesian(carrying, q_grasp, X_above, held=held)
+        lift = motion.cartesian(carrying, q_grasp, X_above, held=held, speed_m_s=0.1)
         place_above = motion.ik(carrying, X_place_above, rng, q_seed=above.q_arm, held=held)
         if lift.trajectory is None or place_above.q_arm is None:
             return f"lifting or over the new spot of '{name}': {place_above.message}"
         carry = motion.plan(carrying, place_above.q_arm, q_start=above.q_arm, held=held)
         if carry.trajectory is None:
             return f"carrying '{name}': {carry.message}"
-        lower = motion.cartesian(carrying, place_above.q_arm, X_place, held=held)
+        lower = motion.cartesian(carrying, place_above.q_arm, X_place, held=held,
+                                 speed_m_s=0.06)
         if lower.trajectory is None:
             return f"setting '{name}' down: {lower.message}"
-        leave = motion.cartesian(moved, lower.trajectory.q[-1], X_place_above)
+        leave = motion.cartesian(moved, lower.trajectory.q[-1], X_place_above, speed_m_s=0.15)
         if leave.trajectory is None:
             return f"leaving '{name}': {leave.message}"
         (builder.grip(stroke, 0.3).move(reach.trajectory).move(down.trajectory)

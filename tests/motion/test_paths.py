@@ -68,3 +68,32 @@ def test_checker_reports_the_closest_pair(motion, start):
     d, pair = motion.clearance(start, start.q_arm, max_distance=2.0)
     assert d > 0.0
     assert pair.startswith("robot") or pair.endswith("robot")
+
+
+def test_cartesian_line_keeps_the_tool_on_the_line(motion, start):
+    from pydrake.math import RigidTransform
+
+    over = motion.ik(start, _tool_over_plate(motion, start), np.random.default_rng(0))
+    assert over.ok, over.message
+    X0 = motion.tool_pose(start, over.q_arm)
+    X1 = RigidTransform(X0.rotation(), X0.translation() + np.array([0.05, 0.02, -0.1]))
+    line = motion.cartesian(start, over.q_arm, X1, speed_m_s=0.1)
+    assert line.ok, line.message
+    traj = line.trajectory
+    assert traj.duration == pytest.approx(np.linalg.norm([0.05, 0.02, -0.1]) / 0.1)
+    for k, q in enumerate(traj.q):
+        X = motion.tool_pose(start, q)
+        s = k / (len(traj.q) - 1)
+        expected = (1 - s) * X0.translation() + s * X1.translation()
+        assert np.linalg.norm(X.translation() - expected) < 1e-3
+        assert np.allclose(X.rotation().matrix(), X0.rotation().matrix(), atol=1e-2)
+
+
+def test_a_target_beyond_reach_fails_before_any_optimisation(motion, start):
+    from pydrake.math import RigidTransform
+
+    far = RigidTransform(np.array([3.0, 0.0, 1.0]))
+    answer = motion.ik(start, far, np.random.default_rng(0))
+    assert not answer.ok
+    assert "beyond the arm's reach" in answer.message
+    assert answer.solve_time_s < 0.05
