@@ -364,6 +364,12 @@ class DiffusionController:
     def __init__(self, policy: DiffusionPolicy) -> None:
         self.policy = policy
         self.generator = torch.Generator().manual_seed(0)
+        # One intra-op thread: the policy's matrices are a few hundred wide, too small to
+        # split, and torch's OpenMP workers spin after every product, taking the second
+        # core from the simulation and from other workers (measured: a push call's policy
+        # share fell from 18 % of its samples to a few, and the physics ran faster beside
+        # it). One thread also makes the sampled chunks independent of the machine's cores.
+        torch.set_num_threads(1)
         # The first call pays torch's one-off set-up (measured 80 ms); not the first push's.
         policy.predict_action(torch.zeros(1, policy.config.obs_horizon, 10), self.generator)
 
