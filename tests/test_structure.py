@@ -23,7 +23,7 @@ PACKAGE = REPO / "mosaic_spec"
 # planners register into the registry, which imports them only by name when asked.
 LAYERS = [
     {"_lazy", "errors", "reasons", "geometry", "state", "trajectory", "verification",
-     "registry"},
+     "registry", "profiling"},
     {"spec"},
     {"scene"},
     {"sim"},

@@ -11,12 +11,14 @@ from __future__ import annotations
 import time
 from collections import Counter
 from collections.abc import Callable
+from contextlib import nullcontext
 from dataclasses import dataclass, field
 from functools import partial
 from typing import Any
 
 import numpy as np
 
+from mosaic_spec.profiling import PhaseProfile
 from mosaic_spec.runtime.task import CompiledTask, TaskRef, open_task
 from mosaic_spec.skills.base import Connector, Generator, SkillResult, Target
 from mosaic_spec.state import WorldState
@@ -37,6 +39,8 @@ class SkillBenchRow:
     solve_s: list[float] = field(default_factory=list)
     sim_s: list[float] = field(default_factory=list)
     simulated_s: float = 0.0
+    # Seconds per phase summed over the calls (``--profile``; see mosaic_spec.profiling).
+    phases_s: dict[str, float] = field(default_factory=dict)
 
     def add(self, result: SkillResult, wall: float) -> None:
         """Count one call."""
@@ -63,11 +67,15 @@ class SkillBenchRow:
             "solve_s": {"median": q(self.solve_s, 50), "p90": q(self.solve_s, 90)},
             "sim_s": {"median": q(self.sim_s, 50), "p90": q(self.sim_s, 90)},
             "real_time_factor": round(self.simulated_s / sim_wall, 2) if sim_wall else None,
+            **({"phases_s_per_call": {k: round(v / self.calls, 4)
+                                      for k, v in self.phases_s.items()}}
+               if self.phases_s and self.calls else {}),
         }
 
 
 def bench_skills(task: CompiledTask, samples: int, seed: int = 0,
-                 on_call: Callable[[str], None] | None = None) -> list[SkillBenchRow]:
+                 on_call: Callable[[str], None] | None = None,
+                 profile: bool = False) -> list[SkillBenchRow]:
     """Run every skill ``samples`` times on a compiled task.
 
     Args:
@@ -75,6 +83,7 @@ def bench_skills(task: CompiledTask, samples: int, seed: int = 0,
         samples: Calls per skill and role.
         seed: Seed of every random choice.
         on_call: Called after each call with the skill's name (for progress bars).
+        profile: Split each call's wall time by phase (:mod:`mosaic_spec.profiling`).
     """
     rng = np.random.default_rng(seed)
     rows: dict[tuple[str, str], SkillBenchRow] = {}
@@ -83,9 +92,13 @@ def bench_skills(task: CompiledTask, samples: int, seed: int = 0,
 
     def call(name: str, role: str, fn: Callable[[], SkillResult]) -> SkillResult:
         t0 = time.perf_counter()
-        result = fn()
+        with PhaseProfile() if profile else nullcontext() as phases:
+            result = fn()
         row = rows.setdefault((name, role), SkillBenchRow(name, role))
         row.add(result, time.perf_counter() - t0)
+        if isinstance(phases, PhaseProfile):
+            for key, seconds in phases.seconds.items():
+                row.phases_s[key] = row.phases_s.get(key, 0.0) + seconds
         if on_call is not None:
             on_call(name)
         return result
@@ -115,7 +128,8 @@ def bench_skills(task: CompiledTask, samples: int, seed: int = 0,
 
 def bench_task_skills(ref: TaskRef, samples: int, seed: int = 0, *,
                       on_start: Callable[[int], None] | None = None,
-                      on_call: Callable[[str], None] | None = None) -> list[SkillBenchRow]:
+                      on_call: Callable[[str], None] | None = None,
+                      profile: bool = False) -> list[SkillBenchRow]:
     """Compile a task and run :func:`bench_skills` on it.
 
     Args:
@@ -126,6 +140,7 @@ def bench_task_skills(ref: TaskRef, samples: int, seed: int = 0, *,
             (``samples`` per skill and role; fewer when no connector pair passes its
             precheck).
         on_call: Called after each call with the skill's name.
+        profile: Split each call's wall time by phase.
 
     Raises:
         MosaicError: If the task does not load, its scene does not compile or its library
@@ -134,4 +149,4 @@ def bench_task_skills(ref: TaskRef, samples: int, seed: int = 0, *,
     task = open_task(ref)
     if on_start is not None:
         on_start(samples * sum(len(s.roles) for s in task.skills.values()))
-    return bench_skills(task, samples, seed, on_call=on_call)
+    return bench_skills(task, samples, seed, on_call=on_call, profile=profile)

@@ -102,6 +102,9 @@ def skills_bench(
     output: FormatOption = OutputFormat.text,
     set_: SetOption = None,
     allow_outside: AllowOutside = False,
+    profile: Annotated[bool, typer.Option(
+        "--profile", help="Split each call's wall time by phase: plants, IK, KTO, collision "
+                          "queries, simulation, monitors, policy, Python glue.")] = False,
 ) -> None:
     """Success rate, failure reasons and wall time per call of every skill, on real physics."""
     from rich.progress import Progress, TaskID
@@ -118,7 +121,8 @@ def skills_bench(
             rows = bench_task_skills(
                 TaskRef.of(task, variables(set_), allow_outside), samples, seed,
                 on_start=lambda total: jobs.append(bar.add_task("skill calls", total=total)),
-                on_call=lambda name: bar.update(jobs[0], advance=1, description=name))
+                on_call=lambda name: bar.update(jobs[0], advance=1, description=name),
+                profile=profile)
     except MosaicError as exc:
         raise fail(exc) from None
     data = [r.to_json() for r in rows]
@@ -136,4 +140,23 @@ def skills_bench(
                       _median_p90(r["wall_s"]), _median_p90(r["solve_s"]),
                       _median_p90(r["sim_s"]), str(r["real_time_factor"]),
                       ", ".join(f"{k} {v}" for k, v in r["failure_reasons"].items()) or "-")
+    out.print(table)
+    if profile:
+        _print_phases(data)
+
+
+def _print_phases(data: list[dict[str, Any]]) -> None:
+    """Mean seconds per call in each phase, and each phase's share of the call."""
+    from rich.table import Table
+
+    from mosaic_spec.profiling import PHASES
+
+    table = Table("skill", "role", *PHASES, title="seconds per call by phase (share)",
+                  title_justify="left")
+    for r in data:
+        phases = r.get("phases_s_per_call", {})
+        total = sum(phases.values()) or 1.0
+        table.add_row(r["skill"], r["role"],
+                      *(f"{phases.get(p, 0.0):.3f} ({phases.get(p, 0.0) / total:.0%})"
+                        for p in PHASES))
     out.print(table)

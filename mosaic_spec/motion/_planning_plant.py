@@ -17,6 +17,7 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.systems.framework import Context, Diagram
 
 from mosaic_spec.geometry import FloatArray
+from mosaic_spec.profiling import phase
 from mosaic_spec.scene.compiler import (
     HeldObject,
     PlantParts,
@@ -97,8 +98,9 @@ class PlanningPlantCache:
         name = None if held is None else held.name
         planning = self._plants.get(name)
         if planning is None:
-            diagram, parts = build_planning_plant(self.loaded, self.geometry, held=name)
-            planning = PlanningPlant(diagram, parts, diagram.CreateDefaultContext())
+            with phase("plants"):
+                diagram, parts = build_planning_plant(self.loaded, self.geometry, held=name)
+                planning = PlanningPlant(diagram, parts, diagram.CreateDefaultContext())
             self._plants[name] = planning
         plant_context = planning.plant_context
         for obj, frame in planning.parts.object_frames.items():

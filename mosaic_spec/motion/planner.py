@@ -15,6 +15,7 @@ import logging
 import time
 from collections.abc import Iterator
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
@@ -25,9 +26,11 @@ from mosaic_spec.geometry import FloatArray
 from mosaic_spec.motion._clearance import ClearanceChecker
 from mosaic_spec.motion._newton_ik import newton_pose_ik
 from mosaic_spec.motion._planning_plant import PlanningPlant, PlanningPlantCache
+from mosaic_spec.motion._poses import nearest_equivalent, straight_line_poses
 from mosaic_spec.motion._timing import time_path
 from mosaic_spec.motion._trajopt import solve_kto
 from mosaic_spec.motion.settings import MotionSettings
+from mosaic_spec.profiling import phase
 from mosaic_spec.reasons import Reason
 from mosaic_spec.scene.compiler import HeldObject
 from mosaic_spec.spec.loader import LoadedTask
@@ -156,7 +159,18 @@ class MotionPlanner:
                               angle_tol_rad=angle_tol_rad, held=held, q_seed=q_seed,
                               min_distance_m=min_distance_m, restarts=restarts)
 
-    def ik_region(self, state: WorldState, rng: np.random.Generator, *, p_TQ: FloatArray,
+    def ik_region(self, state: WorldState, rng: np.random.Generator, **query: Any) -> IkResult:
+        """Arm joints that put a point Q of the tool frame inside a world box, collision-free.
+
+        The orientation is either fixed (``R_WT``, within ``angle_tol_rad``) or only one
+        tool axis is aligned with a world direction (``axis_T`` with ``axis_W``), which
+        leaves the rotation about it to the solver. The keywords are those of
+        :meth:`_ik_region`.
+        """
+        with phase("ik"):
+            return self._ik_region(state, rng, **query)
+
+    def _ik_region(self, state: WorldState, rng: np.random.Generator, *, p_TQ: FloatArray,
                   lo_W: FloatArray, hi_W: FloatArray, R_WT: RotationMatrix | None = None,
                   angle_tol_rad: float = 0.02,
                   axis_T: FloatArray | None = None, axis_W: FloatArray | None = None,
@@ -218,7 +232,7 @@ class MotionPlanner:
             guess[arm_idx] = seed
             result = solver.Solve(prog, guess, options)
             if result.is_success():
-                q = _nearest_equivalent(result.GetSolution(q_var)[arm_idx], seeds[0], lo, hi)
+                q = nearest_equivalent(result.GetSolution(q_var)[arm_idx], seeds[0], lo, hi)
                 return IkResult(q, solve_time_s=time.perf_counter() - t0)
         centre = np.round(0.5 * (np.asarray(lo_W) + np.asarray(hi_W)), 3).tolist()
         return IkResult(None, Reason.IK_FAILED,
@@ -264,7 +278,8 @@ class MotionPlanner:
         for X in poses:
             q_next = None
             if min_distance_m <= 0.0:
-                q_next = newton_pose_ik(planning, q_prev, state.q_gripper, X)
+                with phase("ik"):
+                    q_next = newton_pose_ik(planning, q_prev, state.q_gripper, X)
             if q_next is None:
                 answer = self.ik(state, X, rng, held=held, q_seed=q_prev,
                                  min_distance_m=min_distance_m, restarts=0)
@@ -319,10 +334,11 @@ class MotionPlanner:
         tried: list[str] = []
         guesses: list[list[FloatArray]] = []
         for name, path in self._candidate_paths(state, q0, q1, held, via):
-            check = checker.path(path, clearance_m=self.settings.min_distance_m,
-                                 end_clearance_m=self.settings.check_distance_m,
-                                 end_zone_rad=self.settings.end_zone_rad,
-                                 step_rad=self.settings.path_step_rad)
+            with phase("collision"):
+                check = checker.path(path, clearance_m=self.settings.min_distance_m,
+                                     end_clearance_m=self.settings.check_distance_m,
+                                     end_zone_rad=self.settings.end_zone_rad,
+                                     step_rad=self.settings.path_step_rad)
             if check.ok:
                 _log.debug("motion: the %s joint path is clear (%.1f mm)", name,
                            check.distance_m * 1000)
@@ -337,12 +353,14 @@ class MotionPlanner:
         if not self.settings.kto_fallback:
             return MotionResult(None, Reason.TRAJOPT_FAILED, message, time.perf_counter() - t0)
         for waypoints in guesses:
-            optimised, why = solve_kto(planning, self.settings, state.q_gripper, q0, q1,
-                                       waypoints, max_duration_s)
+            with phase("kto"):
+                optimised, why = solve_kto(planning, self.settings, state.q_gripper, q0, q1,
+                                           waypoints, max_duration_s)
             if optimised is None:
                 message = why
                 continue
-            ok, why = self.check_path(state, optimised, held)
+            with phase("collision"):
+                ok, why = self.check_path(state, optimised, held)
             if ok:
                 return MotionResult(optimised, solve_time_s=time.perf_counter() - t0)
             message = f"the optimised path fails the dense check: {why}"
@@ -400,31 +418,3 @@ class MotionPlanner:
                          held=held, q_seed=0.5 * (q0 + q1), position_tol_m=0.05,
                          angle_tol_rad=0.4, restarts=2)
         return answer.q_arm
-
-def _nearest_equivalent(q: FloatArray, ref: FloatArray, lo: FloatArray, hi: FloatArray
-                        ) -> FloatArray:
-    """Each revolute angle shifted by whole turns to lie closest to ``ref``, within limits.
-
-    UR joints turn +-2 pi, so IK may return a wrist 2 pi away from where it is;
-    the optimiser then has to unwind a full turn, and mostly fails (measured: a
-    transport failed at 2 s, and solved in 0.29 s once unwrapped).
-    """
-    out = np.array(q, dtype=float)
-    for i in range(len(out)):
-        turns = np.round((ref[i] - out[i]) / (2 * np.pi))
-        candidate = out[i] + 2 * np.pi * turns
-        if lo[i] <= candidate <= hi[i]:
-            out[i] = candidate
-    return out
-
-
-def straight_line_poses(X_start: RigidTransform, X_end: RigidTransform,
-                        steps: int) -> list[RigidTransform]:
-    """Tool poses along the straight line from ``X_start`` to ``X_end`` (orientation slerped)."""
-    q0 = X_start.rotation().ToQuaternion()
-    q1 = X_end.rotation().ToQuaternion()
-    poses = []
-    for s in np.linspace(0.0, 1.0, steps + 1)[1:]:
-        p = (1 - s) * X_start.translation() + s * X_end.translation()
-        poses.append(RigidTransform(RotationMatrix(q0.slerp(s, q1)), p))
-    return poses

@@ -21,6 +21,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.trajectories import PiecewisePolynomial
 
 from mosaic_spec.geometry import FloatArray
+from mosaic_spec.profiling import phase
 from mosaic_spec.reasons import Reason
 from mosaic_spec.scene.compiler import CompiledScene
 from mosaic_spec.state import WorldState
@@ -374,13 +375,20 @@ class Simulation:
     def _step_to(self, t: float, rules: ContactRules, log: _Log, wall_start: float,
                  wall_time_limit_s: float, t_end: float) -> tuple[Reason, str] | None:
         """Advance to ``t``, record the state and run every monitor; the failure, if any."""
+        try:
+            with phase("simulation"):
+                self._simulator.AdvanceTo(t)
+        except RuntimeError as exc:
+            return Reason.SIM_DIVERGED, f"Drake stopped at t = {t:.2f} s: {exc}"
+        with phase("monitors"):
+            return self._monitor(t, rules, log, wall_start, wall_time_limit_s, t_end)
+
+    def _monitor(self, t: float, rules: ContactRules, log: _Log, wall_start: float,
+                 wall_time_limit_s: float, t_end: float) -> tuple[Reason, str] | None:
+        """Record the state at ``t`` and run every monitor; the failure, if any."""
         scene, sim = self.scene, self._simulator
         context = sim.get_mutable_context()
         plant_ctx = scene.plant_context(context)
-        try:
-            sim.AdvanceTo(t)
-        except RuntimeError as exc:
-            return Reason.SIM_DIVERGED, f"Drake stopped at t = {t:.2f} s: {exc}"
         q = scene.plant.GetPositions(plant_ctx)
         if not np.all(np.isfinite(q)):
             return Reason.SIM_DIVERGED, f"non-finite positions at t = {t:.2f} s"

@@ -38,6 +38,7 @@ from torch import Tensor, nn
 
 from mosaic_spec.errors import CheckpointError
 from mosaic_spec.geometry import FloatArray
+from mosaic_spec.profiling import phase
 
 __all__ = ["DiffusionController", "DiffusionPolicy", "Normalizer", "PolicyConfig",
            "check_checkpoint", "contact_frame", "load_policy", "save_policy"]
@@ -380,5 +381,6 @@ class DiffusionController:
 
     def act(self, history: FloatArray) -> FloatArray:
         """The next ``action_exec`` pusher positions, world x-y, shape (k, 2)."""
-        chunk = self.policy.predict_action(history, self.generator)["action"][0]
+        with phase("policy"):
+            chunk = self.policy.predict_action(history, self.generator)["action"][0]
         return chunk[: self.policy.config.action_exec].numpy().astype(float)
