@@ -27,7 +27,8 @@ specific codes: ``SceneError`` ``robot_model_rejected``, ``directives_rejected``
 ``mesh_needs_source``, ``unsupported_mesh``, ``name_clash``, and per issue
 ``unknown_joint``, ``unknown_frame``, ``unknown_link``, ``unsupported_joint`` (a robot
 description names what its model lacks); ``SpecError`` issues ``unknown_package``,
-``package_not_found``, ``unknown_robot_model``; ``ConfigError`` ``needs_cylinder``,
+``remote_package`` (``drake_models``, which Drake would download), ``package_not_found``,
+``unknown_robot_model``; ``ConfigError`` ``needs_cylinder``,
 ``fixture_unreachable``, ``no_generator``; ``CheckpointError``
 ``unknown_checkpoint_format``.
 """

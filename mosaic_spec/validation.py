@@ -1,8 +1,12 @@
 """``mosaic validate``: every check of a task, from its YAML to its compiled Drake scene.
 
-Schema errors come first; a task that fails them is not compiled. The checks
-that need Drake (penetration, joint limits, objects at rest) follow, and then
-the references to skills and planners.
+Schema errors come first; a task that fails them is not compiled. Then the
+scene is compiled, so that what its directives add is known, and the goal, the
+skills and the scene things their params name, the planner, the checkpoints and
+the start (joint limits, penetration, objects at rest) are checked against it.
+:func:`compiled_task_issues` is that second part; ``mosaic solve``, ``bench``
+and ``skills bench`` run it too, so a task they accept is one ``validate``
+accepts.
 """
 
 from __future__ import annotations
@@ -11,7 +15,7 @@ import time
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from pydantic import ValidationError
 
@@ -20,7 +24,11 @@ from mosaic_spec.spec.compile_conditions import compile_condition
 from mosaic_spec.spec.loader import LoadedTask, load_library, load_task
 from mosaic_spec.spec.task_geometry import TaskGeometry
 
-__all__ = ["ValidationReport", "collect_task_files", "validate_file", "validate_paths"]
+if TYPE_CHECKING:
+    from mosaic_spec.scene.compiler import CompiledScene
+
+__all__ = ["ValidationReport", "collect_task_files", "compiled_task_issues", "validate_file",
+           "validate_paths", "validate_task"]
 
 
 @dataclass
@@ -138,38 +146,76 @@ def validate_planner(loaded: LoadedTask) -> list[Issue]:
 
 def validate_task(loaded: LoadedTask, *, scene_checks: bool = True,
                   timings: dict[str, float] | None = None) -> list[Issue]:
-    """Every check of a loaded task after its schema; issues are located."""
+    """Every check of a loaded task after its schema; issues are located.
+
+    With ``scene_checks`` the scene is compiled first, so that the goal, the regions and the
+    skills may name the bodies its directives add, and then :func:`compiled_task_issues`
+    runs; without, the same checks run on the spec alone (no Drake, no torch).
+
+    Raises:
+        MosaicError: If the scene does not compile (a ``SceneError``, or a ``SpecError`` for a
+            directives file that does not resolve).
+    """
     timings = timings if timings is not None else {}
+    if not scene_checks:
+        try:
+            geometry = TaskGeometry.from_task(loaded.task)
+        except SpecError as exc:
+            return _located(loaded, exc.issues)
+        return _spec_issues(loaded, geometry, load_checkpoints=False)
+    from mosaic_spec.scene.compiler import compile_scene
+
+    t0 = time.perf_counter()
+    scene = compile_scene(loaded)
+    timings["compile"] = time.perf_counter() - t0
+    return compiled_task_issues(scene, timings=timings)
+
+
+def compiled_task_issues(scene: CompiledScene, *,
+                         timings: dict[str, float] | None = None) -> list[Issue]:
+    """Everything ``mosaic validate`` checks of a task whose scene is compiled, located.
+
+    The goal, the skills (registered types, roles, params and the scene things they name),
+    the planner, plug-ins, every checkpoint (loaded as its skill loads it), and the start:
+    the home configuration within limits, nothing penetrating, every object at rest. This is
+    what ``mosaic solve``, ``bench`` and ``skills bench`` run before the first skill call.
+
+    Args:
+        scene: The compiled scene; its task has the directives' bodies lifted into it.
+        timings: Filled with the seconds the start checks took (``checks``).
+    """
+    from mosaic_spec.scene.checks import (
+        check_home_configuration,
+        check_objects_at_rest,
+        check_start_penetration,
+    )
+    from mosaic_spec.sim.rollout import Simulation
+
+    loaded = scene.loaded
+    spec_issues = _spec_issues(loaded, scene.geometry, load_checkpoints=True)
+    t0 = time.perf_counter()
+    start = scene.start_state()
+    issues = check_home_configuration(scene)
+    penetration = check_start_penetration(scene, start)
+    issues += penetration
+    if not penetration:
+        sim = Simulation(scene)
+        issues += check_objects_at_rest(scene, start, lambda s, d: sim.hold(s, d).end)
+    if timings is not None:
+        timings["checks"] = time.perf_counter() - t0
+    return spec_issues + _located(loaded, issues)
+
+
+def _spec_issues(loaded: LoadedTask, geometry: TaskGeometry, *,
+                 load_checkpoints: bool) -> list[Issue]:
+    """The goal, the skills, the planner, plug-ins and checkpoints, against a geometry."""
     try:
-        geometry = TaskGeometry.from_task(loaded.task)
         compile_condition(loaded.task.goal, geometry)
     except SpecError as exc:
         return _located(loaded, exc.issues)
     issues = validate_skills(loaded) + validate_skill_params(loaded, geometry)
     issues += validate_planner(loaded)
-    issues += validate_plugins_and_checkpoints(loaded, load=scene_checks)
-    if scene_checks:
-        t0 = time.perf_counter()
-        from mosaic_spec.scene.checks import (
-            check_home_configuration,
-            check_objects_at_rest,
-            check_start_penetration,
-        )
-        from mosaic_spec.scene.compiler import compile_scene
-        from mosaic_spec.sim.rollout import Simulation
-
-        scene = compile_scene(loaded, geometry)
-        timings["compile"] = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        start = scene.start_state()
-        issues += check_home_configuration(scene)
-        penetration = check_start_penetration(scene, start)
-        issues += penetration
-        if not penetration:
-            sim = Simulation(scene)
-            issues += check_objects_at_rest(scene, start,
-                                            lambda s, d: sim.hold(s, d).end)
-        timings["checks"] = time.perf_counter() - t0
+    issues += validate_plugins_and_checkpoints(loaded, load=load_checkpoints)
     return _located(loaded, issues)
 
 

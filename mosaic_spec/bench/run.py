@@ -25,6 +25,7 @@ from mosaic_spec.bench.sweep import (
     run_sweep,
     select_records,
 )
+from mosaic_spec.runtime.task import check_task
 
 __all__ = ["BenchOutcome", "run_bench"]
 
@@ -71,7 +72,8 @@ def run_bench(settings: SweepSettings, *, executor: str = "local",
 
     Raises:
         PluginError: If a planner is not registered, or Ray is asked for and missing.
-        SpecError: If a task does not load.
+        SpecError: If a task does not load, or fails a check of ``mosaic validate`` (a
+            misspelt name in a skill's params, a bad checkpoint): nothing runs then.
         MosaicError: If ``raw.jsonl`` is corrupt.
     """
     t_start = time.perf_counter()
@@ -80,6 +82,8 @@ def run_bench(settings: SweepSettings, *, executor: str = "local",
     if not report_only:
         todo = pending_trials(settings.out, planned)
         refs = list(dict.fromkeys(t.task for t in todo))
+        for ref in refs:  # what validate refuses would fail every trial of it
+            check_task(ref)
         pool = make_sweep_executor(executor, workers, address, refs) if todo else None
         if on_start is not None:
             on_start(len(todo), len(planned) - len(todo))

@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from mosaic_spec.runtime.task import CompiledTask, TaskRef, open_task
+from mosaic_spec.runtime.task import CompiledTask, TaskRef, check_task, open_task
 from mosaic_spec.skills.base import Connector, Generator, SkillResult, Target
 from mosaic_spec.state import WorldState
 
@@ -128,9 +128,10 @@ def bench_task_skills(ref: TaskRef, samples: int, seed: int = 0, *,
         on_call: Called after each call with the skill's name.
 
     Raises:
-        MosaicError: If the task does not load, its scene does not compile or its library
-            names an unknown skill.
+        MosaicError: If the task does not load, its scene does not compile, or it fails any
+            other check of ``mosaic validate`` (every issue, located).
     """
+    check_task(ref)
     task = open_task(ref)
     if on_start is not None:
         on_start(samples * sum(len(s.roles) for s in task.skills.values()))

@@ -199,12 +199,8 @@ def task_name(ref: TaskRef) -> str:
 
     Raises:
         SpecError: If the task does not load.
-        CheckpointError: If a skill's checkpoint is bad (every call of every trial would fail).
     """
-    from mosaic_spec.skills.checkpoints import check_checkpoints
-
     loaded = ref.load()
-    check_checkpoints(loaded)
     name = loaded.task.name
     if ref.variables:
         name += "[" + ",".join(f"{k}={v}" for k, v in ref.variables) + "]"

@@ -108,12 +108,10 @@ def skills_bench(
 
     from mosaic_spec.bench.skills import bench_task_skills
     from mosaic_spec.runtime.task import TaskRef
-    from mosaic_spec.skills.checkpoints import check_checkpoints
 
-    loaded = load(task, set_, allow_outside)  # errors name the task as given
+    load(task, set_, allow_outside)  # errors name the task as given
     jobs: list[TaskID] = []
     try:
-        check_checkpoints(loaded)
         with Progress(console=err, transient=True) as bar:
             rows = bench_task_skills(
                 TaskRef.of(task, variables(set_), allow_outside), samples, seed,

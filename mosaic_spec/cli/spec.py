@@ -111,14 +111,25 @@ def schema(
     reference: Annotated[
         Path | None, typer.Option("--reference", help="Also write the Markdown spec reference.")
     ] = None,
+    plugins: Annotated[
+        bool | None, typer.Option(
+            "--plugins/--no-plugins",
+            help="Type the params of installed plug-ins' skills too. Default: yes, except "
+                 "into mosaic-spec's own data/schemas folder, whose schemas ship in the "
+                 "wheel and so hold the built-in skills only.")
+    ] = None,
 ) -> None:
     """Write the JSON Schemas of tasks, skill libraries and plans."""
     from mosaic_spec.runtime.plan_file import PLAN_SCHEMAS
+    from mosaic_spec.spec._paths import PACKAGE_DATA
     from mosaic_spec.spec.reference import render_reference
     from mosaic_spec.spec.schema import render_schemas, write_schemas
 
+    if plugins is None:
+        plugins = out.resolve() != (PACKAGE_DATA / "schemas").resolve()
     if check:
-        wanted = {out / name: text for name, text in render_schemas(PLAN_SCHEMAS).items()}
+        wanted = {out / name: text
+                  for name, text in render_schemas(PLAN_SCHEMAS, plugins=plugins).items()}
         if reference is not None:
             wanted[reference] = render_reference()
         stale = [str(path) for path, text in wanted.items()
@@ -129,7 +140,7 @@ def schema(
             raise typer.Exit(1)
         say(f"schemas in {out} are up to date")
         return
-    for path in write_schemas(out, PLAN_SCHEMAS):
+    for path in write_schemas(out, PLAN_SCHEMAS, plugins=plugins):
         say(f"wrote {path}")
     if reference is not None:
         reference.write_text(render_reference(), encoding="utf-8")

@@ -4,7 +4,10 @@ Planners decide *what* to try as :class:`~mosaic_spec.planners.base.SkillCall`
 values; a :class:`TaskEvaluator` runs them through :func:`run_call` on an
 :class:`~mosaic_spec.runtime.executors.Executor` and keeps the statistics. A call
 that raises inside a worker comes back as a ``Reason.INTERNAL`` result with the
-traceback, so that one bug cannot end a sweep.
+traceback, so that one bug cannot end a sweep. What a planner calls on a skill
+directly (``sample_theta``, ``precheck``, ``theta_space``) goes through
+:class:`GuardedProblem`: an exception there stops the solve the same way,
+naming the skill, instead of escaping the planner as a raw traceback.
 """
 
 from __future__ import annotations
@@ -13,23 +16,36 @@ import logging
 import time
 import traceback
 from collections import Counter, deque
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any, TypeVar
 
 import numpy as np
 
 from mosaic_spec.errors import MosaicError
-from mosaic_spec.planners.base import PlanStep, SkillCall, SolveStopped
+from mosaic_spec.planners.base import PlannerSkill, PlanStep, SkillCall, SolveStopped
 from mosaic_spec.planners.stats import Stats
 from mosaic_spec.reasons import Reason
 from mosaic_spec.runtime.executors import Executor, InlineExecutor, Pending
 from mosaic_spec.runtime.task import CompiledTask, TaskRef, open_task
-from mosaic_spec.skills.base import Connector, Generator, SkillCrash, SkillResult
+from mosaic_spec.skills.base import (
+    Connector,
+    Generator,
+    Role,
+    SkillCrash,
+    SkillResult,
+    Target,
+    Theta,
+    ThetaSpace,
+)
+from mosaic_spec.spec.compile_conditions import CompiledCondition
+from mosaic_spec.state import WorldState
 from mosaic_spec.verification import Verification
 
-__all__ = ["TaskEvaluator", "run_call", "verify_steps"]
+__all__ = ["GuardedProblem", "TaskEvaluator", "run_call", "verify_steps"]
 
 _log = logging.getLogger(__name__)
+R = TypeVar("R")
 
 
 def run_call(ref: TaskRef, call: SkillCall) -> SkillResult:
@@ -178,19 +194,89 @@ class TaskEvaluator:
         self.crashes[key] += 1
         count = self.crashes[key]
         if count == 1:
-            _log.warning("skill '%s' raised %s at %s:\n%s", skill, crash.error_type,
-                         crash.where, crash.traceback)
+            _log_crash(skill, crash, "a call")
         if not crash.mistake and count < self.max_same_crash:
             return
         params = self.task().loaded.task.library().skills[skill].params
-        what = "is misconfigured" if crash.mistake else (
-            f"raised the same exception {count} times")
-        message = (f"skill '{skill}' {what}: {crash.error_type}: {crash.message} (at "
-                   f"{crash.where}; params {params})")
-        raise SolveStopped(message, {"skill": skill, "params": dict(params),
-                                     "exception": f"{crash.error_type}: {crash.message}",
-                                     "where": crash.where, "repeats": count,
-                                     "traceback": crash.traceback})
+        raise _stopped(skill, crash, params, count)
+
+
+def _log_crash(skill: str, crash: SkillCrash, during: str) -> None:
+    """One warning line; the traceback only at debug level (it is in the plan file), so that
+    none reaches the terminal of a user who did not ask for it."""
+    _log.warning("skill '%s' raised %s in %s at %s", skill, crash.error_type, during,
+                 crash.where)
+    _log.debug("skill '%s' raised:\n%s", skill, crash.traceback)
+
+
+def _stopped(skill: str, crash: SkillCrash, params: Mapping[str, Any], count: int,
+             during: str = "") -> SolveStopped:
+    """The stop of a solve by a skill that raised, naming the skill, its params and where."""
+    what = ("is misconfigured" if crash.mistake else
+            f"raised in {during}" if during else f"raised the same exception {count} times")
+    message = (f"skill '{skill}' {what}: {crash.error_type}: {crash.message} (at "
+               f"{crash.where}; params {dict(params)})")
+    return SolveStopped(message, {"skill": skill, "params": dict(params),
+                                  "exception": f"{crash.error_type}: {crash.message}",
+                                  "where": crash.where, "repeats": count,
+                                  "traceback": crash.traceback})
+
+
+class _GuardedSkill:
+    """A skill as a planner sees it, whose direct calls stop the solve when they raise."""
+
+    def __init__(self, skill: PlannerSkill, params: Mapping[str, Any]) -> None:
+        self._skill = skill
+        self._params = params
+
+    @property
+    def name(self) -> str:
+        return self._skill.name
+
+    @property
+    def roles(self) -> tuple[Role, ...]:
+        return self._skill.roles
+
+    def _guarded(self, during: str, call: Callable[[], R]) -> R:
+        try:
+            return call()
+        except (KeyboardInterrupt, SolveStopped):
+            raise
+        except Exception as exc:  # a bug in a skill: the solve stops and says whose
+            crash = _crash_of(exc)
+            _log_crash(self.name, crash, during)
+            raise _stopped(self.name, crash, self._params, 1, during) from exc
+
+    def sample_theta(self, rng: np.random.Generator) -> Theta:
+        return self._guarded("sample_theta", lambda: self._skill.sample_theta(rng))
+
+    def theta_space(self) -> ThetaSpace:
+        return self._guarded("theta_space", self._skill.theta_space)
+
+    def precheck(self, start: WorldState, target: Target) -> tuple[Reason, str] | None:
+        return self._guarded("precheck", lambda: self._skill.precheck(start, target))
+
+
+@dataclass(frozen=True)
+class GuardedProblem:
+    """A compiled task as a planner's ``Problem``, its skills behind :class:`_GuardedSkill`.
+
+    Attributes:
+        start: The task's start state.
+        goal: The compiled goal.
+        skills: The skills, by name; what they raise stops the solve, naming them.
+    """
+
+    start: WorldState
+    goal: CompiledCondition
+    skills: Mapping[str, PlannerSkill]
+
+    @classmethod
+    def of(cls, task: CompiledTask) -> GuardedProblem:
+        """The problem of a compiled task."""
+        library = task.loaded.task.library().skills
+        return cls(task.start, task.goal, {name: _GuardedSkill(skill, library[name].params)
+                                           for name, skill in task.skills.items()})
 
 
 @dataclass(frozen=True)

@@ -16,13 +16,13 @@ import numpy as np
 from pydantic import ValidationError
 
 from mosaic_spec.errors import PlanFileError, SpecError
-from mosaic_spec.planners.base import Budget, Planner, PlanResult, ProgressCallback
+from mosaic_spec.planners.base import Budget, Planner, PlanResult, ProgressCallback, SolveStopped
+from mosaic_spec.planners.budget import Clock, finish_stopped
 from mosaic_spec.registry import PLANNERS
-from mosaic_spec.runtime.evaluator import TaskEvaluator, verify_steps
+from mosaic_spec.runtime.evaluator import GuardedProblem, TaskEvaluator, verify_steps
 from mosaic_spec.runtime.executors import Executor, InlineExecutor, ProcessExecutor
 from mosaic_spec.runtime.plan_file import PlanFile, load_plan, plan_steps
-from mosaic_spec.runtime.task import CompiledTask, TaskRef, open_task
-from mosaic_spec.skills.checkpoints import check_checkpoints
+from mosaic_spec.runtime.task import CompiledTask, TaskRef, check_task, open_task
 from mosaic_spec.verification import Verification
 
 __all__ = ["SolveSettings", "make_executor", "make_planner", "solve", "task_of_plan",
@@ -93,13 +93,15 @@ def solve(ref: TaskRef, settings: SolveSettings = SolveSettings(),
         The result and what was actually used (planner, seed, time limit).
 
     Raises:
-        SpecError: If the task or the planner options are invalid.
+        SpecError: If the task fails a check of ``mosaic validate`` (every issue, located:
+            a misspelt object in a skill's params, a bad checkpoint, an object not at rest),
+            or the planner options are invalid.
         PluginError: If the planner is not registered.
-        CheckpointError: If a skill's checkpoint is missing or cannot be loaded.
     """
+    # Everything validate refuses is refused here, before the first skill call: a name
+    # that a skill's params misspell would otherwise surface as a KeyError deep in a skill.
+    check_task(ref)
     task = open_task(ref)
-    # A bad checkpoint fails every skill call that loads it; refuse it once, up front.
-    check_checkpoints(task.loaded)
     config = task.loaded.task.planner
     name = settings.planner or config.algorithm
     planner = make_planner(task, name)
@@ -110,7 +112,11 @@ def solve(ref: TaskRef, settings: SolveSettings = SolveSettings(),
                                          settings.address)
     try:
         evaluator = TaskEvaluator(ref, executor)
-        result = planner.solve(task, evaluator, budget, np.random.default_rng(seed), progress)
+        try:
+            result = planner.solve(GuardedProblem.of(task), evaluator, budget,
+                                   np.random.default_rng(seed), progress)
+        except SolveStopped as stop:  # raised before the planner's search loop took over
+            result = finish_stopped(evaluator, Clock(evaluator, budget), stop)
     finally:
         if own:
             executor.close()

@@ -13,7 +13,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from mosaic_spec.errors import PluginError, SpecError
+from mosaic_spec.errors import Issue, PluginError, SpecError
 from mosaic_spec.spec.compile_conditions import CompiledCondition, compile_condition
 from mosaic_spec.spec.loader import LoadedTask, load_task
 from mosaic_spec.state import WorldState
@@ -22,7 +22,7 @@ if TYPE_CHECKING:
     from mosaic_spec.scene.compiler import CompiledScene
     from mosaic_spec.skills.base import Skill, SkillContext
 
-__all__ = ["CompiledTask", "TaskRef", "build_skills", "open_task"]
+__all__ = ["CompiledTask", "TaskRef", "build_skills", "check_task", "open_task"]
 
 
 @dataclass(frozen=True)
@@ -107,13 +107,46 @@ def build_skills(loaded: LoadedTask, context: SkillContext) -> dict[str, Skill]:
 
 
 @lru_cache(maxsize=4)
-def open_task(ref: TaskRef) -> CompiledTask:
-    """The compiled task in this process, built on first use and then reused."""
+def _compiled_scene(ref: TaskRef) -> CompiledScene:
+    """The task's scene, compiled once per process (its directives' bodies lifted into it)."""
     from mosaic_spec.scene.compiler import compile_scene
+
+    return compile_scene(ref.load())
+
+
+@lru_cache(maxsize=4)
+def _task_issues(ref: TaskRef) -> tuple[Issue, ...]:
+    """What ``mosaic validate`` reports of a task, found once per process (the start checks
+    simulate, and a sweep's worker solves the same task many times)."""
+    from mosaic_spec.validation import compiled_task_issues
+
+    return tuple(compiled_task_issues(_compiled_scene(ref)))
+
+
+def check_task(ref: TaskRef) -> None:
+    """Refuse a task that ``mosaic validate`` refuses, before any skill is built or called.
+
+    Raises:
+        SpecError: Every issue ``mosaic validate`` reports (each located, with its
+            did-you-mean), in one raise.
+        MosaicError: If the task does not load or its scene does not compile.
+    """
+    issues = _task_issues(ref)
+    if issues:
+        raise SpecError(issues=issues)
+
+
+@lru_cache(maxsize=4)
+def open_task(ref: TaskRef) -> CompiledTask:
+    """The compiled task in this process, built on first use and then reused.
+
+    It is not checked (workers open tasks that their solve checked already); call
+    :func:`check_task` first where a task comes from a user.
+    """
     from mosaic_spec.skills.base import SkillContext
 
-    loaded = ref.load()
-    scene = compile_scene(loaded)
+    scene = _compiled_scene(ref)
+    loaded = scene.loaded
     context = SkillContext.for_scene(loaded, scene)
     skills = build_skills(loaded, context)
     goal = compile_condition(loaded.task.goal, scene.geometry)

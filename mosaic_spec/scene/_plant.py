@@ -27,10 +27,12 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from mosaic_spec.errors import SceneError
 from mosaic_spec.geometry import FloatArray
 from mosaic_spec.scene._bodies import proximity, register_body, spatial_inertia, support_spheres
+from mosaic_spec.scene._directive_files import read_directives
 from mosaic_spec.scene._directives import (
+    DirectiveBodies,
+    DirectiveFixture,
     DirectiveObject,
-    directive_text,
-    free_directive_bodies,
+    directive_bodies,
 )
 from mosaic_spec.scene._robot_geometry import filter_self_collisions
 from mosaic_spec.scene._robot_plant import add_robot, quiet_drake
@@ -91,8 +93,8 @@ class PlantParts:
     object_bodies: dict[str, RigidBody]
     # GeometryId -> owner name: "robot", a fixture name, or an object name.
     geometry_owner: dict[GeometryId, str] = field(default_factory=dict)
-    # Objects that are free bodies of the task's directives (see scene._directives).
-    directive_objects: tuple[str, ...] = ()
+    # The bodies of the task's directives that are objects and fixtures (scene._directives).
+    directive_bodies: DirectiveBodies | None = None
 
 
 
@@ -136,6 +138,8 @@ def populate_plant(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGe
     # Fixtures are registered on the world body: they never move, and welding
     # dozens of bodies would only add joints for Drake to skip.
     for name, fixture in task.scene.fixtures.items():
+        if isinstance(fixture, DirectiveFixture):
+            continue  # its body comes from the directives below
         register_body(plant, plant.world_body(), pose_to_rigid_transform(geometry.X_WF[name]),
                       name, fixture, physics, loaded, owner, ("scene", "fixtures", name))
 
@@ -154,40 +158,53 @@ def populate_plant(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGe
         object_bodies[name] = rb
         _place(plant, robot, robot_instance, rb, name, geometry, held, weld_objects_at)
 
-    free: dict[str, RigidBody] = {}
-    if task.scene.directives:
-        before = {ModelInstanceIndex(i) for i in range(plant.num_model_instances())}
-        text = directive_text(loaded)
-        try:
-            directives = LoadModelDirectivesFromString(text)
-            with quiet_drake():
-                ProcessModelDirectives(directives, plant, parser)
-        except (RuntimeError, ValueError) as exc:
-            raise SceneError(f"scene.directives: Drake rejected the model directives: {exc}",
-                             code="directives_rejected",
-                             location=loaded.locate(("scene", "directives"))) from exc
-        free = free_directive_bodies(plant, before, loaded)
-        for name, rb in free.items():
+    bodies = _add_directives(plant, parser, loaded) if task.scene.directives else None
+    if bodies is not None:
+        for name, rb in bodies.free.items():
             object_bodies[name] = rb
-            for gid in plant.GetCollisionGeometriesForBody(rb):
-                owner[gid] = name
             if name in geometry.X_WO_start:
                 _place(plant, robot, robot_instance, rb, name, geometry, held, weld_objects_at)
+        for name, rb in {**bodies.free, **bodies.welded}.items():
+            for gid in plant.GetCollisionGeometriesForBody(rb):
+                owner[gid] = name
 
     plant.Finalize()
 
     parts = PlantParts(plant, scene_graph, robot, robot_instance, object_bodies, owner,
-                       directive_objects=tuple(free))
+                       directive_bodies=bodies)
     for body_index in plant.GetBodyIndices(robot_instance):
         for gid in plant.GetCollisionGeometriesForBody(plant.get_body(body_index)):
             owner[gid] = "robot"
-    world_geoms = [gid for gid, name in owner.items() if name in task.scene.fixtures]
+    fixtures = {*task.scene.fixtures, *(bodies.welded if bodies is not None else ())}
+    world_geoms = [gid for gid, name in owner.items() if name in fixtures]
     _filter_base_contacts(plant, scene_graph, robot, robot_instance, world_geoms)
     if robot.description is not None:
         filter_self_collisions(plant, scene_graph, robot_instance,
                                robot.description.ignore_collisions_within_joints)
     return parts
 
+
+
+def _add_directives(plant: MultibodyPlant, parser: Parser,
+                    loaded: LoadedTask) -> DirectiveBodies:
+    """Process the task's directives into the plant; the bodies they add.
+
+    Raises:
+        SceneError: ``directives_rejected`` (located at ``scene.directives``) when Drake
+            refuses them, or ``name_clash``.
+        SpecError: For a file they name that does not resolve (see ``_directive_files``).
+    """
+    before = {ModelInstanceIndex(i) for i in range(plant.num_model_instances())}
+    source = read_directives(loaded)
+    try:
+        directives = LoadModelDirectivesFromString(source.text)
+        with quiet_drake():
+            ProcessModelDirectives(directives, plant, parser)
+    except (RuntimeError, ValueError) as exc:
+        raise SceneError(f"scene.directives: Drake rejected the model directives: {exc}",
+                         code="directives_rejected",
+                         location=loaded.locate(("scene", "directives"))) from exc
+    return directive_bodies(plant, before, loaded, source)
 
 
 def _place(plant: MultibodyPlant, robot: RobotModel, robot_instance: ModelInstanceIndex,

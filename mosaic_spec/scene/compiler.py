@@ -20,7 +20,7 @@ from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.primitives import TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
-from mosaic_spec.scene._directives import lift_objects
+from mosaic_spec.scene._directives import lift_directive_bodies
 from mosaic_spec.scene._plant import (
     HeldObject,
     PlantParts,
@@ -167,6 +167,17 @@ class CompiledScene:
 
 
 
+def _geometry_before_directives(loaded: LoadedTask) -> TaskGeometry:
+    """The geometry the plant is built from. A region may stand on a fixture that only the
+    directives add (``on: table`` of a Drake table), so with directives the regions wait
+    for the full geometry, which is computed once their bodies are lifted into the spec."""
+    task = loaded.task
+    if task.scene.directives:
+        scene = task.scene.model_copy(update={"regions": {}})
+        task = task.model_copy(update={"scene": scene})
+    return TaskGeometry.from_task(task)
+
+
 def compile_scene(loaded: LoadedTask, geometry: TaskGeometry | None = None, *,
                   meshcat: Meshcat | None = None) -> CompiledScene:
     """Compile a loaded task into a simulation diagram.
@@ -180,14 +191,14 @@ def compile_scene(loaded: LoadedTask, geometry: TaskGeometry | None = None, *,
     Raises:
         SceneError: If Drake rejects a model or a directive.
     """
-    geometry = geometry or TaskGeometry.from_task(loaded.task)
+    geometry = geometry or _geometry_before_directives(loaded)
     builder = DiagramBuilder()
     parts = populate_plant(builder, loaded, geometry)
-    if parts.directive_objects:
-        # Free bodies of the directives become objects: goals, skills and the scene checks
-        # read objects from the task and its geometry, so both are extended with them.
-        free = {name: parts.object_bodies[name] for name in parts.directive_objects}
-        loaded = lift_objects(parts.plant, parts.scene_graph, free, loaded)
+    if parts.directive_bodies is not None:
+        # Bodies of the directives become objects and fixtures: goals, regions, skills and
+        # the scene checks read them from the task and its geometry, so both are extended.
+        loaded = lift_directive_bodies(parts.plant, parts.scene_graph, parts.directive_bodies,
+                                       loaded)
         geometry = TaskGeometry.from_task(loaded.task)
     plant, inst = parts.plant, parts.robot_instance
     n_cmd = len(parts.robot.arm_joints) + len(parts.robot.gripper_joints)

@@ -31,6 +31,7 @@ __all__ = [
     "cache_dir",
     "drake_mesh",
     "model_with_drake_meshes",
+    "write_atomically",
 ]
 
 CACHE_ENV = "MOSAIC_SPEC_CACHE_DIR"
@@ -56,7 +57,7 @@ def cache_dir() -> Path:
     return base / "mosaic-spec"
 
 
-def _write_atomically(path: Path, data: bytes) -> None:
+def write_atomically(path: Path, data: bytes) -> None:
     """Write via a temporary name and rename, so parallel workers never read half a file."""
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
@@ -118,7 +119,7 @@ def drake_mesh(path: Path, *, location: Location | None = None) -> Path:
     from trimesh.exchange.obj import export_obj
 
     triangles: Any = mesh  # trimesh.load types it as any Geometry; force="mesh" made a Trimesh
-    _write_atomically(target, export_obj(triangles).encode())
+    write_atomically(target, export_obj(triangles).encode())
     return target
 
 
@@ -174,11 +175,13 @@ def model_with_drake_meshes(model: Path, resolve: UriResolver, *,
             raw = f"{prefix.rstrip('/')}/{raw}"
         return raw
 
+    # Every name is resolved, also when the file goes to Drake unchanged: the resolver is
+    # where a name that leaves its package or the library root is refused.
+    paths = [resolve(name_of(e, a)) for e, a in references]
     if all(Path(name_of(e, a)).suffix.lower() in DRAKE_MESH_SUFFIXES for e, a in references):
         return model
-    for element, attribute in references:
+    for (element, attribute), path in zip(references, paths, strict=True):
         raw = name_of(element, attribute)
-        path = resolve(raw)
         if not path.is_file():
             raise SceneError(f"{model}: mesh '{raw}' not found (looked for {path})",
                              code="file_not_found", location=location)
@@ -197,5 +200,5 @@ def model_with_drake_meshes(model: Path, resolve: UriResolver, *,
     # would have named the original (a URDF's instance is its robot name; an SDF's its model).
     target = cache_dir() / "models" / digest / model.name
     if not target.is_file():
-        _write_atomically(target, text)
+        write_atomically(target, text)
     return target

@@ -365,10 +365,13 @@ class Scene(_Spec):
     """Free bodies, by name."""
     regions: dict[str, Region] = {}
     """Named volumes that conditions and skills refer to."""
-    directives: list[dict[str, Any]] = []
-    """Extra Drake model directives (the `.dmd.yaml` format). Model files are named relative
-    to this file (inside the library root) or `package://NAME/...`; a body a directive leaves
-    free becomes an object named after its model instance (see docs/robots.md)."""
+    directives: list[dict[str, Any]] | str = []
+    """Extra Drake model directives: the list itself (the `.dmd.yaml` format), or the name of a
+    `.dmd.yaml` file of them (a top-level `directives:` list) relative to this file. Files are
+    named relative to the file that names them (inside the library root) or
+    `package://NAME/...` (`package://drake/...` is the installed Drake's share/drake); nested
+    `add_directives` are followed. A body a directive leaves free becomes an object, and a
+    body welded to the world a fixture, named after its model instance (see docs/robots.md)."""
     physics: PhysicsConfig = PhysicsConfig()
     """Simulation settings."""
 
