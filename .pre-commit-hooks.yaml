@@ -1,7 +1,7 @@
 # pre-commit hooks of mosaic-spec, in the manner of check-jsonschema's: one id per check,
 # `language: python` (pre-commit installs this package), file patterns that users override.
 #
-#   - repo: https://github.com/mosaic-spec/mosaic-spec
+#   - repo: URL-OF-MOSAIC-SPEC     # the git repository this file is in
 #     rev: v0.1.0
 #     hooks:
 #       - id: mosaic-validate

@@ -6,7 +6,7 @@ VENV    ?= .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
-.PHONY: setup solve validate test lint bench clean
+.PHONY: setup solve validate test lint clean
 
 EXAMPLE := examples/mosaic-tabletop-extras
 
@@ -36,9 +36,6 @@ test: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check mosaic_spec tests
 	$(BIN)/mypy mosaic_spec
-
-bench: $(STAMP)
-	$(BIN)/python -m pytest -q -m bench
 
 clean:
 	rm -rf $(VENV) out .pytest_cache .mypy_cache .ruff_cache

@@ -23,10 +23,10 @@ from pathlib import Path
 
 from mosaic_spec.errors import SpecError
 
-__all__ = ["HOOK_REPOSITORY", "scaffold_library"]
+__all__ = ["hook_repository", "scaffold_library"]
 
-HOOK_REPOSITORY = "https://github.com/mosaic-spec/mosaic-spec"
-"""The repository whose ``.pre-commit-hooks.yaml`` offers the ``mosaic-validate`` hook."""
+# Project-URL labels that name where the source (and so `.pre-commit-hooks.yaml`) lives.
+_SOURCE_LABELS = ("repository", "source", "source code", "code", "homepage")
 
 
 def _version() -> str:
@@ -68,6 +68,23 @@ repos:
     rev: v{version}
     hooks:
       - id: mosaic-validate
+'''
+
+# Without a repository URL: the same check, run by the mosaic of the environment that
+# pre-commit runs in (`pip install -e .` installs it with this library).
+_PRE_COMMIT_LOCAL = '''\
+# Validates every task and skill library on commit (`pre-commit install` once), with the
+# mosaic-spec this environment has installed. `mosaic init --hook-repo URL` writes the
+# hook of mosaic-spec's repository instead.
+repos:
+  - repo: local
+    hooks:
+      - id: mosaic-validate
+        name: Validate mosaic-spec tasks and skill libraries
+        entry: mosaic validate --no-scene
+        language: system
+        files: '(^|/)(tasks|skills)/.*\\.(ya?ml|yaml\\.j2)$'
+        require_serial: true
 '''
 
 _WORKFLOW = '''\
@@ -159,13 +176,33 @@ Others refer to these files once the package is installed:
 '''
 
 
-def scaffold_library(directory: Path, name: str | None = None) -> list[Path]:
+def hook_repository() -> str | None:
+    """Where mosaic-spec's source lives, from the installed package's metadata
+    (``Project-URL: Repository, ...``), or None when it names none."""
+    try:
+        from importlib.metadata import metadata
+
+        urls = metadata("mosaic-spec").get_all("Project-URL") or []
+    except PackageNotFoundError:
+        return None
+    by_label = {}
+    for entry in urls:
+        label, _, url = entry.partition(",")
+        by_label[label.strip().lower()] = url.strip()
+    return next((by_label[label] for label in _SOURCE_LABELS if by_label.get(label)), None)
+
+
+def scaffold_library(directory: Path, name: str | None = None, *,
+                     hook_repo: str | None = None) -> list[Path]:
     """Write a new task-library repository into ``directory``.
 
     Args:
         directory: The folder to create or fill; files already there are never replaced.
         name: The distribution name; the folder's name when omitted. The import package is
             the same name with ``_`` for ``-``.
+        hook_repo: The git repository whose ``mosaic-validate`` hook the pre-commit
+            configuration uses; the installed mosaic-spec's repository URL when omitted, and
+            without one a local hook that runs the installed ``mosaic``.
 
     Returns:
         The files written, in order.
@@ -179,11 +216,13 @@ def scaffold_library(directory: Path, name: str | None = None) -> list[Path]:
         raise SpecError.single("bad_name", f"'{dist}' is not a distribution name; use letters, "
                                "digits, '-', '_' and '.', starting with a letter (pass --name)")
     package = re.sub(r"[-.]+", "_", dist).lower()
+    repository = hook_repo or hook_repository()
     values = {"dist": dist, "package": package, "version": _version(),
-              "hook_repository": HOOK_REPOSITORY}
+              "hook_repository": repository or ""}
     files = {
         "pyproject.toml": _PYPROJECT, "README.md": _README,
-        ".pre-commit-config.yaml": _PRE_COMMIT, ".github/workflows/mosaic.yml": _WORKFLOW,
+        ".pre-commit-config.yaml": _PRE_COMMIT if repository else _PRE_COMMIT_LOCAL,
+        ".github/workflows/mosaic.yml": _WORKFLOW,
         f"{package}/__init__.py": _INIT, f"{package}/skills/library.yaml": _LIBRARY,
         f"{package}/tasks/example.yaml": _TASK,
     }

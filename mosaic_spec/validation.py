@@ -59,17 +59,22 @@ class ValidationReport:
                 "timings_s": {k: round(v, 4) for k, v in self.timings.items()}}
 
 
+_DIRECTIVES_SUFFIX = ".dmd.yaml"
+
+
 def collect_task_files(paths: Iterable[Path]) -> list[Path]:
     """The files named, and every ``*.yaml``, ``*.yml`` and ``*.yaml.j2`` under folders named.
 
     Hidden files and folders (``.pre-commit-config.yaml``, ``.github/``) are skipped: they
-    hold tool configuration, not tasks.
+    hold tool configuration, not tasks; so are Drake's ``*.dmd.yaml`` directives files,
+    which the tasks that name them check.
     """
     files: list[Path] = []
     for path in paths:
         if path.is_dir():
             found = [p for p in sorted(path.rglob("*"))
                      if p.is_file() and p.name.endswith((".yaml", ".yml", ".yaml.j2"))
+                     and not p.name.endswith(_DIRECTIVES_SUFFIX)
                      and not any(part.startswith(".") for part in p.relative_to(path).parts)]
             files.extend(found)
         else:

@@ -136,3 +136,21 @@ def test_the_shipped_checkpoint_loads():
     from mosaic_spec.skills.push.policy import check_checkpoint
 
     check_checkpoint(REPO / "mosaic_spec" / "data" / "skills" / "push_policy.pt")
+
+
+@pytest.mark.parametrize("command", [
+    ["skills", "bench", "--samples", "1"],
+    ["bench", "--planners", "mosaic", "--trials", "1", "--time-limit", "5"],
+])
+def test_skills_bench_and_bench_refuse_a_bad_checkpoint_before_any_call(library: Path,
+                                                                       command: list[str]):
+    _write("garbage", library / "skills" / "policy.pt", library / "PAYLOAD_RAN")
+    out = library / "out"
+    args = [*command, "--allow-outside", str(library / "task.yaml")]
+    if command[0] == "bench":
+        args[-1:-1] = ["--out", str(out)]
+    result = runner.invoke(app, args)
+    done = subprocess.CompletedProcess([], result.exit_code, result.stdout, result.stderr)
+    line = _one_line(done, EXPECTED["garbage"])
+    assert line.startswith(f"{library / 'skills' / 'lib.yaml'}:6:19: ")
+    assert not (out / "raw.jsonl").exists()

@@ -150,3 +150,25 @@ def test_the_pre_commit_hook_entry_passes_on_this_repository():
     assert entry[0] == "mosaic"
     result = cli(*entry[1:], *files)
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_init_names_the_hook_repository_it_is_given_and_else_runs_the_installed_mosaic(
+        tmp_path: Path):
+    given = runner.invoke(app, ["init", str(tmp_path / "a"), "--hook-repo",
+                                "https://git.example.org/mosaic-spec.git"])
+    assert given.exit_code == 0, given.output
+    repos = yaml.safe_load((tmp_path / "a" / ".pre-commit-config.yaml").read_text())["repos"]
+    assert repos[0]["repo"] == "https://git.example.org/mosaic-spec.git"
+    assert repos[0]["hooks"][0]["id"] == "mosaic-validate"
+
+    from mosaic_spec.scaffold import hook_repository
+
+    assert runner.invoke(app, ["init", str(tmp_path / "b")]).exit_code == 0
+    (repo,) = yaml.safe_load((tmp_path / "b" / ".pre-commit-config.yaml").read_text())["repos"]
+    if hook_repository() is None:  # this installation's metadata names no repository
+        assert repo["repo"] == "local"
+        (hook,) = repo["hooks"]
+        assert hook["language"] == "system" and hook["entry"] == "mosaic validate --no-scene"
+        assert re.search(hook["files"], "my_tasks/tasks/example.yaml")
+    else:
+        assert repo["repo"] == hook_repository()

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -85,11 +87,64 @@ def test_show_prints_the_compiled_scene_and_its_timing():
 
 
 def test_check_jsonschema_accepts_the_shipped_tasks():
-    import subprocess
-    import sys
-
     tasks = sorted(str(p) for p in TASKS.glob("*.yaml"))
     cmd = [sys.executable, "-m", "check_jsonschema", "--schemafile",
            str(SCHEMAS / "task.schema.json"), *tasks]
     done = subprocess.run(cmd, capture_output=True, text=True)
     assert done.returncode == 0, done.stdout + done.stderr
+
+
+def _check_jsonschema(schema: Path, *files: Path) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "check_jsonschema", "--schemafile",
+                           str(schema), *map(str, files)], capture_output=True, text=True)
+
+
+def test_the_library_schema_types_every_builtin_param_by_the_skills_type(tmp_path: Path):
+    from mosaic_spec.skills.declarations import BUILTIN_SKILLS
+
+    schema = json.loads((SCHEMAS / "skill_library.schema.json").read_text())
+    defs = schema["$defs"]
+    for name, declaration in BUILTIN_SKILLS.items():
+        typed = defs[f"params_of_{name}"]
+        assert set(typed["properties"]) == set(declaration.params.model_fields), name
+        assert typed["additionalProperties"] is False
+        for field, prop in typed["properties"].items():
+            assert prop.get("description"), (name, field)
+            assert "type" in prop or "anyOf" in prop or "enum" in prop, (name, field)
+    overhang = defs["params_of_edge_pick"]["properties"]["overhang_m"]
+    assert overhang["type"] == "array" and "metres" in overhang["description"]
+    shipped = SCHEMAS.parent / "skills" / "tabletop.yaml"
+    assert _check_jsonschema(SCHEMAS / "skill_library.schema.json", shipped).returncode == 0
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("library: bad\nskills:\n  pick:\n    type: edge_pick\n    roles: [generator]\n"
+                   "    params: {overhang_m: 0.07, lift_m: high}\n")
+    done = _check_jsonschema(SCHEMAS / "skill_library.schema.json", bad)
+    assert done.returncode == 1, done.stdout
+    assert "overhang_m" in done.stdout and "lift_m" in done.stdout
+    # A type the schema does not know (a plug-in installed later) keeps free params.
+    bad.write_text("library: other\nskills:\n  s:\n    type: not_known_yet\n"
+                   "    roles: [generator]\n    params: {anything: 1}\n")
+    assert _check_jsonschema(SCHEMAS / "skill_library.schema.json", bad).returncode == 0
+
+
+def test_mosaic_schema_types_installed_plugins_params_but_not_in_the_shipped_folder(
+        tmp_path: Path):
+    from mosaic_spec.registry import SKILLS, SkillDeclaration
+    from mosaic_spec.skills import SkillParams
+
+    class SuctionParams(SkillParams):
+        vacuum_kpa: float = 60.0
+        """Suction, kilopascals."""
+
+    declared = SkillDeclaration("nowhere:Suction", SuctionParams, ("generator",))
+    with SKILLS.registered("test_suction", declared, "test-suction 1.0 (entry point)"):
+        assert runner.invoke(app, ["schema", "--out", str(tmp_path)]).exit_code == 0
+        written = json.loads((tmp_path / "skill_library.schema.json").read_text())
+        assert "vacuum_kpa" in written["$defs"]["params_of_test_suction"]["properties"]
+        assert runner.invoke(app, ["schema", "--no-plugins", "--out", str(tmp_path)]
+                             ).exit_code == 0
+        written = json.loads((tmp_path / "skill_library.schema.json").read_text())
+        assert "params_of_test_suction" not in written["$defs"]
+        # The shipped folder holds the built-ins only, whatever is installed.
+        checked = runner.invoke(app, ["schema", "--check", "--out", str(SCHEMAS)])
+        assert checked.exit_code == 0, checked.output

@@ -59,3 +59,21 @@ def test_ctrl_c_leaves_a_readable_partial_result(tmp_path: Path):
     data = json.loads(plan.read_text())
     assert data["interrupted"] and not data["solved"]
     assert data["graph"]["nodes"][0]["key"] == "start"
+
+
+def test_a_drake_wheel_table_from_a_directives_file_is_solved_and_verified(tmp_path: Path):
+    """Drake's own table and cube, named package://drake/... in a .dmd.yaml file, with the
+    shipped library. Not --quiet, and the output is no terminal (as in a CI log): the last
+    progress frame and the summary stay on lines of their own."""
+    plan = tmp_path / "plan.json"
+    task = REPO / "tests" / "data" / "drake_table_file.yaml"
+    result = runner.invoke(app, ["solve", str(task), "--out", str(plan), "--time-limit", "120"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(plan.read_text())
+    assert data["solved"] and data["verification"]["ok"]
+    assert [s["skill"] for s in data["steps"]][-2:] == ["pick", "transport"]
+    lines = result.output.splitlines()
+    assert any(ln.startswith("best path") for ln in lines), result.output
+    assert not [ln for ln in lines if "best path" in ln and " ok" in ln], result.output
+    verified = runner.invoke(app, ["verify", str(plan)])
+    assert verified.exit_code == 0, verified.output

@@ -47,6 +47,14 @@ class _AlwaysKeyError(Generator[_CrashParams]):
         return {"plate": 1}["the_plate"]  # type: ignore[return-value]
 
 
+class _SamplesAKeyError(_AlwaysKeyError):
+    """Raises where Push raised for a misspelt object: in sample_theta, which the planner
+    calls itself, outside any skill call."""
+
+    def sample_theta(self, rng: np.random.Generator) -> Theta:
+        return {"u": {"plate": 1.0}["the_plate"]}
+
+
 class _Misconfigured(_AlwaysKeyError):
     def generate(self, state: WorldState | None, theta: Theta,
                  rng: np.random.Generator) -> SkillResult:
@@ -58,7 +66,8 @@ def crashing_skills():
     """The two skills, registered for one test only: registered at import, they would show
     in the skill listings and the generated spec reference of every later test."""
     with SKILLS.registered("test_always_key_error", _AlwaysKeyError, "tests (built-in)"), \
-            SKILLS.registered("test_misconfigured", _Misconfigured, "tests (built-in)"):
+            SKILLS.registered("test_misconfigured", _Misconfigured, "tests (built-in)"), \
+            SKILLS.registered("test_samples_key_error", _SamplesAKeyError, "tests (built-in)"):
         yield
 
 
@@ -84,6 +93,7 @@ skills:
 @pytest.mark.parametrize(("skill_type", "repeats", "said"), [
     ("test_always_key_error", 3, "raised the same exception 3 times: KeyError"),
     ("test_misconfigured", 1, "is misconfigured: ConfigError"),
+    ("test_samples_key_error", 0, "raised in sample_theta: KeyError"),
 ])
 def test_a_raising_skill_stops_the_solve_and_names_itself(tmp_path, skill_type, repeats, said,
                                                           crashing_skills):
@@ -96,7 +106,8 @@ def test_a_raising_skill_stops_the_solve_and_names_itself(tmp_path, skill_type, 
     assert elapsed < 60, f"the solve ran {elapsed:.0f} s instead of stopping"
     assert f"skill 'broken' {said}" in result.output
     assert "tabel" in result.output  # the params are named
+    assert "Traceback" not in result.output  # it is in the plan file
     data = json.loads(plan.read_text())
     assert not data["solved"] and data["stats"]["evaluations"] == repeats
-    assert data["error"]["skill"] == "broken" and data["error"]["repeats"] == repeats
+    assert data["error"]["skill"] == "broken" and data["error"]["repeats"] == max(repeats, 1)
     assert "Traceback (most recent call last)" in data["error"]["traceback"]

@@ -73,7 +73,12 @@ def solve(
     settings = SolveSettings(planner=planner, seed=seed, time_limit_s=time_limit,
                              workers=workers, executor="ray" if executor == "ray" else "local",
                              address=address)
-    live = None if quiet else Live(console=err, refresh_per_second=4, transient=False)
+    # A live display redraws in place only on a terminal. Elsewhere (a CI log, `make solve`
+    # piped to a file) Rich printed its last frame with no line end, and the summary ran on
+    # from it; there the last frame is printed once, as lines of its own, when the solve ends.
+    live = None if quiet or not err.is_terminal else Live(console=err, refresh_per_second=4,
+                                                          transient=False)
+    last: list[Any] = []
 
     # Ctrl-C only sets a flag that the planner sees between skill calls: raised inside a
     # Drake simulation, the interrupt came back as a RuntimeError, which the rollout
@@ -88,6 +93,8 @@ def solve(
     def show(snapshot: Any) -> None:
         if live is not None:
             live.update(_progress_table(snapshot, limit))
+        elif not quiet:
+            last[:] = [snapshot]
         if stop.is_set():
             raise KeyboardInterrupt
 
@@ -102,6 +109,8 @@ def solve(
         signal.signal(signal.SIGINT, previous)
         if live is not None:
             live.stop()
+        elif last:
+            err.print(_progress_table(last[0], limit))
     out.parent.mkdir(parents=True, exist_ok=True)
     described = loaded.robot.description if loaded.robot is not None else None
     plan = plan_file_from(result, task_path=task, task_name=loaded.task.name,

@@ -21,8 +21,9 @@ Drake says they mean.
 from __future__ import annotations
 
 import copy
+import functools
 import hashlib
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -33,7 +34,7 @@ from mosaic_spec.errors import Issue, Location, SpecError
 from mosaic_spec.scene.meshes import cache_dir, model_with_drake_meshes, write_atomically
 from mosaic_spec.spec._packages import PACKAGE_SCHEME, is_package_uri, resolve_in_model
 from mosaic_spec.spec._paths import resolve_named
-from mosaic_spec.spec._yaml import KeyPath, parse_yaml
+from mosaic_spec.spec._yaml import KeyPath
 from mosaic_spec.spec.loader import LoadedTask
 
 __all__ = ["DirectiveSource", "read_directives"]
@@ -59,13 +60,78 @@ class DirectiveSource:
 
 
 @dataclass(frozen=True)
-class _Document:
-    """One list of directives: inline in the task, or the ``directives:`` of a file."""
+class _FileRef:
+    """One ``file:`` of an ``add_model`` or ``add_directives``, and how to rewrite it."""
 
-    directives: list[Any]
-    locate: Callable[[KeyPath], Location | None]
-    resolve: Callable[[str, KeyPath, str], tuple[Path, Path]]
-    """(name, key path, what) -> (the file, the folder names written in it must stay in)."""
+    kind: str
+    name: str
+    location: Location | None
+    key_path: KeyPath
+    replace: Callable[[str], None]
+    instance: str = ""
+    instance_at: Location | None = None
+    pose_at: Location | None = None
+    namespace: str | None = None
+
+
+Resolver = Callable[[str, KeyPath, Location | None, str], tuple[Path, Path]]
+"""(name, key path, location, what) -> (the file, the folder names written in it stay in)."""
+
+
+def _inline_refs(directives: list[Any], loaded: LoadedTask) -> list[_FileRef]:
+    """The file names of the task's own ``scene.directives`` list (parsed with the task)."""
+    refs = []
+    for i, directive in enumerate(directives):
+        for kind in _FILE_KEYS:
+            body = directive.get(kind) if isinstance(directive, dict) else None
+            if not isinstance(body, dict) or not isinstance(body.get("file"), str):
+                continue
+            key = ("scene", "directives", i, kind)
+            refs.append(_FileRef(
+                kind, body["file"], loaded.locate((*key, "file")), (*key, "file"),
+                functools.partial(_set_file, body),
+                str(body.get("name", "")), loaded.locate((*key, "name")),
+                loaded.locate((*key, "default_free_body_pose"))
+                if "default_free_body_pose" in body else None,
+                body.get("model_namespace")))
+    return refs
+
+
+def _set_file(body: dict[str, Any], value: str) -> None:
+    body["file"] = value
+
+
+def _at(path: Path, node: yaml.Node) -> Location:
+    return Location(str(path), node.start_mark.line + 1, node.start_mark.column + 1)
+
+
+def _entries(node: yaml.Node) -> dict[str, yaml.Node]:
+    """A mapping node's values by their plain-string keys ({} for any other node)."""
+    if not isinstance(node, yaml.MappingNode):
+        return {}
+    return {k.value: v for k, v in node.value if isinstance(k, yaml.ScalarNode)}
+
+
+def _node_refs(path: Path, listed: yaml.SequenceNode) -> list[_FileRef]:
+    """The file names of a directives file's ``directives:`` list, as YAML nodes: the rest of
+    the file (Drake's ``!Rpy`` and other tags included) is written back as it was."""
+    refs = []
+    for directive in listed.value:
+        for kind, body in _entries(directive).items():
+            fields = _entries(body) if kind in _FILE_KEYS else {}
+            file = fields.get("file")
+            if not isinstance(file, yaml.ScalarNode):
+                continue
+            name, scope, pose = fields.get("name"), fields.get("model_namespace"), fields.get(
+                "default_free_body_pose")
+            refs.append(_FileRef(
+                kind, file.value, _at(path, file), (),
+                functools.partial(setattr, file, "value"),
+                name.value if isinstance(name, yaml.ScalarNode) else "",
+                _at(path, name) if name is not None else _at(path, file),
+                _at(path, pose) if pose is not None else None,
+                scope.value if isinstance(scope, yaml.ScalarNode) else None))
+    return refs
 
 
 def read_directives(loaded: LoadedTask) -> DirectiveSource:
@@ -79,23 +145,23 @@ def read_directives(loaded: LoadedTask) -> DirectiveSource:
     """
     walker = _Walker(loaded)
     named = loaded.task.scene.directives
-    prefix: KeyPath = ("scene", "directives")
+    text = ""
     if isinstance(named, str):
-        directives: list[Any] = []
         try:
-            path, root = walker.resolve_in_task(named, prefix, "directives file")
-            directives = walker.file(path, root, namespace="", chain=())
+            path, root = walker.in_task(named, ("scene", "directives"),
+                                        loaded.locate(("scene", "directives")),
+                                        "directives file")
+            text = walker.file(path, root, namespace="", chain=())
         except SpecError as error:
             walker.issues.extend(error.issues)
     else:
-        document = _Document(list(named), lambda key: loaded.locate((*prefix, *key)),
-                             lambda name, key, what: walker.resolve_in_task(
-                                 name, (*prefix, *key), what))
-        directives = walker.rewrite(document, namespace="", chain=())
+        directives = copy.deepcopy(list(named))
+        walker.rewrite(_inline_refs(directives, loaded), walker.in_task, namespace="",
+                       chain=())
+        text = yaml.safe_dump({"directives": directives})
     if walker.issues:
         raise SpecError(issues=walker.issues)
-    return DirectiveSource(yaml.safe_dump({"directives": directives}), walker.added_at,
-                           walker.pose_at)
+    return DirectiveSource(text, walker.added_at, walker.pose_at)
 
 
 class _Walker:
@@ -109,11 +175,12 @@ class _Walker:
 
     # -- names ------------------------------------------------------------------------------
 
-    def resolve_in_task(self, name: str, key_path: KeyPath, what: str) -> tuple[Path, Path]:
+    def in_task(self, name: str, key_path: KeyPath, location: Location | None,
+                what: str) -> tuple[Path, Path]:
         """A file named in the task itself, and the folder its own names must stay in."""
         loaded = self.loaded
         if is_package_uri(name):
-            return self._in_package(name, loaded.locate(key_path), key_path, what)
+            return self._in_package(name, location, key_path, what)
         relative = name[len("file://"):] if name.startswith("file://") else name
         path = loaded.resolve(relative, key_path=key_path, what=what)
         inside = [r for r in loaded.package_roots if path.is_relative_to(r)]
@@ -127,18 +194,15 @@ class _Walker:
         assert folder is not None  # resolve() raised otherwise
         return path, folder
 
-    def _resolver(self, file: Path, root: Path, locate: Callable[[KeyPath], Location | None]
-                  ) -> Callable[[str, KeyPath, str], tuple[Path, Path]]:
+    def _beside(self, file: Path, root: Path) -> Resolver:
         """How names written in a directives file resolve: beside it, inside ``root``."""
-        loaded = self.loaded
-
-        def resolve(name: str, key_path: KeyPath, what: str) -> tuple[Path, Path]:
-            location = locate(key_path)
+        def resolve(name: str, key_path: KeyPath, location: Location | None,
+                    what: str) -> tuple[Path, Path]:
             if is_package_uri(name):
                 return self._in_package(name, location, key_path, what)
             relative = name[len("file://"):] if name.startswith("file://") else name
             path = resolve_named(relative, base_dir=file.parent, root=root,
-                                 allow_outside=loaded.allow_outside, what=what,
+                                 allow_outside=self.loaded.allow_outside, what=what,
                                  location=location, key_path=key_path)
             return path, root
 
@@ -146,70 +210,56 @@ class _Walker:
 
     # -- documents --------------------------------------------------------------------------
 
-    def file(self, path: Path, root: Path, *, namespace: str,
-             chain: tuple[Path, ...]) -> list[Any]:
-        """The directives of a ``.dmd.yaml`` file, rewritten (its nested files followed)."""
-        data, values, _keys = parse_yaml(path.read_text(encoding="utf-8"), str(path))
-
-        def locate(key_path: Sequence[str | int]) -> Location | None:
-            full = ("directives", *key_path)
-            for end in range(len(full), -1, -1):
-                if full[:end] in values:
-                    return values[full[:end]]
-            return Location(str(path))
-
-        listed = data.get("directives") if isinstance(data, dict) else None
-        if not isinstance(listed, list):
+    def file(self, path: Path, root: Path, *, namespace: str, chain: tuple[Path, ...]) -> str:
+        """A ``.dmd.yaml`` file as Drake is to read it: its files absolute, its nested files
+        followed; everything else written back as it was."""
+        try:
+            node = yaml.compose(path.read_text(encoding="utf-8"), Loader=yaml.SafeLoader)
+        except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
+            raise SpecError.single("not_a_directives_file", f"{path} cannot be read as YAML: "
+                                   f"{' '.join(str(exc).split())}", Location(str(path))) from exc
+        listed = _entries(node).get("directives") if node is not None else None
+        if not isinstance(listed, yaml.SequenceNode):
             raise SpecError.single(
                 "not_a_directives_file",
                 f"{path} is not a Drake model directives file: it needs a top-level "
                 "'directives:' list (add_model, add_weld, add_frame, add_directives, ...)",
                 Location(str(path), 1, 1))
-        document = _Document(listed, locate, self._resolver(path, root, locate))
-        return self.rewrite(document, namespace=namespace, chain=(*chain, path))
+        self.rewrite(_node_refs(path, listed), self._beside(path, root), namespace=namespace,
+                     chain=(*chain, path))
+        return str(yaml.serialize(node, Dumper=yaml.SafeDumper))
 
-    def rewrite(self, document: _Document, *, namespace: str,
-                chain: tuple[Path, ...]) -> list[Any]:
-        """A copy of a list of directives whose files are absolute ``file://`` names."""
-        directives = copy.deepcopy(document.directives)
-        for i, directive in enumerate(directives):
-            for kind in _FILE_KEYS:
-                body = directive.get(kind) if isinstance(directive, dict) else None
-                if not isinstance(body, dict) or not isinstance(body.get("file"), str):
-                    continue
-                key_path: KeyPath = (i, kind, "file")
-                try:
-                    target = self._target(document, body, key_path, namespace, chain)
-                except SpecError as error:
-                    self.issues.extend(error.issues)
-                    continue
-                body["file"] = f"file://{target}"
-        return directives
+    def rewrite(self, refs: list[_FileRef], resolve: Resolver, *, namespace: str,
+                chain: tuple[Path, ...]) -> None:
+        """Point every file name of a list of directives at an absolute ``file://`` name."""
+        for ref in refs:
+            try:
+                target = self._target(ref, resolve, namespace, chain)
+            except SpecError as error:
+                self.issues.extend(error.issues)
+                continue
+            ref.replace(f"file://{target}")
 
-    def _target(self, document: _Document, body: dict[str, Any], key_path: KeyPath,
-                namespace: str, chain: tuple[Path, ...]) -> Path:
+    def _target(self, ref: _FileRef, resolve: Resolver, namespace: str,
+                chain: tuple[Path, ...]) -> Path:
         """The file Drake is to read for one ``add_model`` or ``add_directives``."""
-        i, kind = key_path[0], key_path[1]
-        what = "directive model file" if kind == "add_model" else "nested directives file"
-        path, root = document.resolve(body["file"], key_path, what)
-        location = document.locate(key_path)
-        if kind == "add_model":
-            instance = f"{namespace}{body.get('name', '')}"
-            added_at = document.locate((i, kind, "name")) or location
-            pose_at = document.locate((i, kind, "default_free_body_pose"))
-            if added_at is not None:
-                self.added_at[instance] = added_at
-            if pose_at is not None and "default_free_body_pose" in body:
-                self.pose_at[instance] = pose_at
-            return self._model(path, root, location, key_path)
+        what = "directive model file" if ref.kind == "add_model" else "nested directives file"
+        path, root = resolve(ref.name, ref.key_path, ref.location, what)
+        if ref.kind == "add_model":
+            instance = f"{namespace}{ref.instance}"
+            where = ref.instance_at or ref.location
+            if where is not None:
+                self.added_at[instance] = where
+            if ref.pose_at is not None:
+                self.pose_at[instance] = ref.pose_at
+            return self._model(path, root, ref.location, ref.key_path)
         if path in chain:
             cycle = " -> ".join(p.name for p in (*chain[chain.index(path):], path))
             raise SpecError.single("directives_cycle", f"add_directives includes itself: "
-                                   f"{cycle}; remove one of the includes", location, key_path)
-        scope = body.get("model_namespace")
-        nested = self.file(path, root, namespace=f"{namespace}{scope}::" if scope else namespace,
-                           chain=chain)
-        return _cached_copy(path, nested)
+                                   f"{cycle}; remove one of the includes", ref.location,
+                                   ref.key_path)
+        scope = f"{namespace}{ref.namespace}::" if ref.namespace else namespace
+        return _cached_copy(path, self.file(path, root, namespace=scope, chain=chain))
 
     def _model(self, model: Path, root: Path, location: Location | None,
                key_path: KeyPath) -> Path:
@@ -224,9 +274,9 @@ class _Walker:
         return model_with_drake_meshes(model, resolve, location=location)
 
 
-def _cached_copy(source: Path, directives: list[Any]) -> Path:
+def _cached_copy(source: Path, rewritten: str) -> Path:
     """A rewritten nested directives file in the cache, named by its content."""
-    text = yaml.safe_dump({"directives": directives}).encode()
+    text = rewritten.encode()
     digest = hashlib.sha256(str(source).encode() + text).hexdigest()[:32]
     target = cache_dir() / "directives" / digest / source.name
     if not target.is_file():

@@ -204,7 +204,45 @@ def _add_directives(plant: MultibodyPlant, parser: Parser,
         raise SceneError(f"scene.directives: Drake rejected the model directives: {exc}",
                          code="directives_rejected",
                          location=loaded.locate(("scene", "directives"))) from exc
+    _float_in_world(plant, parser, before, source.text)
     return directive_bodies(plant, before, loaded, source)
+
+
+_FLOATING_JOINTS = ("quaternion_floating", "rpy_floating")
+
+
+def _float_in_world(plant: MultibodyPlant, parser: Parser, before: set[ModelInstanceIndex],
+                    text: str) -> None:
+    """Free bodies whose ``default_free_body_pose`` has a ``base_frame`` float in the world.
+
+    Drake gives such a body a floating joint on the base frame's body, so its positions
+    would be relative to that body; every object of a world state is a pose in the world, set
+    and read as a floating base body's. The joint is replaced by the world's, and the body
+    starts where Drake puts it (read off a finalised copy of the same directives).
+    """
+    world = plant.world_body().index()
+    joints = [plant.get_joint(j) for i in range(plant.num_model_instances())
+              if ModelInstanceIndex(i) not in before
+              for j in plant.GetJointIndices(ModelInstanceIndex(i))
+              if plant.get_joint(j).type_name() in _FLOATING_JOINTS
+              and plant.get_joint(j).parent_body().index() != world]
+    if not joints:
+        return
+    scratch = MultibodyPlant(0.0)
+    scratch_parser = Parser(scratch)
+    scratch_parser.package_map().AddMap(parser.package_map())
+    with quiet_drake():
+        ProcessModelDirectives(LoadModelDirectivesFromString(text), scratch, scratch_parser)
+    scratch.Finalize()
+    context = scratch.CreateDefaultContext()
+    for joint in joints:
+        body = joint.child_body()
+        instance = scratch.GetModelInstanceByName(plant.GetModelInstanceName(
+            body.model_instance()))
+        X_WB = scratch.EvalBodyPoseInWorld(context, scratch.GetBodyByName(body.name(),
+                                                                          instance))
+        plant.RemoveJoint(joint)
+        plant.SetDefaultFloatingBaseBodyPose(body, X_WB)
 
 
 def _place(plant: MultibodyPlant, robot: RobotModel, robot_instance: ModelInstanceIndex,

@@ -37,7 +37,7 @@ from mosaic_spec.scene._robot_geometry import jaw_geometry, reach_of
 from mosaic_spec.scene.meshes import model_with_drake_meshes
 from mosaic_spec.scene.robots import JawGeometry, Mimic, RobotModel
 from mosaic_spec.spec._names import listing
-from mosaic_spec.spec._packages import is_package_uri
+from mosaic_spec.spec._packages import PackageMap, resolve_in_model
 from mosaic_spec.spec.robot_description import AXES, RobotDescription
 from mosaic_spec.spec.robots import LoadedRobot, load_robot_file, robot_file
 
@@ -89,21 +89,16 @@ def quiet_drake() -> Iterator[None]:
 
 @functools.lru_cache(maxsize=16)
 def _drake_model(model_file: Path, mtime: float, packages: tuple[tuple[str, Path], ...],
-                 location: Location | None) -> Path:
-    folders = dict(packages)
+                 location: Location | None, root: Path, allow_outside: bool) -> Path:
+    """The robot's model file, or a copy whose meshes Drake reads. A mesh name stays in its
+    package, or (relative) in the package that holds the model, else in ``root``."""
+    package_map = PackageMap(dict(packages))
+    holding = [f for _, f in packages if model_file.is_relative_to(f)]
+    confining = max(holding, key=lambda f: len(f.parts)) if holding else root
 
     def resolve(raw: str) -> Path:
-        if is_package_uri(raw):
-            name, _, inner = raw[len("package://"):].partition("/")
-            if name not in folders:
-                raise SceneError(f"{model_file}: mesh '{raw}' refers to unknown package "
-                                 f"'{name}'; declared packages: {listing(folders)}. Declare "
-                                 "it under packages:", code="unknown_package",
-                                 location=location)
-            return (folders[name] / inner).resolve()
-        if raw.startswith("file://"):
-            raw = raw[len("file://"):]
-        return (model_file.parent / raw).resolve()
+        return resolve_in_model(raw, model=model_file, packages=package_map, root=confining,
+                                allow_outside=allow_outside, location=location)
 
     return model_with_drake_meshes(model_file, resolve, location=location)
 
@@ -114,7 +109,7 @@ def _parse(plant: MultibodyPlant, parser: Parser, robot: LoadedRobot) -> ModelIn
         if not parser.package_map().Contains(name):
             parser.package_map().Add(name, folder)
     model = _drake_model(robot.model_file, robot.model_file.stat().st_mtime, packages,
-                         robot.model_location)
+                         robot.model_location, robot.root, robot.allow_outside)
     try:
         with quiet_drake():
             instances = parser.AddModels(str(model))

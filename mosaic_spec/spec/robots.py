@@ -35,7 +35,7 @@ from mosaic_spec.errors import Issue, Location, PluginError, SpecError
 from mosaic_spec.registry import Registry
 from mosaic_spec.spec._names import listing
 from mosaic_spec.spec._packages import PackageMap, is_package_uri, package_folders
-from mosaic_spec.spec._paths import resolve_named
+from mosaic_spec.spec._paths import PKG_SCHEME, distribution_root, is_pkg_reference, resolve_named
 from mosaic_spec.spec._validation import issues_from_validation
 from mosaic_spec.spec._yaml import KeyPath, parse_yaml
 from mosaic_spec.spec.models import SkillLibrary, Task
@@ -131,7 +131,8 @@ class LoadedRobot:
         model_file: The model file, resolved (``scene.robot.file`` when given).
         model_location: Where the model file is named.
         root: The folder relative names in the model may not leave (the description's
-            package, the library root, or the shipped models folder).
+            package or distribution, the library root, or the shipped models folder).
+        allow_outside: Whether they may leave it all the same (``--allow-outside``).
     """
 
     description: RobotDescription
@@ -141,6 +142,7 @@ class LoadedRobot:
     model_file: Path
     model_location: Location | None
     root: Path
+    allow_outside: bool = False
 
     def locate(self, key_path: KeyPath) -> Location | None:
         """Where a key of the description is written (``("arm_joints", 2)``)."""
@@ -208,7 +210,10 @@ def resolve_robot(task: Task, *, source: Path, root: Path, allow_outside: bool,
                                      root=root, allow_outside=allow_outside,
                                      what="robot description", location=locate(key),
                                      key_path=key, packages=task_packages)
-                file_root = root
+                # A description reached through pkg: names its files inside its distribution.
+                file_root = (distribution_root(spec.description[len(PKG_SCHEME):]
+                                               .partition("/")[0])
+                             if is_pkg_reference(spec.description) else root)
             else:
                 path = robot_file(spec.model or DEFAULT_ROBOT, where_model)
                 file_root = path.parent
@@ -225,7 +230,7 @@ def resolve_robot(task: Task, *, source: Path, root: Path, allow_outside: bool,
         except SpecError as error:
             return task, None, list(error.issues)
         loaded = LoadedRobot(loaded.description, loaded.source, loaded.locate_in_source,
-                             loaded.packages, model, locate(key), root)
+                             loaded.packages, model, locate(key), root, allow_outside)
     description = loaded.description
     update: dict[str, object] = {"description": description}
     if not spec.home_deg:
@@ -256,7 +261,8 @@ def _from_inline(description: RobotDescription, source: Path, root: Path, locate
     model = _resolve_name(description.file, base_dir=_dir_of(where, source), root=root,
                           allow_outside=allow_outside, what="robot model file", location=where,
                           key_path=(*prefix, "file"), packages=packages)
-    return LoadedRobot(description, source, locate_in, packages, model, where, root)
+    return LoadedRobot(description, source, locate_in, packages, model, where, root,
+                       allow_outside)
 
 
 def _from_file(path: Path, root: Path, allow_outside: bool, task_packages: PackageMap,
@@ -285,7 +291,8 @@ def _from_file(path: Path, root: Path, allow_outside: bool, task_packages: Packa
     model = _resolve_name(description.file, base_dir=path.parent, root=own_root,
                           allow_outside=allow_outside, what="robot model file", location=where,
                           key_path=("file",), packages=packages)
-    return LoadedRobot(description, path, locate_in, packages, model, where, own_root)
+    return LoadedRobot(description, path, locate_in, packages, model, where, own_root,
+                       allow_outside)
 
 
 def resolve_task_robot(task: Task, *, source: Path, root: Path, allow_outside: bool,

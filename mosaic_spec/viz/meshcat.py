@@ -8,11 +8,11 @@ from collections.abc import Sequence
 import numpy as np
 from pydrake.geometry import Meshcat
 
-from mosaic_spec.scene.compiler import compile_scene
+from mosaic_spec.scene.compiler import CompiledScene, compile_scene
 from mosaic_spec.spec.loader import LoadedTask
 from mosaic_spec.state import WorldState
 
-__all__ = ["animate_states_html", "render_start_html"]
+__all__ = ["animate_states_html", "frame_the_task", "render_start_html"]
 
 _log = logging.getLogger(__name__)
 
@@ -24,10 +24,38 @@ def _meshcat() -> Meshcat:
     return Meshcat()
 
 
+# The first view looks down on the task at about 35 degrees from the +x/-y side, from far
+# enough that the whole workspace fits: Meshcat's default camera sat low and far off.
+_VIEW_DIRECTION = np.array([1.0, -1.0, 1.0])
+_VIEW_DISTANCE_PER_EXTENT = 1.3
+_MIN_VIEW_DISTANCE_M = 1.0
+
+
+def frame_the_task(meshcat: Meshcat, scene: CompiledScene) -> None:
+    """Point Meshcat's camera at the task's fixtures and objects, from above at an angle.
+
+    The target is the centre of the box that holds every fixture's top face and every
+    object's start position; the camera stands along ``_VIEW_DIRECTION`` from it, farther
+    the larger that box is.
+    """
+    geometry = scene.geometry
+    points = [np.array([*xy, face.z]) for face in geometry.top_faces.values()
+              for xy in (face.lo, face.hi)]
+    points += [np.asarray(X[:3]) for X in geometry.X_WO_start.values()]
+    if not points:
+        return
+    lo, hi = np.min(points, axis=0), np.max(points, axis=0)
+    target = 0.5 * (lo + hi)
+    distance = max(_MIN_VIEW_DISTANCE_M, _VIEW_DISTANCE_PER_EXTENT * float(np.max(hi - lo)))
+    direction = _VIEW_DIRECTION / np.linalg.norm(_VIEW_DIRECTION)
+    meshcat.SetCameraPose(target + distance * direction, target)
+
+
 def render_start_html(loaded: LoadedTask) -> str:
     """A self-contained HTML page showing the task's start scene."""
     meshcat = _meshcat()
     scene = compile_scene(loaded, meshcat=meshcat)
+    frame_the_task(meshcat, scene)
     context = scene.create_context()
     scene.diagram.ForcedPublish(context)
     return str(meshcat.StaticHtml())
@@ -45,6 +73,7 @@ def animate_states_html(loaded: LoadedTask, times: Sequence[float] | np.ndarray,
     """
     meshcat = _meshcat()
     scene = compile_scene(loaded, meshcat=meshcat)
+    frame_the_task(meshcat, scene)
     context = scene.create_context()
     visualizer = scene.visualizer
     assert visualizer is not None
