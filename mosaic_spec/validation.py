@@ -163,11 +163,7 @@ def validate_task(loaded: LoadedTask, *, scene_checks: bool = True,
     """
     timings = timings if timings is not None else {}
     if not scene_checks:
-        try:
-            geometry = TaskGeometry.from_task(loaded.task)
-        except SpecError as exc:
-            return _located(loaded, exc.issues)
-        return _spec_issues(loaded, geometry, load_checkpoints=False)
+        return _spec_only_issues(loaded)
     from mosaic_spec.scene.compiler import compile_scene
 
     t0 = time.perf_counter()
@@ -211,13 +207,44 @@ def compiled_task_issues(scene: CompiledScene, *,
     return spec_issues + _located(loaded, issues)
 
 
-def _spec_issues(loaded: LoadedTask, geometry: TaskGeometry, *,
-                 load_checkpoints: bool) -> list[Issue]:
-    """The goal, the skills, the planner, plug-ins and checkpoints, against a geometry."""
+# Names of scene things, and what skills resolve from them (the fixture under an object):
+# without compiling, a task's directives may add any of them.
+_SCENE_NAME_CODES = frozenset({"unknown_object", "unknown_fixture", "unknown_region",
+                               "unresolved_param"})
+
+
+def _spec_only_issues(loaded: LoadedTask) -> list[Issue]:
+    """What ``--no-scene`` checks. The bodies a task's directives add are known only once
+    Drake has read them, so with directives a name the spec lacks (a region on the
+    directives' table, a goal about their crate) is left to the full check."""
+    task = loaded.task
+    from_directives = bool(task.scene.directives)
+    if from_directives:
+        regions = {name: region for name, region in task.scene.regions.items()
+                   if getattr(region, "on", None) in (None, *task.scene.fixtures)}
+        task = task.model_copy(update={"scene": task.scene.model_copy(
+            update={"regions": regions})})
+    try:
+        geometry = TaskGeometry.from_task(task)
+    except SpecError as exc:
+        return _located(loaded, exc.issues)
+    unknowable = _SCENE_NAME_CODES if from_directives else frozenset()
+    issues = _spec_issues(loaded, geometry, load_checkpoints=False, unknowable=unknowable)
+    return [i for i in issues if i.code not in unknowable]
+
+
+def _spec_issues(loaded: LoadedTask, geometry: TaskGeometry, *, load_checkpoints: bool,
+                 unknowable: frozenset[str] = frozenset()) -> list[Issue]:
+    """The goal, the skills, the planner, plug-ins and checkpoints, against a geometry.
+
+    A goal that does not compile is the only issue reported (what the skills resolve from
+    it would fail in its wake), unless its issues are all of the ``unknowable`` codes.
+    """
     try:
         compile_condition(loaded.task.goal, geometry)
     except SpecError as exc:
-        return _located(loaded, exc.issues)
+        if any(i.code not in unknowable for i in exc.issues):
+            return _located(loaded, exc.issues)
     issues = validate_skills(loaded) + validate_skill_params(loaded, geometry)
     issues += validate_planner(loaded)
     issues += validate_plugins_and_checkpoints(loaded, load=load_checkpoints)

@@ -163,3 +163,12 @@ def test_package_drake_is_the_wheels_share_folder_and_stays_inside_it():
     with pytest.raises(MosaicError, match="outside"):
         PackageMap().resolve("package://drake/../../../etc/passwd", what="model",
                              location=None)
+
+
+def test_without_the_scene_names_the_directives_may_add_are_left_to_the_full_check():
+    for name in ("drake_table.yaml", "drake_table_file.yaml"):
+        report = validate_file(DATA / name, scene_checks=False)
+        assert report.ok, [str(i) for i in report.issues]
+    misspelt = validate_file(REPO / "tests/scene/broken/skill_object_misspelt.yaml",
+                             scene_checks=False)
+    assert [i.code for i in misspelt.issues] == ["unknown_object"]  # no directives there
