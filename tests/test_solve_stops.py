@@ -111,3 +111,12 @@ def test_a_raising_skill_stops_the_solve_and_names_itself(tmp_path, skill_type, 
     assert not data["solved"] and data["stats"]["evaluations"] == repeats
     assert data["error"]["skill"] == "broken" and data["error"]["repeats"] == max(repeats, 1)
     assert "Traceback (most recent call last)" in data["error"]["traceback"]
+
+
+def test_skills_bench_names_a_skill_that_raises_and_prints_no_traceback(tmp_path,
+                                                                        crashing_skills):
+    result = runner.invoke(app, ["skills", "bench", str(_task(tmp_path, "test_samples_key_error")),
+                                 "--samples", "2", "--allow-outside"])
+    assert result.exit_code == 1, result.output
+    assert "skill 'broken' raised KeyError in sample_theta" in result.output
+    assert "Traceback" not in result.output

@@ -13,12 +13,13 @@ from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from functools import partial
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
+from mosaic_spec.errors import MosaicError, PluginError
 from mosaic_spec.runtime.task import CompiledTask, TaskRef, check_task, open_task
-from mosaic_spec.skills.base import Connector, Generator, SkillResult, Target
+from mosaic_spec.skills.base import Connector, Generator, SkillCrash, SkillResult, Target
 from mosaic_spec.state import WorldState
 
 __all__ = ["SkillBenchRow", "bench_skills", "bench_task_skills"]
@@ -83,7 +84,7 @@ def bench_skills(task: CompiledTask, samples: int, seed: int = 0,
 
     def call(name: str, role: str, fn: Callable[[], SkillResult]) -> SkillResult:
         t0 = time.perf_counter()
-        result = fn()
+        result = _named_crash(name, role, fn)
         row = rows.setdefault((name, role), SkillBenchRow(name, role))
         row.add(result, time.perf_counter() - t0)
         if on_call is not None:
@@ -94,7 +95,7 @@ def bench_skills(task: CompiledTask, samples: int, seed: int = 0,
         if not (isinstance(skill, Generator) and skill.is_generator):
             continue
         for _ in range(samples):
-            theta = skill.sample_theta(rng)
+            theta = _named_crash(name, "sample_theta", partial(skill.sample_theta, rng))
             result = call(name, "generator", partial(skill.generate, None, theta, rng))
             if result.ok and result.end is not None:
                 starts.append(result.start)
@@ -103,14 +104,31 @@ def bench_skills(task: CompiledTask, samples: int, seed: int = 0,
     for name, skill in task.skills.items():
         if not (isinstance(skill, Connector) and skill.is_connector):
             continue
-        pairs = [(s, t) for s in ends for t in targets if skill.precheck(s, t) is None]
+        pairs = [(s, t) for s in ends for t in targets
+                 if _named_crash(name, "precheck", partial(skill.precheck, s, t)) is None]
         if not pairs:
             continue
         for _ in range(samples):
             source, target = pairs[int(rng.integers(len(pairs)))]
-            theta = skill.sample_theta(rng)
+            theta = _named_crash(name, "sample_theta", partial(skill.sample_theta, rng))
             call(name, "connector", partial(skill.connect, source, target, theta, rng))
     return list(rows.values())
+
+
+R = TypeVar("R")
+
+
+def _named_crash(skill: str, during: str, fn: Callable[[], R]) -> R:
+    """``fn()``; an exception it raises becomes one line naming the skill (the bench stops:
+    every later call would be measured on a bug)."""
+    try:
+        return fn()
+    except (MosaicError, KeyboardInterrupt):
+        raise
+    except Exception as exc:
+        crash = SkillCrash.of(exc)
+        raise PluginError(f"skill '{skill}' raised {crash.error_type} in {during}: "
+                          f"{crash.message} (at {crash.where})", code="skill_crashed") from exc
 
 
 def bench_task_skills(ref: TaskRef, samples: int, seed: int = 0, *,

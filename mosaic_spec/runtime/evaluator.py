@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import logging
 import time
-import traceback
 from collections import Counter, deque
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -22,7 +21,6 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-from mosaic_spec.errors import MosaicError
 from mosaic_spec.planners.base import PlannerSkill, PlanStep, SkillCall, SolveStopped
 from mosaic_spec.planners.stats import Stats
 from mosaic_spec.reasons import Reason
@@ -66,15 +64,8 @@ def run_call(ref: TaskRef, call: SkillCall) -> SkillResult:
     except Exception as exc:  # a bug must come back as data, so that its solve can report it
         result = SkillResult.failure(call.skill, Reason.INTERNAL,
                                      f"{type(exc).__name__}: {exc}", start, call.theta)
-        result.crash = _crash_of(exc)
+        result.crash = SkillCrash.of(exc)
         return result
-
-
-def _crash_of(exc: Exception) -> SkillCrash:
-    frames = traceback.extract_tb(exc.__traceback__)
-    where = f"{frames[-1].filename}:{frames[-1].lineno}" if frames else "?"
-    return SkillCrash(type(exc).__name__, str(exc), where,
-                      "".join(traceback.format_exception(exc)), isinstance(exc, MosaicError))
 
 
 def verify_steps(task: CompiledTask, steps: Sequence[PlanStep]) -> Verification:
@@ -243,7 +234,7 @@ class _GuardedSkill:
         except (KeyboardInterrupt, SolveStopped):
             raise
         except Exception as exc:  # a bug in a skill: the solve stops and says whose
-            crash = _crash_of(exc)
+            crash = SkillCrash.of(exc)
             _log_crash(self.name, crash, during)
             raise _stopped(self.name, crash, self._params, 1, during) from exc
 

@@ -13,7 +13,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from mosaic_spec.errors import Issue, PluginError, SpecError
+from mosaic_spec.errors import Issue, MosaicError, PluginError, SpecError
 from mosaic_spec.spec.compile_conditions import CompiledCondition, compile_condition
 from mosaic_spec.spec.loader import LoadedTask, load_task
 from mosaic_spec.state import WorldState
@@ -85,6 +85,7 @@ def build_skills(loaded: LoadedTask, context: SkillContext) -> dict[str, Skill]:
     from pydantic import ValidationError
 
     from mosaic_spec.registry import SKILLS
+    from mosaic_spec.skills.base import SkillCrash
 
     skills: dict[str, Skill] = {}
     for name, spec in loaded.task.library().skills.items():
@@ -102,7 +103,16 @@ def build_skills(loaded: LoadedTask, context: SkillContext) -> dict[str, Skill]:
         if not roles:
             raise PluginError(f"skill '{name}' ({spec.type}) supports none of the roles "
                               f"{spec.roles}")
-        skills[name] = cls(name, context, params, roles)
+        try:
+            skills[name] = cls(name, context, params, roles)
+        except MosaicError:
+            raise
+        except Exception as exc:  # a bug in the skill: name it, not a traceback
+            crash = SkillCrash.of(exc)
+            raise PluginError(f"skill '{name}' ({spec.type}) raised {crash.error_type} when "
+                              f"it was built: {crash.message} (at {crash.where}; params "
+                              f"{dict(spec.params)})", code="skill_crashed",
+                              location=loaded.locate(("skills", "skills", name))) from exc
     return skills
 
 

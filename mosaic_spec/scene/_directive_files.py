@@ -34,7 +34,7 @@ from mosaic_spec.errors import Issue, Location, SpecError
 from mosaic_spec.scene.meshes import cache_dir, model_with_drake_meshes, write_atomically
 from mosaic_spec.spec._packages import PACKAGE_SCHEME, is_package_uri, resolve_in_model
 from mosaic_spec.spec._paths import resolve_named
-from mosaic_spec.spec._yaml import KeyPath
+from mosaic_spec.spec._yaml import KeyPath, TaggedMapping
 from mosaic_spec.spec.loader import LoadedTask
 
 __all__ = ["DirectiveSource", "read_directives"]
@@ -95,6 +95,17 @@ def _inline_refs(directives: list[Any], loaded: LoadedTask) -> list[_FileRef]:
                 if "default_free_body_pose" in body else None,
                 body.get("model_namespace")))
     return refs
+
+
+class _Dumper(yaml.SafeDumper):
+    """Writes a task's inline directives for Drake: a ``TaggedMapping`` with its tag."""
+
+
+def _represent_tagged(dumper: yaml.SafeDumper, value: TaggedMapping) -> yaml.Node:
+    return dumper.represent_mapping(value.tag, dict(value))
+
+
+_Dumper.add_representer(TaggedMapping, _represent_tagged)
 
 
 def _set_file(body: dict[str, Any], value: str) -> None:
@@ -158,7 +169,7 @@ def read_directives(loaded: LoadedTask) -> DirectiveSource:
         directives = copy.deepcopy(list(named))
         walker.rewrite(_inline_refs(directives, loaded), walker.in_task, namespace="",
                        chain=())
-        text = yaml.safe_dump({"directives": directives})
+        text = yaml.dump({"directives": directives}, Dumper=_Dumper)
     if walker.issues:
         raise SpecError(issues=walker.issues)
     return DirectiveSource(text, walker.added_at, walker.pose_at)

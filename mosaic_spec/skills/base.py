@@ -13,6 +13,7 @@ their object poses and grasp agree (docs/architecture.md).
 from __future__ import annotations
 
 import abc
+import traceback
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, ClassVar, Generic, Literal, TypeVar
@@ -20,6 +21,7 @@ from typing import TYPE_CHECKING, Any, ClassVar, Generic, Literal, TypeVar
 import numpy as np
 from pydantic import BaseModel, ConfigDict
 
+from mosaic_spec.errors import MosaicError
 from mosaic_spec.reasons import Reason
 from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState
@@ -102,6 +104,14 @@ class SkillCrash:
     where: str
     traceback: str
     mistake: bool = False
+
+    @classmethod
+    def of(cls, exc: BaseException) -> SkillCrash:
+        """The crash an exception describes: where it was raised, and its traceback."""
+        frames = traceback.extract_tb(exc.__traceback__)
+        where = f"{frames[-1].filename}:{frames[-1].lineno}" if frames else "?"
+        return cls(type(exc).__name__, str(exc), where,
+                   "".join(traceback.format_exception(exc)), isinstance(exc, MosaicError))
 
     @property
     def signature(self) -> tuple[str, str]:

@@ -5,6 +5,12 @@ built by :class:`_Builder`, which records where every key and value starts,
 rejects duplicate keys and non-standard tags, and caps the expanded size so
 that an alias bomb fails fast.
 
+One exception to "no tags": below ``scene.directives`` a mapping may carry a local
+tag (``rotation: !Rpy {deg: [0, 0, 90]}``), because Drake's directives spell
+their variants that way. Such a mapping is a :class:`TaggedMapping`, which
+keeps the tag for the directives written out for Drake; it is data, and
+nothing is constructed from it.
+
 Plain scalars are resolved by the YAML 1.2 core schema, not PyYAML's YAML 1.1
 rules: ``on``, ``yes`` and ``no`` stay strings (``{on: table}`` is a region,
 not ``{True: table}``), ``2e-3`` is a number, and ``2024-01-01`` is a string.
@@ -24,6 +30,29 @@ from mosaic_spec.errors import Issue, Location, SpecError
 
 KeyPath = tuple[str | int, ...]
 """A path of mapping keys and sequence indices from the document root."""
+
+_TAGS_ALLOWED_BELOW: KeyPath = ("scene", "directives")
+"""Where a mapping may carry a local tag: Drake's own ``!Rpy``, ``!AngleAxis``, ..."""
+
+
+class TaggedMapping(dict[str, Any]):
+    """A mapping that the YAML gave a local tag (``!Rpy``), which it keeps for Drake.
+
+    Attributes:
+        tag: The tag as written, e.g. ``!Rpy``.
+    """
+
+    def __init__(self, tag: str, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        self.tag = tag
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> TaggedMapping:
+        import copy
+
+        return TaggedMapping(self.tag, {k: copy.deepcopy(v, memo) for k, v in self.items()})
+
+    def __reduce__(self) -> Any:
+        return (TaggedMapping, (self.tag, dict(self)))
 
 MAX_VALUES = 100_000
 """Most values one document may expand to; the largest shipped task has a few hundred."""
@@ -174,10 +203,12 @@ class _Builder:
                 items = enumerate(node.value)
                 return [self.build(item, (*path, i), depth + 1) for i, item in items]
             if isinstance(node, MappingNode):
-                if node.tag != _MAP:
-                    self._forbidden(node, path)
-                    return None
                 result: dict[str, Any] = {}
+                if node.tag != _MAP:
+                    if not _drake_tag(node.tag, path):
+                        self._forbidden(node, path)
+                        return None
+                    result = TaggedMapping(node.tag)
                 self._fill(node, path, depth, result)
                 return result
         finally:
@@ -319,6 +350,12 @@ class _Builder:
                     self._fill(source, path, depth, result)
                 finally:
                     self._active.discard(id(source))
+
+
+def _drake_tag(tag: str, path: KeyPath) -> bool:
+    """Whether a mapping's tag is a local one (``!Rpy``) in a place Drake reads."""
+    local = tag.startswith("!") and not tag.startswith("!!") and tag[1:].isidentifier()
+    return local and path[:len(_TAGS_ALLOWED_BELOW)] == _TAGS_ALLOWED_BELOW
 
 
 def dotted(path: KeyPath, root: str = "the document") -> str:

@@ -172,3 +172,28 @@ def test_without_the_scene_names_the_directives_may_add_are_left_to_the_full_che
     misspelt = validate_file(REPO / "tests/scene/broken/skill_object_misspelt.yaml",
                              scene_checks=False)
     assert [i.code for i in misspelt.issues] == ["unknown_object"]  # no directives there
+
+
+def test_inline_directives_may_carry_drakes_rotation_tags(tmp_path: Path):
+    task = _task(tmp_path, f"""
+    - add_model: {{name: drake_table, file: "{TABLE}"}}
+    - add_weld:
+        parent: world
+        child: drake_table::link
+        X_PC:
+          translation: [0.75, 0.0, -0.0145]
+          rotation: !Rpy {{deg: [0, 0, 90]}}
+    - add_model:
+        name: cube
+        file: {CUBE}
+        default_free_body_pose:
+          base_link:
+            base_frame: drake_table::top_center
+            translation: [0.1, 0.0, 0.03]
+            rotation: !AngleAxis {{angle_deg: 45, axis: [0, 0, 1]}}""")
+    scene = compile_scene(load_task(task))
+    table = scene.geometry.top_faces["drake_table"]  # turned 90 degrees: x and y swap
+    assert table.hi - table.lo == pytest.approx((0.762, 0.7112))
+    cube = scene.loaded.task.scene.objects["cube"]
+    assert np.allclose(cube.pose.xyz, (0.75, 0.1, 0.78))
+    assert _yaw_deg(cube.pose.quaternion_wxyz) == pytest.approx(135.0, abs=1e-6)
