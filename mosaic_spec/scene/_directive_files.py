@@ -32,9 +32,10 @@ import yaml
 
 from mosaic_spec.errors import Issue, Location, SpecError
 from mosaic_spec.scene.meshes import cache_dir, model_with_drake_meshes, write_atomically
+from mosaic_spec.spec._drake_tags import TaggedMapping
 from mosaic_spec.spec._packages import PACKAGE_SCHEME, is_package_uri, resolve_in_model
 from mosaic_spec.spec._paths import resolve_named
-from mosaic_spec.spec._yaml import KeyPath, TaggedMapping
+from mosaic_spec.spec._yaml import KeyPath
 from mosaic_spec.spec.loader import LoadedTask
 
 __all__ = ["DirectiveSource", "read_directives"]

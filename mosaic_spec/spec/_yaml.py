@@ -27,32 +27,10 @@ import yaml
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from mosaic_spec.errors import Issue, Location, SpecError
+from mosaic_spec.spec._drake_tags import TaggedMapping, drake_tag
 
 KeyPath = tuple[str | int, ...]
 """A path of mapping keys and sequence indices from the document root."""
-
-_TAGS_ALLOWED_BELOW: KeyPath = ("scene", "directives")
-"""Where a mapping may carry a local tag: Drake's own ``!Rpy``, ``!AngleAxis``, ..."""
-
-
-class TaggedMapping(dict[str, Any]):
-    """A mapping that the YAML gave a local tag (``!Rpy``), which it keeps for Drake.
-
-    Attributes:
-        tag: The tag as written, e.g. ``!Rpy``.
-    """
-
-    def __init__(self, tag: str, *args: Any, **kwargs: Any) -> None:
-        super().__init__(*args, **kwargs)
-        self.tag = tag
-
-    def __deepcopy__(self, memo: dict[int, Any]) -> TaggedMapping:
-        import copy
-
-        return TaggedMapping(self.tag, {k: copy.deepcopy(v, memo) for k, v in self.items()})
-
-    def __reduce__(self) -> Any:
-        return (TaggedMapping, (self.tag, dict(self)))
 
 MAX_VALUES = 100_000
 """Most values one document may expand to; the largest shipped task has a few hundred."""
@@ -205,7 +183,7 @@ class _Builder:
             if isinstance(node, MappingNode):
                 result: dict[str, Any] = {}
                 if node.tag != _MAP:
-                    if not _drake_tag(node.tag, path):
+                    if not drake_tag(node.tag, path):
                         self._forbidden(node, path)
                         return None
                     result = TaggedMapping(node.tag)
@@ -350,12 +328,6 @@ class _Builder:
                     self._fill(source, path, depth, result)
                 finally:
                     self._active.discard(id(source))
-
-
-def _drake_tag(tag: str, path: KeyPath) -> bool:
-    """Whether a mapping's tag is a local one (``!Rpy``) in a place Drake reads."""
-    local = tag.startswith("!") and not tag.startswith("!!") and tag[1:].isidentifier()
-    return local and path[:len(_TAGS_ALLOWED_BELOW)] == _TAGS_ALLOWED_BELOW
 
 
 def dotted(path: KeyPath, root: str = "the document") -> str:
