@@ -5,6 +5,12 @@ built by :class:`_Builder`, which records where every key and value starts,
 rejects duplicate keys and non-standard tags, and caps the expanded size so
 that an alias bomb fails fast.
 
+One exception to "no tags": below ``scene.directives`` a mapping may carry a local
+tag (``rotation: !Rpy {deg: [0, 0, 90]}``), because Drake's directives spell
+their variants that way. Such a mapping is a :class:`TaggedMapping`, which
+keeps the tag for the directives written out for Drake; it is data, and
+nothing is constructed from it.
+
 Plain scalars are resolved by the YAML 1.2 core schema, not PyYAML's YAML 1.1
 rules: ``on``, ``yes`` and ``no`` stay strings (``{on: table}`` is a region,
 not ``{True: table}``), ``2e-3`` is a number, and ``2024-01-01`` is a string.
@@ -21,6 +27,7 @@ import yaml
 from yaml.nodes import MappingNode, Node, ScalarNode, SequenceNode
 
 from mosaic_spec.errors import Issue, Location, SpecError
+from mosaic_spec.spec._drake_tags import TaggedMapping, drake_tag
 
 KeyPath = tuple[str | int, ...]
 """A path of mapping keys and sequence indices from the document root."""
@@ -174,10 +181,12 @@ class _Builder:
                 items = enumerate(node.value)
                 return [self.build(item, (*path, i), depth + 1) for i, item in items]
             if isinstance(node, MappingNode):
-                if node.tag != _MAP:
-                    self._forbidden(node, path)
-                    return None
                 result: dict[str, Any] = {}
+                if node.tag != _MAP:
+                    if not drake_tag(node.tag, path):
+                        self._forbidden(node, path)
+                        return None
+                    result = TaggedMapping(node.tag)
                 self._fill(node, path, depth, result)
                 return result
         finally:
