@@ -292,9 +292,12 @@ Region = Annotated[
 class PhysicsConfig(_Spec):
     """How skill rollouts are simulated."""
 
-    time_step_s: Annotated[float, Field(gt=0, le=0.01)] = 2e-3
-    """Discrete plant step. 2e-3 lands a pushed plate within 1-2 mm of 1e-3 at half the cost;
-    5e-3 drifts it 1.8 cm sideways (measured; see docs/architecture.md)."""
+    time_step_s: Annotated[float, Field(gt=0, le=0.01)] = 4e-3
+    """Discrete plant step (SAP solver, lagged contact approximation). Chosen by skill success
+    on scenarios (a) and (b), 10 calls per skill and role: at 4e-3 every skill stayed within
+    5 points of its success at 2e-3 for under half the wall time per simulated second; at
+    8e-3 Push as a connector fell from 100 % to 60 % (plates dropped off the edge or missed)
+    and Pick dropped a plate (docs/performance.md, "Choosing the time step")."""
     contact_model: Literal["point", "hydroelastic_with_fallback"] = "point"
     """Drake contact model. Point contact is 10x cheaper here; the jaws carry sphere pads so
     that it still holds a thin plate."""
