@@ -6,13 +6,13 @@ theirs through one entry-point group per registry (``mosaic_spec.skills``,
 object itself, or a module that registers on import::
 
     [project.entry-points."mosaic_spec.skills"]
-    suction_pick = "my_pkg.declarations:SUCTION_PICK"   # a SkillDeclaration: light
-    vacuum = "my_pkg.vacuum:Vacuum"                     # or the Skill class itself
+    suction_pick = "my_pkg.declarations:SUCTION_PICK"   # a SkillDeclaration
 
-A skill is registered as a :class:`SkillDeclaration`: its params model, roles
-and parameter space, and where its implementation lives. Listing skills and
-validating a library read declarations only, so they import neither pydrake nor
-torch; :meth:`Registry.get` imports the implementation when a skill is built.
+A skill type is registered by its :class:`SkillDeclaration` only, built-in or
+not: its params model, roles and parameter space, and where its implementation
+lives. Listing skills and validating a library read declarations only, so they
+import neither pydrake nor torch; :meth:`Registry.get` imports the
+implementation when a skill is built.
 
 Loading never stops at a broken plug-in. Every failure (an import error, a name
 that is already taken, an object of the wrong kind) is kept as a one-line
@@ -40,7 +40,7 @@ from mosaic_spec.errors import Location, PluginError
 
 if TYPE_CHECKING:  # annotations only: the registry imports no skill and no planner
     from mosaic_spec.planners.base import Planner
-    from mosaic_spec.skills.base import Skill
+    from mosaic_spec.sdk import Skill
 
 __all__ = ["PLANNERS", "SKILLS", "Entry", "Registry", "SkillDeclaration", "builtin_origin",
            "plugin_errors", "skill_types"]
@@ -68,6 +68,9 @@ class SkillDeclaration:
         check_checkpoint: ``"module:function"`` that reads one such file and raises
             ``CheckpointError`` when it is not one the skill can load (may import torch).
         checkpoint_help: How to make a good checkpoint, added to "not found" messages.
+        learning: ``"module:attr"`` of the skill's learning pipeline (a
+            ``mosaic_spec.learning.Trainable``), for ``mosaic train`` and ``mosaic eval``;
+            None for a skill that does not learn.
     """
 
     implementation: str
@@ -78,6 +81,7 @@ class SkillDeclaration:
     checkpoints: Callable[[Any], Mapping[str, str]] | None = None
     check_checkpoint: str | None = None
     checkpoint_help: str = ""
+    learning: str | None = None
 
 
 @dataclass
@@ -102,10 +106,6 @@ class Entry(Generic[T, D]):
 
 def _plain(name: str, obj: object) -> tuple[Any, Any, str | None]:
     return obj, obj, None
-
-
-def _reference(obj: Any) -> str:
-    return f"{obj.__module__}:{obj.__qualname__}"
 
 
 def _import(reference: str) -> Any:
@@ -193,17 +193,7 @@ class Registry(Generic[T, D]):
         if existing is None:
             self._entries[name] = Entry(name, origin, declaration, implementation, value)
             return
-        if value is not None and existing.value is None and existing.implementation \
-                == _reference(value):
-            declared = getattr(existing.declaration, "params", None)
-            if declared is not None and getattr(declaration, "params", declared) is not declared:
-                raise PluginError(f"{self.kind} type '{name}': {_reference(value)} uses params "
-                                  f"{declaration.params.__name__}, but {existing.origin} "
-                                  f"declares {declared.__name__}; use the declared model",
-                                  code="bad_plugin")
-            existing.value, existing.implementation = value, None  # its declaration, loaded
-            return
-        if value is not None and existing.value is value:
+        if existing.declaration is declaration:
             return
         raise PluginError(f"{self.kind} type '{name}' is registered twice: by {existing.origin} "
                           f"and by {origin}; the first is kept, so rename the other or "
@@ -314,8 +304,7 @@ class Registry(Generic[T, D]):
                 raise PluginError(f"{self.kind} type '{name}' of {entry.origin}: its "
                                   f"implementation {reference} failed to import: "
                                   f"{_describe_failure(exc)}", code="broken_plugin") from exc
-            if entry.value is None:  # it was not registered by a decorator on import
-                self.add(name, obj, entry.origin)
+            entry.value, entry.implementation = obj, None
         assert entry.value is not None
         return entry.value
 
@@ -337,17 +326,12 @@ class Registry(Generic[T, D]):
 
 
 def _declare_skill(name: str, obj: object) -> tuple[Any, Any, str | None]:
-    """A skill type is a :class:`SkillDeclaration`, or a Skill class that declares itself."""
+    """A skill type is its :class:`SkillDeclaration`, and nothing else."""
     if isinstance(obj, SkillDeclaration):
         return obj, None, obj.implementation
-    params = getattr(obj, "Params", None)
-    roles = getattr(obj, "supported_roles", None)
-    if isinstance(obj, type) and isinstance(params, type) and issubclass(params, BaseModel) \
-            and roles:
-        summary = ((obj.__doc__ or "").strip().splitlines() or [""])[0]
-        return SkillDeclaration(_reference(obj), params, tuple(roles), summary), obj, None
-    raise PluginError(f"skill type '{name}' is {obj!r}, which is neither a SkillDeclaration "
-                      "nor a Skill class with Params and supported_roles",
+    raise PluginError(f"skill type '{name}' is {obj!r}, not a SkillDeclaration; declare it "
+                      "with mosaic_spec.sdk.SkillDeclaration('my_pkg.module:MySkill', "
+                      "MyParams, roles, summary) and point the entry point at that",
                       code="bad_plugin")
 
 

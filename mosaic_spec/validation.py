@@ -18,6 +18,7 @@ from pydantic import ValidationError
 from mosaic_spec.errors import Issue, Location, MosaicError, SpecError
 from mosaic_spec.spec.compile_conditions import compile_condition
 from mosaic_spec.spec.loader import LoadedTask, load_library, load_task
+from mosaic_spec.spec.skill_refs import skill_key_path
 from mosaic_spec.spec.task_geometry import TaskGeometry
 
 __all__ = ["ValidationReport", "collect_task_files", "validate_file", "validate_paths"]
@@ -94,7 +95,7 @@ def validate_skills(loaded: LoadedTask) -> list[Issue]:
     issues = []
     library = loaded.task.library()
     for name, spec in library.skills.items():
-        base = ("skills", "skills", name)
+        base = skill_key_path(name)
         try:  # the declaration, not the class: no Drake for --no-scene
             declared = SKILLS.declaration(spec.type)
         except MosaicError:

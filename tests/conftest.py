@@ -22,7 +22,7 @@ def plate_task():
 def skill_context(plate_task):
     """Scenario (a) compiled into a Drake scene, with the simulation and motion services
     every skill is built with."""
-    from mosaic_spec.skills.base import SkillContext
+    from mosaic_spec.sdk import SkillContext
 
     return SkillContext.for_task(plate_task)
 

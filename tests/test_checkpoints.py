@@ -133,6 +133,6 @@ def test_validate_without_the_scene_checks_that_the_checkpoint_exists(library: P
 
 
 def test_the_shipped_checkpoint_loads():
-    from mosaic_spec.skills.push.policy import check_checkpoint
+    from mosaic_spec.learning.push.policy import check_checkpoint
 
     check_checkpoint(REPO / "mosaic_spec" / "data" / "skills" / "push_policy.pt")

@@ -56,7 +56,9 @@ def mosaic(site: Path, *args: str, cwd: Path = REPO) -> subprocess.CompletedProc
     code = ("import sys\nfrom mosaic_spec.cli import main\nsys.argv = ['mosaic', *sys.argv[1:]]\n"
             "try:\n    main()\nfinally:\n"
             "    print('HEAVY', 'pydrake' in sys.modules, 'torch' in sys.modules, file=sys.stderr)")
-    env = {**os.environ, "PYTHONPATH": str(site), "NO_COLOR": "1", "COLUMNS": "200"}
+    # The checkout under test first, so that an installed mosaic-spec is not the one run.
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(site), str(REPO)]),
+           "NO_COLOR": "1", "COLUMNS": "200"}
     return subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True,
                           env=env, cwd=cwd)
 
@@ -85,30 +87,26 @@ def test_a_broken_plugin_is_named_in_one_line_and_the_builtins_keep_working(tmp_
 
 
 def test_a_plugin_reusing_a_builtin_name_is_rejected_naming_both(tmp_path):
-    site = install_fake(tmp_path, "push-again", {"push": "push_again.skill:Push"}, {"skill": """\
-        from typing import ClassVar
-        from mosaic_spec.skills import Connector, Role, SkillParams
+    site = install_fake(tmp_path, "push-again", {"push": "push_again.skill:PUSH"}, {"skill": """\
+        from mosaic_spec.sdk import SkillDeclaration, SkillParams
 
-        class Push(Connector[SkillParams]):
-            '''Another push.'''
-            Params: ClassVar[type[SkillParams]] = SkillParams
-            supported_roles: ClassVar[tuple[Role, ...]] = ("connector",)
+        PUSH = SkillDeclaration("push_again.impl:Push", SkillParams, ("connector",),
+                                "Another push.")
         """})
     result = mosaic(site, "validate", "--no-scene", str(TASK))
     assert result.returncode == 1
     lines = problem_lines(result.stderr)
     assert len(lines) == 1, result.stderr
     assert "'push' is registered twice" in lines[0]
-    assert "mosaic_spec.skills.push (built-in)" in lines[0]
-    assert "push-again 1.0 (entry point push = push_again.skill:Push)" in lines[0]
+    assert "mosaic_spec.skills.push.skill (built-in)" in lines[0]
+    assert "push-again 1.0 (entry point push = push_again.skill:PUSH)" in lines[0]
     assert "Traceback" not in result.stderr
 
 
 def test_a_declared_plugin_is_listed_and_validated_without_drake_or_torch(tmp_path):
     site = install_fake(tmp_path, "light-skill", {"nudge": "light_skill.declare:NUDGE"}, {
         "declare": """\
-            from mosaic_spec.registry import SkillDeclaration
-            from mosaic_spec.skills import SkillParams
+            from mosaic_spec.sdk import SkillDeclaration, SkillParams
 
             class NudgeParams(SkillParams):
                 distance_m: float = 0.05
@@ -155,3 +153,41 @@ def test_the_registry_retries_a_builtin_that_failed_to_import(tmp_path, monkeypa
             registry.get("levr")
     finally:
         sys.modules.pop("late_gadgets", None)
+
+
+def test_a_skill_class_is_not_a_registration_only_its_declaration_is(tmp_path):
+    site = install_fake(tmp_path, "bare-class", {"nudge": "bare_class.skill:Nudge"}, {
+        "skill": """\
+            from mosaic_spec.sdk import Connector, SkillParams
+
+            class Nudge(Connector[SkillParams]):
+                '''Nudge a plate.'''
+            """})
+    result = mosaic(site, "skills", "list", "--format", "json")
+    assert result.returncode == 1
+    assert "not a SkillDeclaration" in result.stdout + result.stderr
+    assert "skill type 'nudge'" in result.stdout + result.stderr
+
+
+def test_a_class_that_disagrees_with_its_declaration_is_refused_when_built():
+    from mosaic_spec.registry import SkillDeclaration
+    from mosaic_spec.runtime.task import check_skill_class
+    from mosaic_spec.sdk import Connector, Generator, SkillParams
+
+    class OtherParams(SkillParams):
+        gap_m: float = 0.1
+
+    class OnlyConnects(Connector[SkillParams]):
+        """Connects only."""
+
+    class WrittenForOther(Generator[OtherParams]):
+        """Written for other params."""
+
+    as_generator = SkillDeclaration("x:OnlyConnects", SkillParams, ("generator",))
+    with pytest.raises(PluginError, match="declared as a generator but does not subclass"):
+        check_skill_class("only_connects", OnlyConnects, as_generator)
+    mismatched = SkillDeclaration("x:WrittenForOther", SkillParams, ("generator",))
+    with pytest.raises(PluginError, match="written for params OtherParams"):
+        check_skill_class("other", WrittenForOther, mismatched)
+    check_skill_class("fine", WrittenForOther,
+                      SkillDeclaration("x:WrittenForOther", OtherParams, ("generator",)))

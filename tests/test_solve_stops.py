@@ -10,7 +10,6 @@ from __future__ import annotations
 import json
 import time
 from pathlib import Path
-from typing import ClassVar
 
 import numpy as np
 import pytest
@@ -19,7 +18,14 @@ from typer.testing import CliRunner
 from mosaic_spec.cli import app
 from mosaic_spec.errors import ConfigError
 from mosaic_spec.registry import SKILLS
-from mosaic_spec.skills import Generator, Role, SkillParams, SkillResult, Theta, ThetaSpace
+from mosaic_spec.sdk import (
+    Generator,
+    SkillDeclaration,
+    SkillParams,
+    SkillResult,
+    Theta,
+    ThetaSpace,
+)
 from mosaic_spec.state import WorldState
 
 from .conftest import REPO
@@ -33,9 +39,6 @@ class _CrashParams(SkillParams):
 
 
 class _AlwaysKeyError(Generator[_CrashParams]):
-    Params: ClassVar[type[SkillParams]] = _CrashParams
-    supported_roles: ClassVar[tuple[Role, ...]] = ("generator",)
-
     def sample_theta(self, rng: np.random.Generator) -> Theta:
         return {}
 
@@ -57,8 +60,10 @@ class _Misconfigured(_AlwaysKeyError):
 def crashing_skills():
     """The two skills, registered for one test only: registered at import, they would show
     in the skill listings and the generated spec reference of every later test."""
-    with SKILLS.registered("test_always_key_error", _AlwaysKeyError, "tests (built-in)"), \
-            SKILLS.registered("test_misconfigured", _Misconfigured, "tests (built-in)"):
+    key_error = SkillDeclaration(f"{__name__}:_AlwaysKeyError", _CrashParams, ("generator",))
+    misconfigured = SkillDeclaration(f"{__name__}:_Misconfigured", _CrashParams, ("generator",))
+    with SKILLS.registered("test_always_key_error", key_error, "tests (built-in)"), \
+            SKILLS.registered("test_misconfigured", misconfigured, "tests (built-in)"):
         yield
 
 

@@ -21,14 +21,20 @@ PACKAGE = REPO / "mosaic_spec"
 # before it, never one after it. Shared value types (errors, reasons, state,
 # trajectory, geometry, verification) and the registry come first: skills and
 # planners register into the registry, which imports them only by name when asked.
+# `results` (the planner boundary's values) sits below skills and planners; `sdk` (the
+# face for skill authors) below the built-in skills and the learning pipelines, which
+# share a layer: the push skill loads its controllers from `learning`, whose pipeline
+# drives the skill's executor.
 LAYERS = [
     {"_lazy", "errors", "reasons", "geometry", "state", "trajectory", "verification",
      "registry"},
     {"spec"},
+    {"results"},
     {"scene"},
     {"sim"},
     {"motion"},
-    {"skills"},
+    {"sdk"},
+    {"skills", "learning"},
     {"planners"},
     {"validation", "runtime", "scaffold"},
     {"bench", "viz"},
@@ -143,3 +149,53 @@ def test_architecture_doc_names_only_modules_that_exist():
     assert len(named) >= 20, f"docs/architecture.md names too few modules: {sorted(named)}"
     missing = [n for n in sorted(named) if not (REPO / n).exists()]
     assert not missing, f"docs/architecture.md names modules that do not exist: {missing}"
+
+
+def _imported_by(module_path: Path) -> set[str]:
+    return set(_imports(ast.parse(module_path.read_text(encoding="utf-8"))))
+
+
+def test_no_file_of_the_learning_pipeline_is_under_skills():
+    # The learning pipeline is what imports torch or the expert's QP solver, and what
+    # makes or reads demonstrations; a skill loads a trained controller from `learning`.
+    heavy = ("torch", "cvxpy")
+    offenders = [str(path.relative_to(REPO)) for path in sorted((PACKAGE / "skills").rglob("*.py"))
+                 if any(name.split(".")[0] in heavy for name in _imported_by(path))]
+    assert not offenders, f"learning code under mosaic_spec/skills/: {offenders}"
+    pipeline = {p.stem for p in (PACKAGE / "learning" / "push").glob("*.py")}
+    assert {"dataset", "expert", "train", "evaluate", "policy"} <= pipeline
+
+
+def test_torch_is_imported_only_by_the_learning_pipeline():
+    users = [str(path.relative_to(REPO)) for path in sorted(PACKAGE.rglob("*.py"))
+             if any(name.split(".")[0] == "torch" for name in _imported_by(path))]
+    assert users and all(u.startswith("mosaic_spec/learning/") for u in users), users
+
+
+def test_the_builtin_skills_import_mosaic_spec_through_the_face_and_their_own_helpers():
+    # A built-in may use its own package (helpers, declarations) and the face; the value
+    # modules below everything (geometry, errors) are allowed too. Drake-level modules
+    # (sim, motion, scene) are reached through the face's services only.
+    forbidden = ("mosaic_spec.sim", "mosaic_spec.motion", "mosaic_spec.scene",
+                 "mosaic_spec.results", "mosaic_spec.skills.base")
+    offenders = sorted(f"{path.relative_to(REPO)}: {name}"
+                       for path in sorted((PACKAGE / "skills").rglob("*.py"))
+                       for name in _imported_by(path) if name.startswith(forbidden))
+    assert not offenders, "\n".join(offenders)
+
+
+EXAMPLES = REPO / "examples"
+
+
+def test_every_example_plugin_imports_mosaic_spec_through_the_face_alone():
+    imported = {f"{path.relative_to(REPO)}: {name}"
+                for path in sorted(EXAMPLES.rglob("*.py"))
+                for name in _imported_by(path)
+                if name.split(".")[0] == "mosaic_spec" and name != "mosaic_spec.sdk"
+                and not name.startswith("mosaic_spec.sdk.")}
+    assert not imported, "examples import mosaic_spec besides mosaic_spec.sdk:\n" + "\n".join(
+        sorted(imported))
+    # and only its public names
+    private = {f"{path.relative_to(REPO)}: {name}" for path in sorted(EXAMPLES.rglob("*.py"))
+               for name in _imported_by(path) if name.startswith("mosaic_spec.sdk._")}
+    assert not private, sorted(private)

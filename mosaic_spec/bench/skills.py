@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from mosaic_spec.runtime.task import CompiledTask, TaskRef, open_task
-from mosaic_spec.skills.base import Connector, Generator, SkillResult, Target
+from mosaic_spec.sdk import Connector, Generator, SkillResult, Target
 from mosaic_spec.state import WorldState
 
 __all__ = ["SkillBenchRow", "bench_skills", "bench_task_skills"]

@@ -12,7 +12,7 @@ One module per command group:
 * :mod:`~mosaic_spec.cli.solve`: ``solve``, ``verify``, ``replay``, ``explain``;
 * :mod:`~mosaic_spec.cli.bench`: ``bench``;
 * :mod:`~mosaic_spec.cli.skills`: ``skills list``, ``skills bench``;
-* :mod:`~mosaic_spec.cli.learn`: ``train push``, ``eval push``;
+* :mod:`~mosaic_spec.cli.learn`: ``train TYPE``, ``eval TYPE`` (``push``);
 * :mod:`~mosaic_spec.cli._common`: the consoles, shared options and error rendering.
 """
 
@@ -62,8 +62,8 @@ def _main(
 ) -> None:
     """Skill-centric manipulation planning (MOSAIC) from YAML task specs, on Drake physics."""
 
-app.add_typer(learn.train_app, name="train")
-app.add_typer(learn.eval_app, name="eval")
+app.command("train")(learn.train_command)
+app.command("eval")(learn.eval_command)
 
 
 def main() -> None:

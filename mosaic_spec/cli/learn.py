@@ -1,14 +1,13 @@
-"""``mosaic train push`` and ``mosaic eval push``: the learned push skill.
+"""``mosaic train TYPE`` and ``mosaic eval TYPE``: skills that learn (``push``).
 
-The commands only parse and render; the pipelines are
-:func:`mosaic_spec.skills.push.train.train_push` and
-:func:`mosaic_spec.skills.push.evaluate.evaluate_push`, which import torch when
-they run, so ``--help`` does not.
+The commands only parse and render. The skill type's declaration names its learning
+pipeline (:func:`mosaic_spec.learning.learning_of`), which imports torch when it
+runs, so ``--help`` does not; a type that declares none is a usage error naming the
+types that do.
 """
 
 from __future__ import annotations
 
-from enum import StrEnum
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -16,21 +15,17 @@ import typer
 
 from mosaic_spec.cli._common import FormatOption, OutputFormat, err, fail, print_json, say
 from mosaic_spec.errors import MosaicError
+from mosaic_spec.learning import EvalRequest, TrainRequest
 
-__all__ = ["PushPolicy", "eval_app", "eval_push_command", "train_app", "train_push_command"]
+__all__ = ["eval_command", "train_command"]
 
-train_app = typer.Typer(help="Train learned skills.", no_args_is_help=True)
-eval_app = typer.Typer(help="Evaluate learned skills.", no_args_is_help=True)
-
-
-class PushPolicy(StrEnum):
-    """Who pushes in ``mosaic eval push``."""
-
-    diffusion = "diffusion"
-    scripted = "scripted"
+_TRAIN, _EVAL = TrainRequest(), EvalRequest()
+SkillTypeArgument = Annotated[str, typer.Argument(
+    help="The skill type to train (one whose declaration names a learning pipeline).",
+    metavar="TYPE")]
 
 
-def _push_progress(bar: Any) -> Any:
+def _phase_progress(bar: Any) -> Any:
     """``progress(phase, done, total, note)`` drawing one bar per phase."""
     jobs: dict[str, Any] = {}
 
@@ -42,7 +37,8 @@ def _push_progress(bar: Any) -> Any:
     return update
 
 
-def _push_eval_text(m: dict[str, Any], policy: str) -> str:
+def _eval_text(m: dict[str, Any], policy: str) -> str:
+    """An evaluation's metrics for people (the push pipeline's figures)."""
     e, inf, wall = m["final_error_m"], m["inference_ms_per_chunk"], m["wall_s_per_push"]
     hist = ", ".join(f"{k} {v}" for k, v in e["histogram"].items())
     fails = ", ".join(f"{k} {v}" for k, v in m["failures"].items()) or "none"
@@ -63,95 +59,102 @@ def _push_eval_text(m: dict[str, Any], policy: str) -> str:
     ])
 
 
-@train_app.command("push")
-def train_push_command(
+def _pipeline(skill_type: str) -> Any:
+    from mosaic_spec.learning import learning_of
+
+    try:
+        return learning_of(skill_type)
+    except MosaicError as exc:
+        say(exc.message, error=True)
+        raise typer.Exit(2) from None
+
+
+def train_command(
+    skill_type: SkillTypeArgument,
     episodes: Annotated[int, typer.Option(help="Expert demonstrations to generate.",
-                                          min=1)] = 500,
-    seed: Annotated[int, typer.Option(help="Seed of the demonstrations and training.")] = 0,
-    steps: Annotated[int, typer.Option(help="Gradient steps.", min=1)] = 20000,
-    data_dir: Annotated[Path, typer.Option(
-        "--data", help="Folder of the demonstrations and the resumable training state.")] = Path(
-        "out/push_data"),
-    checkpoint: Annotated[Path, typer.Option(
-        help="Checkpoint to write; its metadata goes beside it as .json.")] = Path(
-        "mosaic_spec/data/skills/push_policy.pt"),
-    task: Annotated[Path, typer.Option(help="Task whose scene the demonstrations use.")] = Path(
-        "tasks/plate_transport.yaml"),
-    eval_pairs: Annotated[int, typer.Option(help="Closed-loop pushes on held-out pairs after "
+                                          min=1)] = _TRAIN.episodes,
+    seed: Annotated[int, typer.Option(help="Seed of the demonstrations and training.")
+                    ] = _TRAIN.seed,
+    steps: Annotated[int, typer.Option(help="Gradient steps.", min=1)] = _TRAIN.steps,
+    data_dir: Annotated[Path | None, typer.Option(
+        "--data", help="Folder of the demonstrations and the resumable training state "
+        "(push: out/push_data).")] = _TRAIN.data_dir,
+    checkpoint: Annotated[Path | None, typer.Option(
+        help="Checkpoint to write, its metadata beside it as .json (push: "
+        "mosaic_spec/data/skills/push_policy.pt).")] = _TRAIN.checkpoint,
+    task: Annotated[Path | None, typer.Option(
+        help="Task whose scene the demonstrations use (push: tasks/plate_transport.yaml)."
+    )] = _TRAIN.task,
+    eval_pairs: Annotated[int, typer.Option(help="Closed-loop runs on held-out pairs after "
                                             "training, for the metadata (0: none).",
-                                            min=0)] = 20,
-    threads: Annotated[int, typer.Option(help="torch CPU threads.", min=1)] = 1,
+                                            min=0)] = _TRAIN.eval_pairs,
+    threads: Annotated[int, typer.Option(help="torch CPU threads.", min=1)] = _TRAIN.threads,
     output: FormatOption = OutputFormat.text,
 ) -> None:
-    """Generate expert push demonstrations (resumable), train the diffusion policy, write it."""
-    from dataclasses import replace
-
+    """Generate expert demonstrations (resumable), train a skill's policy, write it."""
     from rich.progress import Progress
 
-    from mosaic_spec.skills.push.dataset import DatasetConfig
-    from mosaic_spec.skills.push.train import TrainConfig, TrainPushOptions, train_push
-
-    options = TrainPushOptions(
-        data=replace(DatasetConfig(), episodes=episodes, seed=seed, task=str(task)),
-        train=replace(TrainConfig(), steps=steps, seed=seed), data_dir=data_dir,
-        checkpoint=checkpoint, eval_pairs=eval_pairs, threads=threads)
+    pipeline = _pipeline(skill_type)
+    request = TrainRequest(episodes, seed, steps, data_dir, checkpoint, task, eval_pairs,
+                           threads)
+    written = checkpoint or pipeline.default_checkpoint()
     try:
         with Progress(console=err) as bar:
-            metadata = train_push(options, progress=_push_progress(bar))
+            metadata = pipeline.train(request, progress=_phase_progress(bar))
     except MosaicError as exc:
         raise fail(exc) from None
     if output is OutputFormat.json:
         print_json(metadata)
         return
     figures, data = metadata["figures"], metadata["data"]
-    say(f"wrote {checkpoint} and {checkpoint.with_suffix('.json')}")
+    say(f"wrote {written} and {written.with_suffix('.json')}")
     say(f"demonstrations: {data['episodes_kept']} episodes, {data['samples']} samples, "
         f"{data['generation_s']:.0f} s to generate")
     say(f"training: {figures['training_s']:.0f} s, final loss "
         f"{figures['train_loss_final']:.4f}, validation loss "
         f"{figures.get('val_loss', float('nan')):.4f}")
     if "eval" in figures:
-        say(_push_eval_text(figures["eval"], "diffusion"))
+        say(_eval_text(figures["eval"], pipeline.controllers[0]))
 
 
-@eval_app.command("push")
-def eval_push_command(
-    pairs: Annotated[int, typer.Option(help="Held-out start/target pairs.", min=1)] = 50,
-    seed: Annotated[int, typer.Option(help="Which held-out pairs.")] = 0,
-    policy: Annotated[PushPolicy, typer.Option(help="The learned policy or the scripted "
-                                               "expert.")] = PushPolicy.diffusion,
-    checkpoint: Annotated[Path, typer.Option(help="The diffusion policy's checkpoint.")] = Path(
-        "mosaic_spec/data/skills/push_policy.pt"),
-    task: Annotated[Path, typer.Option(help="Task whose scene is used.")] = Path(
-        "tasks/plate_transport.yaml"),
+def eval_command(
+    skill_type: SkillTypeArgument,
+    pairs: Annotated[int, typer.Option(help="Held-out start/target pairs.", min=1)
+                     ] = _EVAL.pairs,
+    seed: Annotated[int, typer.Option(help="Which held-out pairs.")] = _EVAL.seed,
+    policy: Annotated[str | None, typer.Option(
+        help="Who acts: one of the pipeline's controllers, the learned one first (push: "
+        "diffusion, scripted).")] = _EVAL.controller,
+    checkpoint: Annotated[Path | None, typer.Option(
+        help="The learned controller's checkpoint (push: "
+        "mosaic_spec/data/skills/push_policy.pt).")] = _EVAL.checkpoint,
+    task: Annotated[Path | None, typer.Option(help="Task whose scene is used.")] = _EVAL.task,
     approach: Annotated[bool, typer.Option(
-        help="Start at the robot's home and plan the approach, as the skill does.")] = False,
-    threads: Annotated[int, typer.Option(help="torch CPU threads.", min=1)] = 1,
+        help="Start at the robot's home and plan the approach, as the skill does.")
+    ] = _EVAL.approach,
+    threads: Annotated[int, typer.Option(help="torch CPU threads.", min=1)] = _EVAL.threads,
     output: FormatOption = OutputFormat.text,
 ) -> None:
-    """Push plates to held-out targets in simulation: success, errors, inference and wall time."""
-    from dataclasses import replace
-
+    """Run a skill's learned controller (or its expert) on held-out pairs in simulation."""
     from rich.progress import Progress
 
-    from mosaic_spec.skills.push.dataset import DatasetConfig
-    from mosaic_spec.skills.push.evaluate import EvalConfig, evaluate_push
-
-    if policy is PushPolicy.diffusion and not checkpoint.exists():
-        say(f"no checkpoint at {checkpoint}; train one with `mosaic train push`", error=True)
+    pipeline = _pipeline(skill_type)
+    controller = policy or pipeline.controllers[0]
+    if controller not in pipeline.controllers:
+        say(f"--policy: '{controller}' is not a controller of {skill_type}; valid: "
+            f"{', '.join(pipeline.controllers)}", error=True)
         raise typer.Exit(2)
-    config = EvalConfig(pairs=pairs, seed=seed, approach=approach,
-                        data=replace(DatasetConfig(), task=str(task)))
+    path = checkpoint or pipeline.default_checkpoint()
+    if controller == pipeline.controllers[0] and not path.exists():
+        say(f"no checkpoint at {path}; train one with `mosaic train {skill_type}`", error=True)
+        raise typer.Exit(2)
+    request = EvalRequest(pairs, seed, controller, path, task, approach, threads)
     try:
         with Progress(console=err, transient=True) as bar:
-            update = _push_progress(bar)
-            metrics = evaluate_push(
-                config, "scripted" if policy is PushPolicy.scripted else "diffusion",
-                checkpoint, threads=threads,
-                progress=lambda done, n, note: update("pushes", done, n, note))
+            metrics = pipeline.evaluate(request, progress=_phase_progress(bar))
     except MosaicError as exc:
         raise fail(exc) from None
     if output is OutputFormat.json:
         print_json(metrics)
         return
-    say(_push_eval_text(metrics, policy.value))
+    say(_eval_text(metrics, controller))

@@ -29,7 +29,7 @@ from pydantic import BaseModel, ConfigDict
 from mosaic_spec.planners.stats import Stats
 from mosaic_spec.planners.trace import TracedCall
 from mosaic_spec.reasons import Reason
-from mosaic_spec.skills.base import Role, SkillResult, Target, Theta, ThetaSpace
+from mosaic_spec.results import Role, SkillResult, Target, Theta, ThetaSpace
 from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState
 from mosaic_spec.verification import Verification

@@ -24,7 +24,7 @@ from mosaic_spec.planners.base import (
     SolveStopped,
 )
 from mosaic_spec.planners.trace import CallPurpose, CallTrace
-from mosaic_spec.skills.base import SkillResult
+from mosaic_spec.results import SkillResult
 from mosaic_spec.state import WorldState
 from mosaic_spec.verification import Verification
 

@@ -54,7 +54,7 @@ from mosaic_spec.planners.base import (
 )
 from mosaic_spec.planners.budget import Clock, finish, finish_stopped
 from mosaic_spec.registry import PLANNERS
-from mosaic_spec.skills.base import SkillResult, Target
+from mosaic_spec.results import SkillResult, Target
 from mosaic_spec.state import WorldState
 
 __all__ = ["Cem", "CemOptions"]

@@ -21,7 +21,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from mosaic_spec.planners.base import PlanStep
-from mosaic_spec.skills.base import SkillResult
+from mosaic_spec.results import SkillResult
 from mosaic_spec.state import WorldState, state_distance
 
 __all__ = ["GOAL", "START", "GraphEdge", "GraphNode", "SkillGraph", "same_state"]

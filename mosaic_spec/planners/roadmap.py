@@ -60,7 +60,7 @@ from mosaic_spec.planners.graph import (
 )
 from mosaic_spec.planners.trace import CallPurpose
 from mosaic_spec.registry import PLANNERS
-from mosaic_spec.skills.base import SkillResult, Target
+from mosaic_spec.results import SkillResult, Target
 from mosaic_spec.state import WorldState, state_distance
 
 __all__ = ["Roadmap", "RoadmapOptions"]

@@ -6,7 +6,7 @@ from collections import Counter
 from dataclasses import dataclass, field
 from typing import Any
 
-from mosaic_spec.skills.base import SkillResult
+from mosaic_spec.results import SkillResult
 
 __all__ = ["SkillStats", "Stats"]
 

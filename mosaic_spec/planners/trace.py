@@ -26,7 +26,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict
 
 from mosaic_spec.reasons import Reason
-from mosaic_spec.skills.base import SkillResult
+from mosaic_spec.results import SkillResult
 from mosaic_spec.state import WorldState
 
 if TYPE_CHECKING:

@@ -22,9 +22,10 @@ from mosaic_spec.errors import MosaicError
 from mosaic_spec.planners.base import PlanStep, SkillCall, SolveStopped
 from mosaic_spec.planners.stats import Stats
 from mosaic_spec.reasons import Reason
+from mosaic_spec.results import SkillCrash, SkillResult
 from mosaic_spec.runtime.executors import Executor, InlineExecutor, Pending
 from mosaic_spec.runtime.task import CompiledTask, TaskRef, open_task
-from mosaic_spec.skills.base import Connector, Generator, SkillCrash, SkillResult
+from mosaic_spec.sdk import Connector, Generator
 from mosaic_spec.verification import Verification
 
 __all__ = ["TaskEvaluator", "run_call", "verify_steps"]

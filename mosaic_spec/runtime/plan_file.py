@@ -23,7 +23,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from mosaic_spec.errors import PlanFileError
 from mosaic_spec.planners.base import PlanResult, PlanStep
 from mosaic_spec.planners.trace import TracedCall
-from mosaic_spec.skills.base import SkillResult
+from mosaic_spec.results import SkillResult
 from mosaic_spec.spec.schema import SCHEMA_BASE_URL
 from mosaic_spec.state import WorldState
 from mosaic_spec.trajectory import JointTrajectory

@@ -16,13 +16,15 @@ from typing import TYPE_CHECKING
 from mosaic_spec.errors import PluginError, SpecError
 from mosaic_spec.spec.compile_conditions import CompiledCondition, compile_condition
 from mosaic_spec.spec.loader import LoadedTask, load_task
+from mosaic_spec.spec.skill_refs import skill_key_path
 from mosaic_spec.state import WorldState
 
 if TYPE_CHECKING:
+    from mosaic_spec.registry import SkillDeclaration
     from mosaic_spec.scene.compiler import CompiledScene
-    from mosaic_spec.skills.base import Skill, SkillContext
+    from mosaic_spec.sdk import Skill, SkillContext
 
-__all__ = ["CompiledTask", "TaskRef", "build_skills", "open_task"]
+__all__ = ["CompiledTask", "TaskRef", "build_skills", "check_skill_class", "open_task"]
 
 
 @dataclass(frozen=True)
@@ -78,8 +80,13 @@ class CompiledTask:
 def build_skills(loaded: LoadedTask, context: SkillContext) -> dict[str, Skill]:
     """Instantiate every enabled skill of a task's library on a skill context.
 
+    The declaration says what a type is: its params are validated against the declared
+    model, and its roles are the declared ones the library asks for. The class must
+    agree (:func:`check_skill_class`).
+
     Raises:
-        PluginError: If a skill type is not registered.
+        PluginError: If a skill type is not registered, or its class disagrees with its
+            declaration.
         SpecError: If a skill's params do not validate (``mosaic validate`` says where).
     """
     from pydantic import ValidationError
@@ -90,15 +97,17 @@ def build_skills(loaded: LoadedTask, context: SkillContext) -> dict[str, Skill]:
     for name, spec in loaded.task.library().skills.items():
         if not spec.enabled:
             continue
+        declared = SKILLS.declaration(spec.type)
         cls = SKILLS.get(spec.type)
+        check_skill_class(spec.type, cls, declared)
         try:
-            params = cls.Params.model_validate(spec.params)
+            params = declared.params.model_validate(spec.params)
         except ValidationError as exc:
             raise SpecError.single("invalid_params",
                                    f"skill '{name}': {exc.errors()[0]['msg']} (run mosaic "
                                    "validate for every problem and its location)",
-                                   loaded.locate(("skills", "skills", name, "params"))) from exc
-        roles = tuple(r for r in spec.roles if r in cls.supported_roles)
+                                   loaded.locate(skill_key_path(name, "params"))) from exc
+        roles = tuple(r for r in spec.roles if r in declared.roles)
         if not roles:
             raise PluginError(f"skill '{name}' ({spec.type}) supports none of the roles "
                               f"{spec.roles}")
@@ -106,11 +115,38 @@ def build_skills(loaded: LoadedTask, context: SkillContext) -> dict[str, Skill]:
     return skills
 
 
+def check_skill_class(type_name: str, cls: type[Skill], declared: SkillDeclaration) -> None:
+    """A skill class agrees with its declaration: it is a Skill, it plays every declared
+    role (it subclasses Generator and/or Connector) and, if it names a params model in
+    its generic, that model is the declared one.
+
+    Raises:
+        PluginError: Naming what disagrees.
+    """
+    from mosaic_spec.sdk import Skill as SkillBase
+    from mosaic_spec.sdk._base import params_type_of, roles_of
+
+    where = f"skill type '{type_name}' ({declared.implementation})"
+    if not (isinstance(cls, type) and issubclass(cls, SkillBase)):
+        raise PluginError(f"{where} is {cls!r}, not a Generator or Connector subclass",
+                          code="bad_plugin")
+    missing = [r for r in declared.roles if r not in roles_of(cls)]
+    if missing:
+        raise PluginError(f"{where} is declared as a {' and '.join(missing)} but does not "
+                          f"subclass {' or '.join(r.capitalize() for r in missing)}",
+                          code="bad_plugin")
+    written_for = params_type_of(cls)
+    if written_for is not None and not issubclass(declared.params, written_for):
+        raise PluginError(f"{where} is written for params {written_for.__name__}, but its "
+                          f"declaration names {declared.params.__name__}; use one model",
+                          code="bad_plugin")
+
+
 @lru_cache(maxsize=4)
 def open_task(ref: TaskRef) -> CompiledTask:
     """The compiled task in this process, built on first use and then reused."""
     from mosaic_spec.scene.compiler import compile_scene
-    from mosaic_spec.skills.base import SkillContext
+    from mosaic_spec.sdk import SkillContext
 
     loaded = ref.load()
     scene = compile_scene(loaded)

@@ -25,7 +25,7 @@ import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 
 from mosaic_spec.geometry import FloatArray
-from mosaic_spec.skills.base import SkillContext
+from mosaic_spec.sdk import SkillContext
 from mosaic_spec.spec.free_space import (
     Footprint,
     blocking,

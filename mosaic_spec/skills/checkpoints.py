@@ -18,6 +18,7 @@ from pydantic import ValidationError
 from mosaic_spec.errors import CheckpointError, Issue, MosaicError, SpecError
 from mosaic_spec.registry import SKILLS
 from mosaic_spec.spec.loader import LoadedTask
+from mosaic_spec.spec.skill_refs import skill_key_path
 
 __all__ = ["check_checkpoints", "checkpoint_issues"]
 
@@ -51,7 +52,7 @@ def checkpoint_issues(loaded: LoadedTask, *, load: bool = True) -> list[Issue]:
         if declared.checkpoints is None:
             continue
         for key, relative in declared.checkpoints(params).items():
-            key_path = ("skills", "skills", name, "params", key)
+            key_path = skill_key_path(name, "params", key)
             try:
                 path = loaded.resolve(relative, key_path=key_path, what="checkpoint",
                                       must_exist=not (load and declared.check_checkpoint))

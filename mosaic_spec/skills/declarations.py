@@ -19,7 +19,7 @@ from typing import Annotated, Literal
 from pydantic import Field
 
 from mosaic_spec.registry import SKILLS, SkillDeclaration, builtin_origin
-from mosaic_spec.skills.base import SkillParams, ThetaRange, ThetaSpace
+from mosaic_spec.sdk import SkillParams, ThetaRange, ThetaSpace
 from mosaic_spec.spec.skill_refs import SceneRef
 
 __all__ = [
@@ -181,11 +181,12 @@ BUILTIN_SKILLS: dict[str, SkillDeclaration] = {
         "mosaic_spec.skills.pick:EdgePick", EdgePickParams, ("generator",),
         "Pinch the rim of a plate that overhangs a table edge, and lift it."),
     "push": SkillDeclaration(
-        "mosaic_spec.skills.push:Push", PushParams, ("generator", "connector"),
+        "mosaic_spec.skills.push.skill:Push", PushParams, ("generator", "connector"),
         "Push a plate on the table with the closed gripper, by diffusion policy or MPC expert.",
         theta_space=push_theta_space, checkpoints=_push_checkpoints,
-        check_checkpoint="mosaic_spec.skills.push.policy:check_checkpoint",
-        checkpoint_help="make one with `mosaic train push --checkpoint PATH`"),
+        check_checkpoint="mosaic_spec.learning.push.policy:check_checkpoint",
+        checkpoint_help="make one with `mosaic train push --checkpoint PATH`",
+        learning="mosaic_spec.learning.push:PUSH_LEARNING"),
     "transport": SkillDeclaration(
         "mosaic_spec.skills.transport:Transport", TransportParams, ("connector",),
         "Carry a held object along a collision-free motion and release it at a target.",

@@ -32,14 +32,22 @@ Reasons it returns:
 from __future__ import annotations
 
 import time
-from typing import ClassVar
 
 import numpy as np
-from pydrake.math import RigidTransform
 
-from mosaic_spec.reasons import Reason
-from mosaic_spec.registry import SKILLS
-from mosaic_spec.sim.rollout import ContactRules
+from mosaic_spec.sdk import (
+    CommandBuilder,
+    Generator,
+    Reason,
+    RigidTransform,
+    Role,
+    SkillContext,
+    SkillResult,
+    Theta,
+    ThetaRange,
+    ThetaSpace,
+    WorldState,
+)
 from mosaic_spec.skills._islands import (
     NORMALS,
     EdgeIslands,
@@ -48,35 +56,17 @@ from mosaic_spec.skills._islands import (
     grasp_pose,
     island_xy,
 )
-from mosaic_spec.skills.base import (
-    Generator,
-    Role,
-    SkillContext,
-    SkillParams,
-    SkillResult,
-    Theta,
-    ThetaRange,
-    ThetaSpace,
-)
-from mosaic_spec.skills.command_builder import CommandBuilder
 from mosaic_spec.skills.declarations import EdgePickParams
 from mosaic_spec.spec.free_space import footprints_on, swept
-from mosaic_spec.spec.skill_refs import resolve_params
-from mosaic_spec.state import WorldState
 
 __all__ = ["EdgePick", "EdgePickParams"]
 
 
-@SKILLS.register("edge_pick")
 class EdgePick(Generator[EdgePickParams]):
     """Pinch the rim of a plate that overhangs a table edge, and lift it."""
 
-    Params: ClassVar[type[SkillParams]] = EdgePickParams
-    supported_roles: ClassVar[tuple[Role, ...]] = ("generator",)
-
     def __init__(self, name: str, context: SkillContext, params: EdgePickParams,
                  roles: tuple[Role, ...]) -> None:
-        params = resolve_params(params, context.scene.geometry, name)[0]
         super().__init__(name, context, params, roles)
         p = self.p
         self.obj: str = p.object or ""
@@ -253,8 +243,7 @@ class EdgePick(Generator[EdgePickParams]):
                    .hold(0.3)
                    .build())
         solve_time = time.perf_counter() - t0
-        rollout = self.context.sim.run(state, command,
-                                       rules=ContactRules(robot_may_touch=(self.obj,)))
+        rollout = self.context.rollout(state, command, touching=(self.obj,))
         if not rollout.ok:
             return SkillResult.rollout_failed(self.name, state, theta, solve_time, rollout,
                                               command)

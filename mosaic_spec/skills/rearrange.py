@@ -36,54 +36,52 @@ from __future__ import annotations
 
 import logging
 import time
-from typing import ClassVar
 
 import numpy as np
-from pydrake.math import RigidTransform, RotationMatrix
 
-from mosaic_spec.reasons import Reason
-from mosaic_spec.registry import SKILLS
-from mosaic_spec.scene.compiler import HeldObject, pose_to_rigid_transform, rigid_transform_to_pose
-from mosaic_spec.sim.rollout import ContactRules
-from mosaic_spec.skills.base import (
+from mosaic_spec.sdk import (
+    CommandBuilder,
+    CompiledCondition,
     Connector,
     Generator,
+    HeldObject,
+    Reason,
+    RigidTransform,
     Role,
+    RotationMatrix,
     SkillContext,
-    SkillParams,
     SkillResult,
     Target,
     Theta,
     ThetaRange,
     ThetaSpace,
+    WorldState,
+    pose_to_rigid_transform,
+    rigid_transform_to_pose,
 )
-from mosaic_spec.skills.command_builder import CommandBuilder
 from mosaic_spec.skills.declarations import RearrangeParams
-from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.spec.free_space import footprints_on, free_spot, plan_radius
-from mosaic_spec.spec.skill_refs import resolve_params, support_of
-from mosaic_spec.state import WorldState
 
 __all__ = ["Rearrange", "RearrangeParams"]
 
 _log = logging.getLogger(__name__)
 
 
-@SKILLS.register("rearrange")
+def _reason(reason: Reason | None) -> Reason:
+    """A motion query's reason (set whenever it fails; IK failed when it is not)."""
+    return reason or Reason.IK_FAILED
+
+
 class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
     """Move movable objects to new poses by top-down pick and place."""
 
-    Params: ClassVar[type[SkillParams]] = RearrangeParams
-    supported_roles: ClassVar[tuple[Role, ...]] = ("generator", "connector")
-
     def __init__(self, name: str, context: SkillContext, params: RearrangeParams,
                  roles: tuple[Role, ...]) -> None:
-        params = resolve_params(params, context.scene.geometry, name)[0]
-        if "generator" in roles and not self._candidates_of(context, params):
+        super().__init__(name, context, params, roles)
+        if "generator" in roles and not self._candidates_of(context, self.p):
             _log.info("skill '%s': no object it may move in this scene; generator role off",
                       name)
-            roles = tuple(r for r in roles if r != "generator")
-        super().__init__(name, context, params, roles)
+            self.roles = tuple(r for r in roles if r != "generator")
 
     @staticmethod
     def _candidates_of(context: SkillContext, params: RearrangeParams) -> list[str]:
@@ -122,7 +120,7 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
     def _openness(self, state: WorldState, name: str, X: np.ndarray) -> float:
         """The weight of putting ``name`` down at pose ``X`` (see :meth:`sample_theta`)."""
         geometry = self.context.scene.geometry
-        fixture = support_of(geometry, name)
+        fixture = self.context.support_of(name)
         if fixture is None:
             return 0.0
         goal_objects = {n: state.X_WO[n] for n in self.p.exclude or () if n in state.X_WO}
@@ -177,7 +175,7 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
         """Where the generator puts ``name`` down: a free spot at fractions (u, v) of the
         parking region or of its fixture's face; or why there is none."""
         geometry = self.context.scene.geometry
-        fixture = support_of(geometry, name)
+        fixture = self.context.support_of(name)
         if fixture is None:
             return f"'{name}' stands on no fixture"
         X = np.array(state.X_WO[name], dtype=float)
@@ -218,12 +216,13 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
         return RigidTransform(R, X_WO[:3] + np.array([0.0, 0.0, self.p.grip_height_m]))
 
     def _move_one(self, builder: CommandBuilder, state: WorldState, name: str,
-                  goal: np.ndarray, yaw: float, rng: np.random.Generator) -> str | None:
-        """Append pick-and-place of one object; returns why not, or None."""
+                  goal: np.ndarray, yaw: float, rng: np.random.Generator
+                  ) -> tuple[Reason, str] | None:
+        """Append pick-and-place of one object; returns why not (the motion query's own
+        reason and message), or None."""
         motion, p = self.context.motion, self.p
-        # The jaws open as wide as the robot's stroke allows (0.05 m each on the UR10e
-        # gripper, 0.04 m on the Panda hand).
-        stroke = self.context.scene.robot.gripper_open_max_m
+        # The jaws open as wide as the robot model's stroke allows.
+        stroke = self.context.robot.stroke_m
         opened = state.replace(q_gripper=np.full(len(state.q_gripper), stroke),
                                q_arm=builder.q_arm)
         X_grasp = self._top_grasp(state.X_WO[name], yaw)
@@ -231,13 +230,13 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
         X_above = RigidTransform(X_grasp.rotation(), X_grasp.translation() + up)
         above = motion.ik(opened, X_above, rng)
         if above.q_arm is None:
-            return f"above '{name}': {above.message}"
+            return _reason(above.reason), f"above '{name}': {above.message}"
         reach = motion.plan(opened, above.q_arm)
         if reach.trajectory is None:
-            return f"to '{name}': {reach.message}"
+            return _reason(reach.reason), f"to '{name}': {reach.message}"
         down = motion.cartesian(opened, above.q_arm, X_grasp)
         if down.trajectory is None:
-            return f"down to '{name}': {down.message}"
+            return _reason(down.reason), f"down to '{name}': {down.message}"
         q_grasp = down.trajectory.q[-1]
         X_place = self._top_grasp(goal, yaw)
         X_place_above = RigidTransform(X_place.rotation(), X_place.translation() + up)
@@ -249,16 +248,18 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
         lift = motion.cartesian(carrying, q_grasp, X_above, held=held)
         place_above = motion.ik(carrying, X_place_above, rng, q_seed=above.q_arm, held=held)
         if lift.trajectory is None or place_above.q_arm is None:
-            return f"lifting or over the new spot of '{name}': {place_above.message}"
+            failed = lift if lift.trajectory is None else place_above
+            return (_reason(failed.reason),
+                    f"lifting or over the new spot of '{name}': {place_above.message}")
         carry = motion.plan(carrying, place_above.q_arm, q_start=above.q_arm, held=held)
         if carry.trajectory is None:
-            return f"carrying '{name}': {carry.message}"
+            return _reason(carry.reason), f"carrying '{name}': {carry.message}"
         lower = motion.cartesian(carrying, place_above.q_arm, X_place, held=held)
         if lower.trajectory is None:
-            return f"setting '{name}' down: {lower.message}"
+            return _reason(lower.reason), f"setting '{name}' down: {lower.message}"
         leave = motion.cartesian(moved, lower.trajectory.q[-1], X_place_above)
         if leave.trajectory is None:
-            return f"leaving '{name}': {leave.message}"
+            return _reason(leave.reason), f"leaving '{name}': {leave.message}"
         (builder.grip(stroke, 0.3).move(reach.trajectory).move(down.trajectory)
          .grip(0.0, 0.4).hold(0.3).move(lift.trajectory).move(carry.trajectory)
          .move(lower.trajectory).grip(stroke, 0.4).hold(0.2).move(leave.trajectory))
@@ -282,19 +283,16 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
         builder = CommandBuilder(start.q_arm, start.q_gripper)
         state = start
         for name, goal in goals.items():
-            why = self._move_one(builder, state, name, goal, theta.get("yaw", 0.0), rng)
-            if why is not None:
-                reason = Reason.TRAJOPT_FAILED if "optimis" in why or "Optim" in why \
-                    else Reason.IK_FAILED
+            failed = self._move_one(builder, state, name, goal, theta.get("yaw", 0.0), rng)
+            if failed is not None:
+                reason, why = failed
                 return SkillResult.failure(self.name, reason, why, start, theta,
                                            time.perf_counter() - t0)
             state = state.with_objects(**{name: goal})
         command = builder.hold(0.3).build()
         solve_time = time.perf_counter() - t0
         still = [n for n in start.X_WO if n not in goals]
-        rollout = self.context.sim.run(
-            start, command, rules=ContactRules(robot_may_touch=tuple(goals),
-                                               objects_must_stay=tuple(still)))
+        rollout = self.context.rollout(start, command, touching=tuple(goals), still=still)
         if not rollout.ok:
             return SkillResult.rollout_failed(self.name, start, theta, solve_time, rollout,
                                               command)

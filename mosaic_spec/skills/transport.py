@@ -22,46 +22,36 @@ Reasons it returns:
 from __future__ import annotations
 
 import time
-from typing import ClassVar
+from typing import TYPE_CHECKING
 
 import numpy as np
-from pydrake.math import RigidTransform
 
-from mosaic_spec.motion.planner import IkResult
-from mosaic_spec.reasons import Reason
-from mosaic_spec.registry import SKILLS
-from mosaic_spec.scene.compiler import HeldObject, pose_to_rigid_transform, rigid_transform_to_pose
-from mosaic_spec.sim.rollout import ContactRules
-from mosaic_spec.skills.base import (
+from mosaic_spec.sdk import (
+    CommandBuilder,
+    CompiledCondition,
     Connector,
-    Role,
-    SkillContext,
-    SkillParams,
+    HeldObject,
+    Reason,
+    RigidTransform,
     SkillResult,
     Target,
     Theta,
     ThetaSpace,
+    WorldState,
+    pose_to_rigid_transform,
+    rigid_transform_to_pose,
+    state_distance,
 )
-from mosaic_spec.skills.command_builder import CommandBuilder
 from mosaic_spec.skills.declarations import TransportParams, transport_theta_space
-from mosaic_spec.spec.compile_conditions import CompiledCondition
-from mosaic_spec.spec.skill_refs import resolve_params
-from mosaic_spec.state import WorldState, state_distance
+
+if TYPE_CHECKING:
+    from mosaic_spec.motion.planner import IkResult
 
 __all__ = ["Transport", "TransportParams"]
 
 
-@SKILLS.register("transport")
 class Transport(Connector[TransportParams]):
     """Carry a held object along a collision-free motion and release it at a target."""
-
-    Params: ClassVar[type[SkillParams]] = TransportParams
-    supported_roles: ClassVar[tuple[Role, ...]] = ("connector",)
-
-    def __init__(self, name: str, context: SkillContext, params: TransportParams,
-                 roles: tuple[Role, ...]) -> None:
-        super().__init__(name, context, resolve_params(params, context.scene.geometry, name)[0],
-                         roles)
 
     @property
     def obj(self) -> str:
@@ -151,7 +141,7 @@ class Transport(Connector[TransportParams]):
         if retreat.trajectory is None:
             return SkillResult.failure(self.name, Reason.IK_FAILED, f"retreat: {retreat.message}",
                                        start, theta, time.perf_counter() - t0)
-        opening = float(self.context.scene.robot.gripper_open_max_m) * 0.8
+        opening = self.context.robot.release_opening_m
         command = (CommandBuilder(start.q_arm, start.q_gripper)
                    .move(carry.trajectory)
                    .hold(0.2)
@@ -161,8 +151,7 @@ class Transport(Connector[TransportParams]):
                    .hold(0.2)
                    .build())
         solve_time = time.perf_counter() - t0
-        rollout = self.context.sim.run(start, command,
-                                       rules=ContactRules(robot_may_touch=(self.obj,)))
+        rollout = self.context.rollout(start, command, touching=(self.obj,))
         if not rollout.ok:
             return SkillResult.rollout_failed(self.name, start, theta, solve_time, rollout,
                                               command)

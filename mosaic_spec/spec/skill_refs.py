@@ -41,12 +41,19 @@ __all__ = [
     "param_rows",
     "resolve_params",
     "scene_refs",
+    "skill_key_path",
     "skill_param_issues",
     "support_of",
     "validate_library_params",
 ]
 
 _log = logging.getLogger(__name__)
+
+
+def skill_key_path(skill: str, *keys: str) -> tuple[str, ...]:
+    """Where a skill's keys are in a task's library: ``skill_key_path("push", "params",
+    "checkpoint")`` is ``skills.push.params.checkpoint`` (the one place that spells it)."""
+    return ("skills", "skills", skill, *keys)
 
 Kind = Literal["object", "fixture", "region"]
 Rule = Literal["goal_object", "support", "goal_region", "goal_objects"]
@@ -277,7 +284,7 @@ def skill_param_issues(loaded: LoadedTask, geometry: TaskGeometry, skill: str,
     valid keys); names of scene things are checked against the scene, and names left out
     must be resolvable.
     """
-    base: tuple[str | int, ...] = ("skills", "skills", skill, "params")
+    base: tuple[str | int, ...] = skill_key_path(skill, "params")
     where = f"skills.{skill}.params"
 
     def locate_key(path: Any) -> Any:

@@ -16,7 +16,7 @@ import numpy as np
 from mosaic_spec.planners.base import SkillCall, Verification
 from mosaic_spec.planners.stats import Stats
 from mosaic_spec.reasons import Reason
-from mosaic_spec.skills.base import SkillResult, ThetaRange, ThetaSpace
+from mosaic_spec.results import SkillResult, ThetaRange, ThetaSpace
 from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState
 from mosaic_spec.trajectory import JointTrajectory

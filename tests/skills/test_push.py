@@ -11,14 +11,14 @@ import pytest
 import torch
 
 from mosaic_spec.errors import CheckpointError
-from mosaic_spec.skills.push.expert import ContactAngleMpc, ExpertConfig, ScriptedExpert
-from mosaic_spec.skills.push.policy import (
+from mosaic_spec.learning.push.expert import ContactAngleMpc, ExpertConfig, ScriptedExpert
+from mosaic_spec.learning.push.policy import (
     DiffusionPolicy,
     PolicyConfig,
     load_policy,
     save_policy,
 )
-from mosaic_spec.skills.push.train import build_samples
+from mosaic_spec.learning.push.train import build_samples
 
 REPO = Path(__file__).resolve().parents[2]
 TINY = PolicyConfig(hidden=32, blocks=1, step_embedding=16)
@@ -154,14 +154,14 @@ def test_samples_pair_each_tick_with_its_history_and_future():
 
 @pytest.mark.slow
 def test_tiny_generated_dataset_trains_and_resumes(tmp_path):
-    from mosaic_spec.skills.push.dataset import (
+    from mosaic_spec.learning.push.dataset import (
         DatasetConfig,
         PairDistribution,
         arrays_hash,
         generate,
         load_dataset,
     )
-    from mosaic_spec.skills.push.train import TrainConfig, TrainPushOptions, train_push
+    from mosaic_spec.learning.push.train import TrainConfig, TrainPushOptions, train_push
 
     data = DatasetConfig(task=str(REPO / "tasks/plate_transport.yaml"), episodes=2, seed=3,
                          pairs=PairDistribution(min_distance_m=0.05, max_distance_m=0.08))
@@ -198,7 +198,7 @@ def test_tiny_generated_dataset_trains_and_resumes(tmp_path):
 
 @pytest.fixture(scope="module")
 def skill(skill_context):
-    from mosaic_spec.skills.push import Push, PushParams
+    from mosaic_spec.skills.push.skill import Push, PushParams
 
     return Push("push", skill_context, PushParams(), ("generator", "connector"))
 
@@ -251,7 +251,7 @@ def test_shipped_checkpoint_pushes_the_plate_at_least_halfway(skill, plate_scene
 
 @pytest.mark.slow
 def test_push_generator_returns_the_island_where_the_plate_ended(skill_context, plate_scene):
-    from mosaic_spec.skills.push import Push, PushParams
+    from mosaic_spec.skills.push.skill import Push, PushParams
 
     push = Push("push", skill_context, PushParams(policy="scripted"), ("generator",))
     result = push.generate(None, {"u": 0.5, "v": 0.85, "yaw": 0.0}, np.random.default_rng(1))
@@ -264,7 +264,7 @@ def test_push_generator_returns_the_island_where_the_plate_ended(skill_context, 
 @pytest.mark.slow
 def test_push_misses_the_target_when_the_step_budget_runs_out(skill_context, plate_scene):
     from mosaic_spec.reasons import Reason
-    from mosaic_spec.skills.push import Push, PushParams
+    from mosaic_spec.skills.push.skill import Push, PushParams
 
     push = Push("push", skill_context, PushParams(policy="scripted", max_ticks=3),
                 ("connector",))
@@ -280,9 +280,9 @@ def test_cli_defaults_match_the_library():
     import inspect
 
     from mosaic_spec.cli.learn import eval_push_command, train_push_command
-    from mosaic_spec.skills.push.dataset import DatasetConfig
-    from mosaic_spec.skills.push.evaluate import EvalConfig
-    from mosaic_spec.skills.push.train import TrainConfig, TrainPushOptions
+    from mosaic_spec.learning.push.dataset import DatasetConfig
+    from mosaic_spec.learning.push.evaluate import EvalConfig
+    from mosaic_spec.learning.push.train import TrainConfig, TrainPushOptions
 
     train = inspect.signature(train_push_command).parameters
     assert train["episodes"].default == DatasetConfig().episodes

@@ -58,7 +58,7 @@ JAR = ("jar: {cylinder: {radius: 0.035, length: 0.1}, mass: 0.2, "
 
 def _skills(tmp_path: Path, jar: bool = True, extra: str = "", rail: bool = True):
     from mosaic_spec.runtime.task import build_skills
-    from mosaic_spec.skills.base import SkillContext
+    from mosaic_spec.sdk import SkillContext
     from mosaic_spec.spec.loader import load_task
 
     text = textwrap.dedent(SCENE).replace("JAR", JAR if jar else "") + extra

@@ -78,8 +78,8 @@ def test_pick_then_transport_replayed_open_loop_reaches_the_goal(held, transport
 def test_rearrange_moves_the_can_and_leaves_the_plate():
     from mosaic_spec.motion.planner import MotionPlanner
     from mosaic_spec.scene.compiler import compile_scene
+    from mosaic_spec.sdk import SkillContext
     from mosaic_spec.sim.rollout import Simulation
-    from mosaic_spec.skills.base import SkillContext
     from mosaic_spec.spec.loader import load_task
 
     from ..conftest import TASKS

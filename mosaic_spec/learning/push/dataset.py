@@ -29,10 +29,10 @@ import numpy as np
 
 from mosaic_spec.errors import MosaicError
 from mosaic_spec.geometry import FloatArray, quat_from_rpy
-from mosaic_spec.skills.base import SkillContext
+from mosaic_spec.learning.push.expert import ExpertConfig, ScriptedExpert
+from mosaic_spec.sdk import SkillContext
 from mosaic_spec.skills.push._private import PushSettings, target_box
 from mosaic_spec.skills.push.executor import PushExecutor
-from mosaic_spec.skills.push.expert import ExpertConfig, ScriptedExpert
 from mosaic_spec.spec.loader import load_task
 from mosaic_spec.spec.task_geometry import TopFace
 

@@ -25,9 +25,9 @@ from typing import Any, Literal
 import numpy as np
 
 from mosaic_spec.geometry import quat_from_rpy, rotation_from_quat, yaw_of
-from mosaic_spec.skills.base import SkillContext
+from mosaic_spec.learning.push.dataset import DatasetConfig, Progress
+from mosaic_spec.sdk import SkillContext
 from mosaic_spec.skills.push._private import PushController
-from mosaic_spec.skills.push.dataset import DatasetConfig, Progress
 from mosaic_spec.skills.push.executor import PushExecutor
 from mosaic_spec.spec.loader import load_task
 
@@ -153,13 +153,13 @@ def evaluate_push(config: EvalConfig, policy: PolicyKind = "diffusion",
     runner = EvalRunner(config)
     controller: PushController
     if policy == "scripted":
-        from mosaic_spec.skills.push.expert import ScriptedExpert
+        from mosaic_spec.learning.push.expert import ScriptedExpert
 
         controller = ScriptedExpert(config.data.expert, runner.executor.contact_distance)
     else:
         import torch
 
-        from mosaic_spec.skills.push.policy import DiffusionController, load_policy
+        from mosaic_spec.learning.push.policy import DiffusionController, load_policy
 
         torch.set_num_threads(threads)
         controller = DiffusionController(load_policy(checkpoint))

@@ -21,8 +21,13 @@ from typing import Any
 import numpy as np
 import torch
 
-from mosaic_spec.skills.push.dataset import DatasetConfig, generate, load_dataset
-from mosaic_spec.skills.push.policy import DiffusionPolicy, PolicyConfig, contact_frame, save_policy
+from mosaic_spec.learning.push.dataset import DatasetConfig, generate, load_dataset
+from mosaic_spec.learning.push.policy import (
+    DiffusionPolicy,
+    PolicyConfig,
+    contact_frame,
+    save_policy,
+)
 
 __all__ = ["TrainConfig", "TrainPushOptions", "build_samples", "train", "train_push"]
 
@@ -234,8 +239,8 @@ def train_push(options: TrainPushOptions, *, progress: StepProgress | None = Non
         "figures": figures,
     }
     if options.eval_pairs > 0:
-        from mosaic_spec.skills.push.evaluate import EvalConfig, EvalRunner
-        from mosaic_spec.skills.push.policy import DiffusionController
+        from mosaic_spec.learning.push.evaluate import EvalConfig, EvalRunner
+        from mosaic_spec.learning.push.policy import DiffusionController
 
         runner = EvalRunner(EvalConfig(pairs=options.eval_pairs, data=options.data))
         metadata["figures"]["eval"] = runner.run(

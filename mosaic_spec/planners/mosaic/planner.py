@@ -44,7 +44,7 @@ from mosaic_spec.planners.mosaic.graph import GOAL, START, MosaicGraph
 from mosaic_spec.planners.mosaic.oracle import Arm, BoundaryPair, Oracle, OracleConfig
 from mosaic_spec.planners.trace import CallPurpose
 from mosaic_spec.registry import PLANNERS
-from mosaic_spec.skills.base import SkillResult
+from mosaic_spec.results import SkillResult
 from mosaic_spec.verification import Verification
 
 __all__ = ["Mosaic", "MosaicOptions"]

@@ -13,17 +13,19 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 from pydrake.math import RotationMatrix
 
 from mosaic_spec.geometry import FloatArray, yaw_of
 from mosaic_spec.reasons import Reason
-from mosaic_spec.sim.rollout import Rollout
 from mosaic_spec.spec.free_space import Footprint, blocking, footprints_on, path_blocker
 from mosaic_spec.spec.task_geometry import TaskGeometry, TopFace
 from mosaic_spec.state import WorldState
+
+if TYPE_CHECKING:
+    from mosaic_spec.sim.rollout import Rollout
 
 __all__ = ["OBS_DIM", "PushController", "PushOutcome", "PushSettings", "PushSpace", "face_yaw",
            "observation", "target_box", "tool_down", "unit"]

@@ -23,9 +23,7 @@ from pydrake.math import RigidTransform
 from mosaic_spec.errors import ConfigError
 from mosaic_spec.geometry import FloatArray
 from mosaic_spec.reasons import Reason
-from mosaic_spec.sim.rollout import ContactRules
-from mosaic_spec.skills.base import SkillContext
-from mosaic_spec.skills.command_builder import CommandBuilder
+from mosaic_spec.sdk import CommandBuilder, ContactRules, SkillContext
 from mosaic_spec.skills.push._private import (
     OBS_DIM,
     PushController,

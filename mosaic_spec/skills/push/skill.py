@@ -45,25 +45,24 @@ from __future__ import annotations
 
 import math
 import time
-from typing import ClassVar
 
 import numpy as np
 
 from mosaic_spec.errors import PluginError
 from mosaic_spec.geometry import rotation_from_quat, yaw_of
-from mosaic_spec.reasons import Reason
-from mosaic_spec.registry import SKILLS
-from mosaic_spec.sim.rollout import ContactRules
-from mosaic_spec.skills.base import (
+from mosaic_spec.sdk import (
+    CompiledCondition,
     Connector,
+    ContactRules,
     Generator,
+    Reason,
     Role,
     SkillContext,
-    SkillParams,
     SkillResult,
     Target,
     Theta,
     ThetaSpace,
+    WorldState,
 )
 from mosaic_spec.skills.declarations import PushParams, push_theta_space
 from mosaic_spec.skills.push._private import (
@@ -73,9 +72,6 @@ from mosaic_spec.skills.push._private import (
     target_box,
 )
 from mosaic_spec.skills.push.executor import PushExecutor
-from mosaic_spec.spec.compile_conditions import CompiledCondition
-from mosaic_spec.spec.skill_refs import resolve_params
-from mosaic_spec.state import WorldState
 
 __all__ = ["Push", "PushParams"]
 
@@ -83,12 +79,8 @@ __all__ = ["Push", "PushParams"]
 _TARGET_DRAWS = 32
 
 
-@SKILLS.register("push")
 class Push(Generator[PushParams], Connector[PushParams]):
     """Push a plate on the table with the closed gripper, by diffusion policy or MPC expert."""
-
-    Params: ClassVar[type[SkillParams]] = PushParams
-    supported_roles: ClassVar[tuple[Role, ...]] = ("generator", "connector")
 
     _executor: PushExecutor | None = None
     _controller: PushController | None = None
@@ -96,7 +88,6 @@ class Push(Generator[PushParams], Connector[PushParams]):
 
     def __init__(self, name: str, context: SkillContext, params: PushParams,
                  roles: tuple[Role, ...]) -> None:
-        params = resolve_params(params, context.scene.geometry, name)[0]
         super().__init__(name, context, params, roles)
         self.obj: str = self.p.object or ""
         self.fixture: str = self.p.fixture or ""
@@ -132,16 +123,14 @@ class Push(Generator[PushParams], Connector[PushParams]):
         """
         if self._controller is None:
             if self.p.policy == "scripted":
-                from mosaic_spec.skills.push.expert import ScriptedExpert
+                from mosaic_spec.learning.push.expert import ScriptedExpert
 
                 self._controller = ScriptedExpert(
                     contact_distance_m=self.executor.contact_distance)
             else:
-                from mosaic_spec.skills.push.policy import DiffusionController, load_policy
+                from mosaic_spec.learning.push.policy import DiffusionController, load_policy
 
-                path = self.context.scene.loaded.resolve(
-                    self.p.checkpoint, key_path=("skills", "skills", self.name, "params",
-                                                 "checkpoint"), what="checkpoint")
+                path = self.params_file("checkpoint", what="checkpoint")
                 try:
                     policy = load_policy(path)
                 except (ValueError, RuntimeError, KeyError, TypeError) as exc:

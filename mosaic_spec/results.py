@@ -1,0 +1,147 @@
+"""The values at the planner boundary: what a skill call returns, and what it is called with.
+
+These sit below both skills and planners: a skill returns a :class:`SkillResult`, a
+planner reads one, and neither imports the other. ``Theta`` and its declared space
+(:data:`ThetaSpace`) are the parameters a planner samples or searches over;
+``Target`` is what a connector must reach; ``Role`` is the part a skill plays.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Literal
+
+import numpy as np
+
+from mosaic_spec.reasons import Reason
+from mosaic_spec.spec.compile_conditions import CompiledCondition
+from mosaic_spec.state import WorldState
+from mosaic_spec.trajectory import JointTrajectory
+
+if TYPE_CHECKING:
+    from mosaic_spec.sim.rollout import Rollout
+
+__all__ = ["Role", "SkillCrash", "SkillResult", "Target", "Theta", "ThetaRange", "ThetaSpace"]
+
+Role = Literal["generator", "connector"]
+Theta = dict[str, float]
+"""Sampled skill parameters, by name (SI units)."""
+
+
+@dataclass(frozen=True)
+class ThetaRange:
+    """The range one entry of theta is drawn from.
+
+    Attributes:
+        low: Smallest value (SI units, as the entry itself).
+        high: Largest value.
+        integer: Whether the entry takes whole numbers only (an index, e.g. a table edge).
+    """
+
+    low: float
+    high: float
+    integer: bool = False
+
+
+ThetaSpace = dict[str, ThetaRange]
+"""A skill's declared parameter space: the range of every entry of theta, by name."""
+Target = WorldState | CompiledCondition
+"""What a connector must reach: a state (matched on objects and grasp) or a condition."""
+
+
+@dataclass(frozen=True)
+class SkillCrash:
+    """What a skill call raised instead of returning a result: a bug or a configuration
+    mistake, never an outcome of the physics.
+
+    Attributes:
+        error_type: The exception's class name, e.g. ``KeyError``.
+        message: The exception's message.
+        where: ``file:line`` of the innermost frame that raised it.
+        traceback: The whole formatted traceback.
+        mistake: Whether it is a ``MosaicError`` (a configuration mistake the user can
+            fix); anything else is a bug.
+    """
+
+    error_type: str
+    message: str
+    where: str
+    traceback: str
+    mistake: bool = False
+
+    @property
+    def signature(self) -> tuple[str, str]:
+        """What makes two crashes "the same": the exception type and where it was raised
+        (the message may carry numbers that change from call to call)."""
+        return self.error_type, self.where
+
+
+@dataclass
+class SkillResult:
+    """The outcome of one skill call, successful or not.
+
+    Attributes:
+        skill: Name of the skill in the library.
+        ok: Whether the simulated outcome is what the skill promised.
+        reason: Why not, when not ok.
+        message: Detail with the numbers behind the reason.
+        start: The world the trajectory starts from.
+        end: The simulated world at the end (None when nothing was simulated).
+        trajectory: The commanded robot trajectory (None when planning failed).
+        states: Simulated world states along the trajectory.
+        times: Their times, seconds from the trajectory start.
+        cost: Duration of the trajectory in seconds plus the skill's own penalty terms.
+        theta: The parameters used.
+        solve_time_s: Wall time spent in IK and trajectory optimisation.
+        sim_time_s: Wall time spent simulating.
+        simulated_s: Simulated seconds.
+        crash: What the call raised, when ``reason`` is ``internal``.
+    """
+
+    skill: str
+    ok: bool
+    reason: Reason | None
+    message: str
+    start: WorldState
+    end: WorldState | None = None
+    trajectory: JointTrajectory | None = None
+    states: list[WorldState] = field(default_factory=list)
+    times: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    cost: float = float("inf")
+    theta: Theta = field(default_factory=dict)
+    solve_time_s: float = 0.0
+    sim_time_s: float = 0.0
+    simulated_s: float = 0.0
+    crash: SkillCrash | None = None
+
+    @classmethod
+    def failure(cls, skill: str, reason: Reason, message: str, start: WorldState,
+                theta: Theta | None = None, solve_time_s: float = 0.0,
+                rollout: Rollout | None = None,
+                trajectory: JointTrajectory | None = None) -> SkillResult:
+        """A failed result, keeping what was simulated for diagnosis."""
+        result = cls(skill, False, reason, message, start, theta=dict(theta or {}),
+                     solve_time_s=solve_time_s, trajectory=trajectory)
+        if rollout is not None:
+            result.states, result.times = rollout.states, rollout.times
+            result.end = rollout.end
+            result.sim_time_s, result.simulated_s = rollout.wall_time_s, rollout.sim_time_s
+        return result
+
+    @classmethod
+    def rollout_failed(cls, skill: str, start: WorldState, theta: Theta, solve_time_s: float,
+                       rollout: Rollout, trajectory: JointTrajectory | None) -> SkillResult:
+        """A failed result carrying a failed rollout's reason and message (``rollout.ok`` is
+        False, so it has a reason)."""
+        assert rollout.reason is not None
+        return cls.failure(skill, rollout.reason, rollout.message, start, theta, solve_time_s,
+                           rollout, trajectory)
+
+    @classmethod
+    def success(cls, skill: str, start: WorldState, trajectory: JointTrajectory,
+                rollout: Rollout, theta: Theta, solve_time_s: float,
+                penalty: float = 0.0) -> SkillResult:
+        """A successful result from its rollout."""
+        return cls(skill, True, None, "", start, rollout.end, trajectory, rollout.states,
+                   rollout.times, trajectory.duration + penalty, dict(theta), solve_time_s,
+                   rollout.wall_time_s, rollout.sim_time_s)

@@ -1,0 +1,138 @@
+"""The face for skill authors: everything a skill needs, from one module.
+
+A skill library imports ``mosaic_spec.sdk`` and nothing else of mosaic-spec::
+
+    from mosaic_spec.sdk import (Connector, Free, Grip, Reason, SkillDeclaration,
+                                 SkillParams, SkillResult, Straight, compose)
+
+    class NudgeParams(SkillParams):
+        distance_m: float = 0.05
+
+    # declarations.py: read without Drake by `mosaic skills list` and `validate`
+    NUDGE = SkillDeclaration("my_pkg.nudge:Nudge", NudgeParams, ("connector",),
+                             "Nudge a plate.")
+
+    # nudge.py
+    class Nudge(Connector[NudgeParams]):
+        def connect(self, start, target, theta, rng) -> SkillResult: ...
+
+and registers it with one entry point, ``[project.entry-points."mosaic_spec.skills"]
+nudge = "my_pkg.declarations:NUDGE"``. The declaration says once what the type is
+(params, roles, summary, checkpoint files); the base class validates and resolves the
+params before the skill sees them, and the roles follow from the base classes.
+
+What it holds:
+
+* the base classes :class:`Generator`, :class:`Connector`, :class:`SkillParams`, and
+  the declaration :class:`SkillDeclaration`;
+* the values at the planner boundary: :class:`SkillResult`, :data:`Theta`,
+  :class:`ThetaRange`, :data:`ThetaSpace`, :data:`Target`, :data:`Role`, :class:`Reason`,
+  :class:`WorldState`, :class:`JointTrajectory`, and conditions (:class:`CompiledCondition`);
+* :class:`SceneRef`, which marks a params field that names an object, fixture or region;
+* the scene services of :class:`SkillContext` (poses, free space, IK, motion, rollouts,
+  held objects) and the robot model they read (``context.robot``);
+* the motion table: :func:`compose` turns keyframes (:class:`Free`, :class:`Straight`)
+  and timings (:class:`Grip`, :class:`Hold`, :class:`Attach`, :class:`Detach`) into one
+  arm-and-gripper command, or a :class:`Failure` with a typed reason;
+* pose helpers that need Drake (``RigidTransform``, ``RotationMatrix``,
+  ``pose_to_rigid_transform``, ``rigid_transform_to_pose``), imported on first use.
+
+Importing this module imports neither pydrake nor torch.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from mosaic_spec._lazy import lazy_getattr
+from mosaic_spec.reasons import Reason
+from mosaic_spec.registry import SkillDeclaration
+from mosaic_spec.results import (
+    Role,
+    SkillResult,
+    Target,
+    Theta,
+    ThetaRange,
+    ThetaSpace,
+)
+from mosaic_spec.sdk._base import Connector, Generator, Skill, SkillParams
+from mosaic_spec.sdk._commands import CommandBuilder
+from mosaic_spec.sdk._motions import (
+    Attach,
+    Composed,
+    Detach,
+    Failure,
+    Free,
+    Grip,
+    Hold,
+    Step,
+    Straight,
+    compose,
+)
+from mosaic_spec.sdk._services import SkillContext
+from mosaic_spec.spec.compile_conditions import CompiledCondition
+from mosaic_spec.spec.free_space import Footprint
+from mosaic_spec.spec.skill_refs import SceneRef
+from mosaic_spec.state import WorldState, state_distance
+from mosaic_spec.trajectory import JointTrajectory
+
+if TYPE_CHECKING:
+    from pydrake.math import RigidTransform, RotationMatrix
+
+    from mosaic_spec.scene.compiler import (
+        HeldObject,
+        pose_to_rigid_transform,
+        rigid_transform_to_pose,
+    )
+    from mosaic_spec.scene.robots import RobotModel
+    from mosaic_spec.sim.rollout import ContactRules
+
+__all__ = [
+    "Attach",
+    "CommandBuilder",
+    "CompiledCondition",
+    "Composed",
+    "Connector",
+    "ContactRules",
+    "Detach",
+    "Failure",
+    "Footprint",
+    "Free",
+    "Generator",
+    "Grip",
+    "HeldObject",
+    "Hold",
+    "JointTrajectory",
+    "Reason",
+    "RigidTransform",
+    "RobotModel",
+    "Role",
+    "RotationMatrix",
+    "SceneRef",
+    "Skill",
+    "SkillContext",
+    "SkillDeclaration",
+    "SkillParams",
+    "SkillResult",
+    "Step",
+    "Straight",
+    "Target",
+    "Theta",
+    "ThetaRange",
+    "ThetaSpace",
+    "WorldState",
+    "compose",
+    "pose_to_rigid_transform",
+    "rigid_transform_to_pose",
+    "state_distance",
+]
+
+__getattr__ = lazy_getattr(__name__, {
+    "RigidTransform": "pydrake.math",
+    "RotationMatrix": "pydrake.math",
+    "HeldObject": "mosaic_spec.scene.compiler",
+    "pose_to_rigid_transform": "mosaic_spec.scene.compiler",
+    "rigid_transform_to_pose": "mosaic_spec.scene.compiler",
+    "RobotModel": "mosaic_spec.scene.robots",
+    "ContactRules": "mosaic_spec.sim.rollout",
+})
