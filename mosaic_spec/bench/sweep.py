@@ -34,7 +34,7 @@ from pathlib import Path
 from typing import Any
 
 from mosaic_spec.errors import MosaicError
-from mosaic_spec.planners.base import PlanResult
+from mosaic_spec.planners.base import PlanResult, StopToken
 from mosaic_spec.runtime.executors import Executor, InlineExecutor
 from mosaic_spec.runtime.task import TaskRef
 
@@ -153,7 +153,8 @@ def run_trial(spec: TrialSpec) -> dict[str, Any]:
                              time_limit_s=spec.time_limit_s,
                              max_evaluations=spec.max_evaluations)
     try:
-        result, _ = solve(spec.task, settings, executor=InlineExecutor())
+        _TRIAL_STOP.clear()
+        result, _ = solve(spec.task, settings, executor=InlineExecutor(), stop=_TRIAL_STOP)
     except Exception:  # one broken trial must not end a sweep of hundreds
         return error_record(spec, traceback.format_exc(), time.perf_counter() - t0)
     return trial_record(spec, result, time.perf_counter() - t0)
@@ -291,15 +292,19 @@ def make_sweep_executor(kind: str, workers: int | None, address: str | None,
 _running_trial = False
 """Whether this worker process is inside a trial (see :func:`_interrupt_only_trials`)."""
 
+_TRIAL_STOP = StopToken()
+"""The stop token of the trial this process runs (Ctrl-C sets it)."""
+
 
 def _interrupt_only_trials() -> None:
     """Worker initializer: Ctrl-C reaches every process of the terminal's group. A worker
-    inside a trial raises ``KeyboardInterrupt`` (its planner returns early and the trial is
-    not saved); an idle one ignores it, since dying there would break the pool."""
+    inside a trial sets the trial's stop token (its planner returns early, marked
+    interrupted, and the trial is not saved); an idle one ignores it, since dying there
+    would break the pool."""
 
     def on_interrupt(signum: int, frame: Any) -> None:
         if _running_trial:
-            raise KeyboardInterrupt
+            _TRIAL_STOP.stop()
 
     signal.signal(signal.SIGINT, on_interrupt)
 

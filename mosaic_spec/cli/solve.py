@@ -4,7 +4,6 @@ replays, and where their skill calls went."""
 from __future__ import annotations
 
 import signal
-import threading
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -77,27 +76,28 @@ def solve(
                              address=address)
     live = None if quiet else Live(console=err, refresh_per_second=4, transient=False)
 
-    # Ctrl-C only sets a flag that the planner sees between skill calls: raised inside a
-    # Drake simulation, the interrupt came back as a RuntimeError, which the rollout
-    # reports as a diverged simulation, and the solve went on. A second Ctrl-C stops at once.
-    stop = threading.Event()
+    # Ctrl-C only sets the solve's stop token, which the planner's clock sees between skill
+    # calls: raised inside a Drake simulation, an interrupt came back as a RuntimeError,
+    # which the rollout reports as a diverged simulation, and the solve went on. A second
+    # Ctrl-C stops at once.
+    from mosaic_spec.planners.base import StopToken
+
+    stop = StopToken()
 
     def on_interrupt(signum: int, frame: Any) -> None:
-        if stop.is_set():
+        if stop.stopped:
             raise KeyboardInterrupt
-        stop.set()
+        stop.stop()
 
     def show(snapshot: Any) -> None:
         if live is not None:
             live.update(_progress_table(snapshot, limit))
-        if stop.is_set():
-            raise KeyboardInterrupt
 
     previous = signal.signal(signal.SIGINT, on_interrupt)
     try:
         if live is not None:
             live.start()
-        result, used = run_solve(ref, settings, progress=show)
+        result, used = run_solve(ref, settings, progress=show, stop=stop)
     except MosaicError as exc:
         raise fail(exc) from None
     finally:

@@ -18,6 +18,7 @@ loop, in a fresh simulation from the start state, and the goal holds at the end.
 from __future__ import annotations
 
 import abc
+import threading
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -47,6 +48,7 @@ __all__ = [
     "ProgressCallback",
     "SkillCall",
     "SolveStopped",
+    "StopToken",
     "Verification",
 ]
 
@@ -198,6 +200,29 @@ class Evaluator(Protocol):
         ...
 
 
+class StopToken:
+    """Asks a running solve to stop: set from anywhere (a signal handler, another thread),
+    seen by the solve's clock between skill calls, so the planner returns what it has
+    (``interrupted``). It replaces raising ``KeyboardInterrupt`` from a callback: raised
+    inside a Drake simulation, an exception came back as a diverged rollout."""
+
+    def __init__(self) -> None:
+        self._event = threading.Event()
+
+    def stop(self) -> None:
+        """Ask the solve to stop after the skill calls in flight."""
+        self._event.set()
+
+    def clear(self) -> None:
+        """Make the token usable for another solve."""
+        self._event.clear()
+
+    @property
+    def stopped(self) -> bool:
+        """Whether a stop was asked for."""
+        return self._event.is_set()
+
+
 @dataclass(frozen=True)
 class Budget:
     """How long a solve may run.
@@ -205,10 +230,12 @@ class Budget:
     Attributes:
         time_limit_s: Wall-time limit, seconds.
         max_evaluations: Stop after this many skill calls, if set.
+        stop: A token that ends the solve early when set (Ctrl-C), if any.
     """
 
     time_limit_s: float
     max_evaluations: int | None = None
+    stop: StopToken | None = None
 
     def started(self) -> float:
         """The deadline for a solve starting now (``time.perf_counter`` seconds)."""

@@ -53,8 +53,16 @@ class Clock:
         """Seconds since the clock started."""
         return time.perf_counter() - self.t_start
 
+    @property
+    def stopped(self) -> bool:
+        """Whether the budget's stop token asks the solve to end."""
+        return self.budget.stop is not None and self.budget.stop.stopped
+
     def spent(self) -> str | None:
-        """Why the budget is spent ("time limit reached", ...), or None if it is not."""
+        """Why the budget is spent ("interrupted", "time limit reached", ...), or None if
+        it is not."""
+        if self.stopped:
+            return "interrupted"
         if time.perf_counter() > self.deadline:
             return "time limit reached"
         limit = self.budget.max_evaluations
@@ -69,7 +77,7 @@ class Clock:
         limit = self.budget.max_evaluations
         room = limit is None or evaluator.stats.evaluations + evaluator.in_flight < limit
         return (evaluator.in_flight < max(1, evaluator.workers) and room
-                and time.perf_counter() <= self.deadline)
+                and time.perf_counter() <= self.deadline and not self.stopped)
 
     def submit(self, call: SkillCall, purpose: CallPurpose | None = None) -> None:
         """Start one call (see :meth:`can_submit`), noting what it is for in the trace."""
@@ -117,7 +125,8 @@ def finish(evaluator: Evaluator, clock: Clock, *, solved: bool, message: str,
            steps: list[PlanStep] | None = None, verification: Verification | None = None,
            graph: GraphSummary | None = None, interrupted: bool = False) -> PlanResult:
     """Stamp the solve's wall time into the evaluator's statistics, mark the plan's calls in
-    the clock's trace and build the result."""
+    the clock's trace and build the result; a solve its stop token ended is ``interrupted``."""
+    interrupted = interrupted or (clock.stopped and not solved)
     evaluator.stats.wall_time_s = time.perf_counter() - clock.t_start
     plan = list(steps or []) if solved else []
     clock.trace.mark_path(plan)

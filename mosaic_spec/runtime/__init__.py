@@ -6,9 +6,9 @@ here. Planners see a compiled task only through the typed ``Problem`` and
 ``Evaluator`` of :mod:`mosaic_spec.planners.base`.
 """
 
-from mosaic_spec.runtime.evaluator import TaskEvaluator, run_call, verify_steps
+from mosaic_spec.runtime.evaluator import TaskEvaluator, run_call, verify_chain_of, verify_steps
 from mosaic_spec.runtime.executors import Executor, InlineExecutor, ProcessExecutor
-from mosaic_spec.runtime.plan_file import PlanFile, load_plan, plan_file_from, plan_steps
+from mosaic_spec.runtime.plan_file import PlanFile, load_plan, plan_chain, plan_file_from
 from mosaic_spec.runtime.solve import (
     SolveSettings,
     make_executor,
@@ -33,11 +33,12 @@ __all__ = [
     "make_executor",
     "make_planner",
     "open_task",
+    "plan_chain",
     "plan_file_from",
-    "plan_steps",
     "run_call",
     "solve",
     "task_of_plan",
+    "verify_chain_of",
     "verify_plan",
     "verify_steps",
 ]

@@ -26,9 +26,11 @@ from mosaic_spec.results import SkillCrash, SkillResult
 from mosaic_spec.runtime.executors import Executor, InlineExecutor, Pending
 from mosaic_spec.runtime.task import CompiledTask, TaskRef, open_task
 from mosaic_spec.sdk import Connector, Generator
+from mosaic_spec.state import WorldState
+from mosaic_spec.trajectory import JointTrajectory
 from mosaic_spec.verification import Verification
 
-__all__ = ["TaskEvaluator", "run_call", "verify_steps"]
+__all__ = ["TaskEvaluator", "run_call", "verify_chain_of", "verify_steps"]
 
 _log = logging.getLogger(__name__)
 
@@ -62,13 +64,20 @@ def _crash_of(exc: Exception) -> SkillCrash:
                       "".join(traceback.format_exception(exc)), isinstance(exc, MosaicError))
 
 
-def verify_steps(task: CompiledTask, steps: Sequence[PlanStep]) -> Verification:
-    """Replay a chain of plan steps open loop in a fresh simulation of the task."""
+def verify_chain_of(task: CompiledTask,
+                    chain: Sequence[tuple[JointTrajectory | None, WorldState | None]]
+                    ) -> Verification:
+    """Replay plain (trajectory, expected end) legs open loop in a fresh simulation of the
+    task and test its goal (a plan file's legs, or a planner's steps)."""
     from mosaic_spec.sim.rollout import Simulation
     from mosaic_spec.sim.verify import verify_chain
 
-    chain = [(s.result.trajectory, s.result.end) for s in steps]
-    return verify_chain(Simulation(task.scene), task.start, task.goal, chain)
+    return verify_chain(Simulation(task.scene), task.start, task.goal, list(chain))
+
+
+def verify_steps(task: CompiledTask, steps: Sequence[PlanStep]) -> Verification:
+    """Replay a planner's chain of steps: their trajectories and ends."""
+    return verify_chain_of(task, [(s.result.trajectory, s.result.end) for s in steps])
 
 
 class TaskEvaluator:

@@ -6,7 +6,8 @@ trace of every skill call;
 a partial result (timeout, Ctrl-C) also carries the graph's summary. The file has
 its own JSON Schema (``mosaic schema``). :func:`plan_file_from` writes a
 ``PlanResult`` into the record, :func:`load_plan` reads a file back, and
-:func:`plan_steps` turns the record into planner steps for a replay. States go
+:func:`plan_chain` turns the record into the plain (trajectory, expected end) legs a replay
+needs. States go
 through one codec, :meth:`StateRecord.of` and :meth:`StateRecord.to_state`.
 """
 
@@ -21,15 +22,14 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from mosaic_spec.errors import PlanFileError
-from mosaic_spec.planners.base import PlanResult, PlanStep
+from mosaic_spec.planners.base import PlanResult
 from mosaic_spec.planners.trace import TracedCall
-from mosaic_spec.results import SkillResult
 from mosaic_spec.spec.schema import SCHEMA_BASE_URL
 from mosaic_spec.state import WorldState
 from mosaic_spec.trajectory import JointTrajectory
 
 __all__ = ["PLAN_SCHEMAS", "PlanFile", "PlanStepRecord", "StateRecord", "TrajectoryRecord",
-           "load_plan", "plan_file_from", "plan_steps"]
+           "load_plan", "plan_chain", "plan_file_from"]
 
 
 class _Record(BaseModel):
@@ -188,17 +188,11 @@ def load_plan(path: Path) -> PlanFile:
         raise PlanFileError(f"{path}: not a mosaic-spec plan: {where}: {first['msg']}") from exc
 
 
-def plan_steps(plan: PlanFile) -> list[PlanStep]:
-    """The steps of a plan file as planner steps (for replay and verification)."""
-    steps = []
-    for record in plan.steps:
-        result = SkillResult(
-            record.skill, True, None, "", record.start.to_state(),
-            record.expected_end.to_state(),
-            JointTrajectory.from_json(record.trajectory.model_dump()), cost=record.cost,
-            theta=dict(record.theta))
-        steps.append(PlanStep(record.skill, record.role, result))
-    return steps
+def plan_chain(plan: PlanFile) -> list[tuple[JointTrajectory, WorldState]]:
+    """The legs of a plan file, each its commanded trajectory and the state it is expected
+    to end in: what a replay (:func:`mosaic_spec.sim.verify.verify_chain`) runs."""
+    return [(JointTrajectory.from_json(record.trajectory.model_dump()),
+             record.expected_end.to_state()) for record in plan.steps]
 
 
 def _plan_schema() -> dict[str, Any]:

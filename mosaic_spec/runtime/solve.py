@@ -16,11 +16,17 @@ import numpy as np
 from pydantic import ValidationError
 
 from mosaic_spec.errors import PlanFileError, SpecError
-from mosaic_spec.planners.base import Budget, Planner, PlanResult, ProgressCallback
+from mosaic_spec.planners.base import (
+    Budget,
+    Planner,
+    PlanResult,
+    ProgressCallback,
+    StopToken,
+)
 from mosaic_spec.registry import PLANNERS
-from mosaic_spec.runtime.evaluator import TaskEvaluator, verify_steps
+from mosaic_spec.runtime.evaluator import TaskEvaluator, verify_chain_of
 from mosaic_spec.runtime.executors import Executor, InlineExecutor, ProcessExecutor
-from mosaic_spec.runtime.plan_file import PlanFile, load_plan, plan_steps
+from mosaic_spec.runtime.plan_file import PlanFile, load_plan, plan_chain
 from mosaic_spec.runtime.task import CompiledTask, TaskRef, open_task
 from mosaic_spec.skills.checkpoints import check_checkpoints
 from mosaic_spec.verification import Verification
@@ -86,8 +92,17 @@ def make_planner(task: CompiledTask, name: str) -> Planner[Any]:
 
 def solve(ref: TaskRef, settings: SolveSettings = SolveSettings(),
           progress: ProgressCallback | None = None,
-          executor: Executor | None = None) -> tuple[PlanResult, dict[str, Any]]:
+          executor: Executor | None = None,
+          stop: StopToken | None = None) -> tuple[PlanResult, dict[str, Any]]:
     """Plan a task.
+
+    Args:
+        ref: The task.
+        settings: Planner, seed, limits, workers.
+        progress: Called with snapshots for a live display.
+        executor: Where skill calls run (one is made from ``settings`` when omitted).
+        stop: Set it to end the solve early; the planner returns what it has, marked
+            ``interrupted``.
 
     Returns:
         The result and what was actually used (planner, seed, time limit).
@@ -104,7 +119,8 @@ def solve(ref: TaskRef, settings: SolveSettings = SolveSettings(),
     name = settings.planner or config.algorithm
     planner = make_planner(task, name)
     seed = config.seed if settings.seed is None else settings.seed
-    budget = Budget(settings.time_limit_s or config.time_limit_s, settings.max_evaluations)
+    budget = Budget(settings.time_limit_s or config.time_limit_s, settings.max_evaluations,
+                    stop)
     own = executor is None
     executor = executor or make_executor(ref, settings.workers, settings.executor,
                                          settings.address)
@@ -143,4 +159,4 @@ def verify_plan(plan_path: Path) -> tuple[PlanFile, Verification]:
     if plan.task_name != task.loaded.task.name:
         raise PlanFileError(f"{plan_path}: the plan is for task '{plan.task_name}', but "
                             f"{plan.task} is task '{task.loaded.task.name}'")
-    return plan, verify_steps(task, plan_steps(plan))
+    return plan, verify_chain_of(task, plan_chain(plan))

@@ -21,7 +21,7 @@ from pydrake.systems.framework import Context
 from mosaic_spec.geometry import FloatArray
 from mosaic_spec.scene.robots import JawGeometry
 
-__all__ = ["filter_self_collisions", "jaw_geometry", "reach_of", "shape_points"]
+__all__ = ["filter_self_collisions", "hand_extent", "jaw_geometry", "reach_of", "shape_points"]
 
 # Enough samples that the farthest one is within a few mm of the true reach of a 6-7 DOF
 # arm (the maximum of |p| over the joint box is approached from below as samples grow).
@@ -96,6 +96,31 @@ def jaw_geometry(plant: MultibodyPlant, scene_graph: SceneGraph, context: Contex
                        length_m=float(pts[:, 2].max() - pts[:, 2].min()),
                        half_width_m=float(np.abs(pts[:, 0]).max()),
                        half_thickness_m=float(np.abs(pts[:, 1]).max()))
+
+
+def hand_extent(plant: MultibodyPlant, scene_graph: SceneGraph, context: Context,
+                instance: ModelInstanceIndex, tcp_frame: str, jaw_joints: list[str]
+                ) -> tuple[float, float]:
+    """How far the hand (the tcp's body and the jaw bodies, jaws closed) reaches from the
+    tool axis: its radius about tool z, and its half extent along tool x (metres)."""
+    inspector = scene_graph.model_inspector()
+    frame = plant.GetFrameByName(tcp_frame, instance)
+    X_TW = frame.CalcPoseInWorld(context).inverse()
+    bodies = {frame.body().index(): frame.body()}
+    for name in jaw_joints:
+        body = plant.GetJointByName(name, instance).child_body()
+        bodies[body.index()] = body
+    points = []
+    for body in bodies.values():
+        X_TB = X_TW @ plant.EvalBodyPoseInWorld(context, body)
+        for gid in plant.GetCollisionGeometriesForBody(body):
+            local = shape_points(inspector.GetShape(gid), inspector, gid)
+            if local is not None:
+                points.extend((X_TB @ inspector.GetPoseInFrame(gid)).multiply(local.T).T)
+    if not points:
+        return 0.0, 0.0
+    pts = np.array(points)
+    return float(np.linalg.norm(pts[:, :2], axis=1).max()), float(np.abs(pts[:, 0]).max())
 
 
 def filter_self_collisions(plant: MultibodyPlant, scene_graph: SceneGraph,

@@ -33,9 +33,9 @@ from pydrake.multibody.tree import (
 )
 
 from mosaic_spec.errors import Issue, Location, SceneError
-from mosaic_spec.scene._robot_geometry import jaw_geometry, reach_of
+from mosaic_spec.scene._robot_geometry import hand_extent, jaw_geometry, reach_of
 from mosaic_spec.scene.meshes import model_with_drake_meshes
-from mosaic_spec.scene.robots import JawGeometry, Mimic, RobotModel
+from mosaic_spec.scene.robots import HandClearances, JawGeometry, Mimic, RobotModel, hand_clearances
 from mosaic_spec.spec._names import listing
 from mosaic_spec.spec._packages import is_package_uri
 from mosaic_spec.spec.robot_description import AXES, RobotDescription
@@ -68,6 +68,7 @@ class RobotProperties:
     reach_m: float
     jaw: JawGeometry
     mimic: dict[str, Mimic]
+    hand: HandClearances
 
 
 @contextmanager
@@ -273,7 +274,7 @@ def add_robot(plant: MultibodyPlant, parser: Parser, robot: LoadedRobot,
         arm_kp=props.arm_kp, arm_kd=props.arm_kd, gripper_kp=props.gripper_kp,
         gripper_kd=props.gripper_kd, gripper_force_n=d.gripper.force_n,
         home_q=tuple(_home_q(plant, instance, d)), reach_m=props.reach_m,
-        jaw=props.jaw,
+        jaw=props.jaw, hand=props.hand,
         mimic=props.mimic, description=d)
     return model, instance
 
@@ -348,7 +349,10 @@ def _measure(robot: LoadedRobot) -> RobotProperties:
     reach = reach_of(plant, plant_context, arm, tcp_frame, instance)
     jaw = jaw_geometry(plant, scene_graph, plant_context, instance, tcp_frame,
                        d.gripper.joints)
-    return RobotProperties(kp, kd, g_kp, g_kd, stroke, reach, jaw, mimic)
+    radius, half_x = hand_extent(plant, scene_graph, plant_context, instance, tcp_frame,
+                                 d.gripper.joints)
+    return RobotProperties(kp, kd, g_kp, g_kd, stroke, reach, jaw, mimic,
+                           hand_clearances(d.gripper, stroke, jaw, radius, half_x))
 
 
 def _arm_gains(plant: MultibodyPlant, context: object, arm: list, d: RobotDescription

@@ -27,10 +27,11 @@ from pathlib import Path
 import numpy as np
 
 from mosaic_spec.geometry import FloatArray
-from mosaic_spec.spec.robot_description import RobotDescription
+from mosaic_spec.spec.robot_description import GripperSpec, RobotDescription
 from mosaic_spec.spec.robots import SHIPPED_ROBOTS_DIR, robot_files
 
-__all__ = ["MODELS_DIR", "JawGeometry", "Mimic", "RobotModel", "shipped_models"]
+__all__ = ["MODELS_DIR", "HandClearances", "JawGeometry", "Mimic", "RobotModel", "hand_clearances",
+           "shipped_models"]
 
 MODELS_DIR: Path = SHIPPED_ROBOTS_DIR
 """Absolute path of the directory holding the shipped descriptions and model files."""
@@ -52,6 +53,46 @@ class JawGeometry:
     length_m: float
     half_width_m: float
     half_thickness_m: float
+
+
+@dataclass(frozen=True)
+class HandClearances:
+    """What the gripper needs around it, from the description or derived from the model.
+
+    Attributes:
+        approach_opening_m: Opening of each jaw while approaching a grasp, metres.
+        release_opening_m: Opening of each jaw that lets go of a held object, metres.
+        edge_clearance_m: How far beyond a table edge the tcp stays so that the jaws,
+            pointing at the table, clear it, metres.
+        corridor_m: Half-width of the free path the hand needs for a horizontal approach
+            (the jaw axis vertical), metres.
+        hand_radius_m: Radius about the tool axis the hand sweeps when the tool points
+            down (a pusher's wrist), metres, including the planner's IK clearance.
+    """
+
+    approach_opening_m: float
+    release_opening_m: float
+    edge_clearance_m: float
+    corridor_m: float
+    hand_radius_m: float
+
+
+# Margin added to measured hand extents: the motion planner keeps about 1 cm of clearance.
+_IK_MARGIN_M = 0.01
+
+
+def hand_clearances(gripper: GripperSpec, stroke_m: float, jaw: JawGeometry,
+                    hand_radius_m: float, hand_half_x_m: float) -> HandClearances:
+    """A description's clearances, each derived from the model when the description omits it:
+    half the stroke to approach, 0.8 of it to release, the jaw tips plus 1 mm beyond an edge,
+    and the hand's measured extent (about the tool axis, and across it) plus the planner's
+    1 cm clearance."""
+    return HandClearances(
+        gripper.approach_opening_m or 0.5 * stroke_m,
+        gripper.release_opening_m or stroke_m * 0.8,
+        gripper.edge_clearance_m or jaw.tip_m + 0.001,
+        gripper.corridor_m or hand_half_x_m + _IK_MARGIN_M,
+        gripper.hand_radius_m or hand_radius_m + _IK_MARGIN_M)
 
 
 @dataclass(frozen=True)
@@ -86,6 +127,7 @@ class RobotModel:
         reach_m: The farthest the tcp gets from the first arm joint's axis origin, metres
             (sampled over the joint limits).
         jaw: The closed jaws' geometry in the tool frame.
+        hand: Openings and clearances the gripper needs (see :class:`HandClearances`).
         mimic: Jaw joints the model couples to another jaw joint.
         description: The description the robot was compiled from.
     """
@@ -107,6 +149,7 @@ class RobotModel:
     closing_axis_T: FloatArray = field(default_factory=lambda: np.array([0.0, 1.0, 0.0]))
     reach_m: float = 0.0
     jaw: JawGeometry = JawGeometry(0.0, 0.0, 0.0, 0.0)
+    hand: HandClearances = HandClearances(0.0, 0.0, 0.0, 0.0, 0.0)
     mimic: dict[str, Mimic] = field(default_factory=dict)
     description: RobotDescription | None = None
 
@@ -114,6 +157,19 @@ class RobotModel:
     def stroke_m(self) -> float:
         """Travel of each jaw from closed to fully open, metres."""
         return self.gripper_open_max_m
+
+    @property
+    def release_opening_m(self) -> float:
+        """Opening of each jaw that lets go of a held object, metres."""
+        return self.hand.release_opening_m
+
+    @property
+    def jaw_symmetry_rad(self) -> float:
+        """Turn of the tool about its axis that leaves the closed jaws' outline unchanged:
+        a quarter turn for a square jaw prism (half width and thickness within 1 mm), a
+        half turn otherwise."""
+        square = abs(self.jaw.half_width_m - self.jaw.half_thickness_m) < 1e-3
+        return float(np.pi / 2 if square else np.pi)
 
     def coupled_positions(self, q_command: FloatArray) -> dict[str, float]:
         """Positions of the joints the model couples to a jaw but the command leaves out.

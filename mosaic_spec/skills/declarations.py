@@ -48,8 +48,9 @@ class EdgePickParams(SkillParams):
     """The box fixture whose edge the object overhangs; when omitted, the one the object
     rests on at the start."""
     edges: list[Edge] = Field(default=["-y", "+y"], min_length=1)
-    """Edges an island may use, by outward normal. The defaults are the table's sides,
-    which a UR10e beside the table reaches with a horizontal gripper."""
+    """Edges an island may use, by outward normal. The defaults are the table's sides, which
+    a robot whose base stands beside the table's near edge reaches with a horizontal
+    gripper; cells the robot cannot reach get no islands."""
     overhang_m: tuple[float, float] = (0.05, 0.08)
     """Range of overhang for proposed islands, metres. Measured: 7 cm held the plate."""
     min_overhang_m: float = Field(0.04, gt=0)
@@ -57,22 +58,24 @@ class EdgePickParams(SkillParams):
     along_range_m: tuple[float, float] | None = None
     """Where along an edge islands may be (x for y-edges, y for x-edges), metres; anywhere
     the object rests on the fixture when omitted. Cells the robot cannot reach get no
-    islands either way (measured: pre-grasps beyond x = 0.9 m have no IK for a UR10e on
-    the pedestal)."""
-    pad_outside_edge_m: float = Field(0.015, ge=0)
-    """How far beyond the edge the pad centres stay, so the lower jaw clears the table."""
+    islands either way (measured with the shipped arm on its pedestal: pre-grasps beyond
+    x = 0.9 m have no IK)."""
+    pad_outside_edge_m: float | None = Field(None, ge=0)
+    """How far beyond the edge the pad centres stay, so the lower jaw clears the table,
+    metres; the robot model's ``edge_clearance_m`` when omitted."""
     approach_m: float = Field(0.08, gt=0)
     """Length of the straight approach, metres."""
     lift_m: float = Field(0.12, gt=0)
     """Height of the lift, metres (12 cm: the lift the picks were measured with)."""
-    jaw_open_m: float = Field(0.025, gt=0)
-    """Opening of each jaw from the centre during the approach, metres."""
+    jaw_open_m: float | None = Field(None, gt=0)
+    """Opening of each jaw from the centre during the approach, metres; the robot model's
+    ``approach_opening_m`` when omitted (half the stroke)."""
     clearance_m: float = Field(0.03, ge=0)
     """Least gap between the island's footprint and anything standing on the fixture,
     metres: the rim rises 12 cm in the lift, and the upper jaw lies on it."""
-    corridor_m: float = Field(0.05, gt=0)
-    """Half-width of the gripper's path beyond the edge that must be free, metres: the
-    wrist is a 4.5 cm cylinder and the palm 6 cm wide."""
+    corridor_m: float | None = Field(None, gt=0)
+    """Half-width of the gripper's path beyond the edge that must be free, metres; the robot
+    model's ``corridor_m`` when omitted."""
     goal_distance_scale_m: float = Field(0.5, ge=0)
     """Islands are weighted by exp(-d / scale), d the object's distance to the region the
     goal puts it in, metres; 0 turns the weight off. At 0.5 m an island on the side of the

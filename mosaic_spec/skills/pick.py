@@ -62,12 +62,27 @@ from mosaic_spec.spec.free_space import footprints_on, swept
 __all__ = ["EdgePick", "EdgePickParams"]
 
 
+class _GripperResolved(EdgePickParams):
+    """Edge-pick params with the gripper's geometry filled in from the robot model."""
+
+    jaw_open_m: float
+    pad_outside_edge_m: float
+    corridor_m: float
+
+
 class EdgePick(Generator[EdgePickParams]):
     """Pinch the rim of a plate that overhangs a table edge, and lift it."""
 
     def __init__(self, name: str, context: SkillContext, params: EdgePickParams,
                  roles: tuple[Role, ...]) -> None:
         super().__init__(name, context, params, roles)
+        # What the library leaves out of the gripper's geometry, the robot model says.
+        hand, given = context.robot.hand, self.params
+        self.params = self._resolved = _GripperResolved.model_validate({
+            **given.model_dump(), "jaw_open_m": given.jaw_open_m or hand.approach_opening_m,
+            "pad_outside_edge_m": given.pad_outside_edge_m
+            if given.pad_outside_edge_m is not None else hand.edge_clearance_m,
+            "corridor_m": given.corridor_m or hand.corridor_m})
         p = self.p
         self.obj: str = p.object or ""
         self.fixture: str = p.fixture or ""
@@ -77,6 +92,11 @@ class EdgePick(Generator[EdgePickParams]):
                                    p.overhang_m, self.radius, p.pad_outside_edge_m,
                                    p.approach_m, p.clearance_m, p.corridor_m,
                                    p.goal_distance_scale_m)
+
+    @property
+    def p(self) -> _GripperResolved:
+        """The parameters, with the gripper's geometry from the robot model."""
+        return self._resolved
 
     def sample_theta(self, rng: np.random.Generator) -> Theta:
         """Edge index, position along the edge and overhang, weighted by reach, free space

@@ -94,6 +94,20 @@ class GripperSpec(_Spec):
     kd: PositiveFloat | None = None
     """Derivative gain of each jaw, N s/m. When omitted, three times critical damping of the
     jaw's own mass, so a jaw closing on an object does not bounce."""
+    approach_opening_m: PositiveFloat | None = None
+    """Opening of each jaw while approaching a grasp, metres. Half the stroke when omitted."""
+    release_opening_m: PositiveFloat | None = None
+    """Opening of each jaw that lets go of a held object, metres. 0.8 of the stroke when
+    omitted: wide enough to drop a pinched rim, short of the joint limit."""
+    edge_clearance_m: PositiveFloat | None = None
+    """How far beyond a table edge the tcp stays when the jaws point at the table, so that
+    they clear it, metres. The closed jaw tips' reach beyond the tcp plus 1 mm when omitted."""
+    corridor_m: PositiveFloat | None = None
+    """Half-width of the free path the hand needs for a horizontal approach (jaw axis
+    vertical), metres. The hand's half extent across the jaws plus 1 cm when omitted."""
+    hand_radius_m: PositiveFloat | None = None
+    """Radius about the tool axis the hand sweeps with the tool pointing down, metres, with
+    the planner's clearance. The hand's measured radius plus 1 cm when omitted."""
 
 
 class ArmGains(_Spec):

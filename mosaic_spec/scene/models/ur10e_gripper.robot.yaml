@@ -22,6 +22,18 @@ gripper:
   # steady to 0.01 mm. kd overdamps the 0.08 kg jaw.
   kp: 10000.0
   kd: 150.0
+  # Measured with the plate pick and push of the tabletop scenarios (were skill constants):
+  # the jaws open 2.5 cm each to approach a rim (half the stroke; the release, 0.8 of it, is
+  # the derived default);
+  # the pads stay 1.5 cm beyond an edge (the tips reach 1.4 cm beyond the tcp);
+  # the wrist is a 4.5 cm cylinder and the palm 6 cm wide, so a horizontal approach needs
+  # a 5 cm half-wide corridor; pointing down, the palm is 15 cm long across the closed jaws
+  # (7.5 cm each side) and IK keeps 1 cm more: a can 9 cm from the first contact point
+  # left no collision-free IK above it.
+  approach_opening_m: 0.025
+  edge_clearance_m: 0.015
+  corridor_m: 0.05
+  hand_radius_m: 0.09
 tcp: {frame: tcp}
 # The URDF filters its own link pairs; the wrist against the upper arm must stay checked.
 ignore_collisions_within_joints: 1

@@ -151,8 +151,8 @@ def tool_down(yaw: float) -> RotationMatrix:
 def face_yaw(pusher_xy: FloatArray, plate_xy: FloatArray, near: float) -> float:
     """Tool yaw that turns a face of the square fingers towards the plate centre.
 
-    The closed jaws are a 3 x 3 cm square prism, so yaws are equivalent modulo 90
-    degrees; of those, the one nearest ``near`` is returned, so the wrist never turns
+    The closed jaws of the shipped gripper are a square prism, so yaws are equivalent
+    modulo 90 degrees; of those, the one nearest ``near`` is returned, so the wrist never turns
     more than 45 degrees per call.
     """
     d = plate_xy - pusher_xy
@@ -179,9 +179,9 @@ class PushSpace:
         contact_distance: Plate centre to pusher centre at contact, metres.
         approach_gap: Gap between pusher and rim at the first contact point, metres.
         clearance_m: Least gap between the plate (or the pusher's wrist) and anything else.
-        wrist_radius_m: Radius around the pusher that must pass free, metres: the palm is
-            15 cm long across the closed jaws (7.5 cm each side), and IK keeps 1 cm more; a
-            can 9 cm from the first contact point left no collision-free IK above it.
+        wrist_radius_m: Radius around the pusher that must pass free, metres: the robot
+            model's ``hand_radius_m`` (the hand's radius about the tool axis with the
+            planner's clearance).
     """
 
     geometry: TaskGeometry
@@ -191,7 +191,7 @@ class PushSpace:
     contact_distance: float
     approach_gap: float
     clearance_m: float
-    wrist_radius_m: float = 0.09
+    wrist_radius_m: float
     _cache: dict[tuple[object, ...], str | None] = field(default_factory=dict)
 
     def _others(self, X_WO: Mapping[str, FloatArray]) -> list[Footprint]:

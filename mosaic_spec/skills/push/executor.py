@@ -17,7 +17,6 @@ from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
-from pydrake.geometry import Box, Sphere
 from pydrake.math import RigidTransform
 
 from mosaic_spec.errors import ConfigError
@@ -61,46 +60,15 @@ class PushExecutor:
                               code="needs_cylinder")
         self.radius = body.cylinder.radius
         self.face = scene.geometry.top_faces[fixture]
-        self.tip_offset, self.half_width = self._pusher_geometry()
+        jaw = scene.robot.jaw  # the closed jaws are the pusher
+        self.tip_offset, self.half_width = jaw.tip_m, max(jaw.half_width_m,
+                                                          jaw.half_thickness_m)
         self.contact_distance = self.radius + self.half_width
         self.push_z = self.face.z + settings.tip_height_m + self.tip_offset
         self._fk_context = scene.plant.CreateDefaultContext()
         self._nominal: FloatArray | None = None
 
     # -- geometry -------------------------------------------------------------------------
-
-    def _pusher_geometry(self) -> tuple[float, float]:
-        """How far the closed fingertips reach beyond the tcp along its z, and their half width.
-
-        Read from the jaw collision shapes at q = 0, so a change of the robot model
-        carries through (ur10e_gripper: 0.014 m and 0.015 m).
-        """
-        scene = self.context.scene
-        plant, inst = scene.plant, scene.parts.robot_instance
-        ctx = plant.CreateDefaultContext()
-        q = plant.GetPositions(ctx)
-        q[scene.robot_position_indices] = 0.0
-        plant.SetPositions(ctx, q)
-        inspector = scene.scene_graph.model_inspector()
-        X_TW = plant.GetFrameByName(scene.robot.tcp_frame, inst).CalcPoseInWorld(ctx).inverse()
-        points = []
-        for joint in scene.robot.gripper_joints:
-            body = plant.GetJointByName(joint, inst).child_body()
-            X_TB = X_TW @ plant.EvalBodyPoseInWorld(ctx, body)
-            for gid in plant.GetCollisionGeometriesForBody(body):
-                shape, X_BG = inspector.GetShape(gid), inspector.GetPoseInFrame(gid)
-                if isinstance(shape, Box):
-                    half = 0.5 * np.asarray(shape.size())
-                    local = np.array([[i, j, k] for i in (-1, 1) for j in (-1, 1)
-                                      for k in (-1, 1)]) * half
-                elif isinstance(shape, Sphere):
-                    local = np.vstack([np.eye(3), -np.eye(3)]) * shape.radius()
-                else:
-                    continue
-                X_TG = X_TB @ X_BG
-                points.extend(X_TG.multiply(local.T).T)
-        pts = np.array(points)
-        return float(pts[:, 2].max()), float(np.abs(pts[:, :2]).max())
 
     def pusher_xy(self, q_arm: FloatArray) -> FloatArray:
         """World x-y of the fingertip centre at arm joints ``q_arm``."""

@@ -111,7 +111,7 @@ class Push(Generator[PushParams], Connector[PushParams]):
             ex = self.executor
             self._space = PushSpace(self.context.scene.geometry, self.obj, self.fixture,
                                     ex.radius, ex.contact_distance, ex.settings.approach_gap_m,
-                                    self.p.clearance_m)
+                                    self.p.clearance_m, self.context.robot.hand.hand_radius_m)
         return self._space
 
     def controller(self) -> PushController:
