@@ -284,6 +284,22 @@ class Registry(Generic[T, D]):
         except KeyError:
             raise PluginError(self.unknown_message(name), code=f"unknown_{self.kind}") from None
 
+    def builtin(self, name: str) -> D:
+        """A built-in type's declaration, loading no plug-in: what a plug-in's own module may
+        ask for while it is being loaded (to extend a built-in's params).
+
+        Raises:
+            PluginError: ``name`` is not a built-in type (naming the built-ins).
+        """
+        for module in self.builtin_modules:
+            importlib.import_module(module)
+        entry = self._entries.get(name)
+        if entry is None or not entry.origin.endswith("(built-in)"):
+            names = sorted(n for n, e in self._entries.items() if e.origin.endswith("(built-in)"))
+            raise PluginError(f"'{name}' is not a built-in {self.kind} type; built-ins: "
+                              f"{', '.join(names)}", code=f"unknown_{self.kind}")
+        return entry.declaration
+
     def declaration(self, name: str) -> D:
         """What ``name`` declares (for skills: params, roles, parameter space), light."""
         return self.entry(name).declaration

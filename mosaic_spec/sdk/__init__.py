@@ -46,7 +46,7 @@ from typing import TYPE_CHECKING
 
 from mosaic_spec._lazy import lazy_getattr
 from mosaic_spec.reasons import Reason
-from mosaic_spec.registry import SkillDeclaration
+from mosaic_spec.registry import SKILLS, SkillDeclaration
 from mosaic_spec.results import (
     Role,
     SkillResult,
@@ -121,11 +121,25 @@ __all__ = [
     "ThetaRange",
     "ThetaSpace",
     "WorldState",
+    "builtin_skill",
     "compose",
     "pose_to_rigid_transform",
     "rigid_transform_to_pose",
     "state_distance",
 ]
+
+
+
+def builtin_skill(name: str) -> SkillDeclaration:
+    """A built-in skill type's declaration (``"edge_pick"``), to build a type on it: its
+    params model to extend, its implementation to reuse. Loads no plug-in, so a plug-in's
+    declarations module may call it while it is being loaded.
+
+    Raises:
+        PluginError: ``name`` is not a built-in skill type.
+    """
+    return SKILLS.builtin(name)
+
 
 __getattr__ = lazy_getattr(__name__, {
     "RigidTransform": "pydrake.math",

@@ -32,6 +32,7 @@ Reasons it returns:
 from __future__ import annotations
 
 import time
+from typing import cast
 
 import numpy as np
 
@@ -63,7 +64,8 @@ __all__ = ["EdgePick", "EdgePickParams"]
 
 
 class _GripperResolved(EdgePickParams):
-    """Edge-pick params with the gripper's geometry filled in from the robot model."""
+    """Edge-pick params (or a model extending them) with the gripper's geometry filled in
+    from the robot model: the type ``self.p`` has once the constructor ran."""
 
     jaw_open_m: float
     pad_outside_edge_m: float
@@ -78,11 +80,12 @@ class EdgePick(Generator[EdgePickParams]):
         super().__init__(name, context, params, roles)
         # What the library leaves out of the gripper's geometry, the robot model says.
         hand, given = context.robot.hand, self.params
-        self.params = self._resolved = _GripperResolved.model_validate({
-            **given.model_dump(), "jaw_open_m": given.jaw_open_m or hand.approach_opening_m,
+        self.params = given.model_copy(update={
+            "jaw_open_m": given.jaw_open_m or hand.approach_opening_m,
             "pad_outside_edge_m": given.pad_outside_edge_m
             if given.pad_outside_edge_m is not None else hand.edge_clearance_m,
             "corridor_m": given.corridor_m or hand.corridor_m})
+        self._resolved = cast(_GripperResolved, self.params)
         p = self.p
         self.obj: str = p.object or ""
         self.fixture: str = p.fixture or ""

@@ -279,21 +279,48 @@ def test_push_misses_the_target_when_the_step_budget_runs_out(skill_context, pla
 def test_cli_defaults_match_the_library():
     import inspect
 
-    from mosaic_spec.cli.learn import eval_push_command, train_push_command
+    from mosaic_spec.cli.learn import eval_command, train_command
+    from mosaic_spec.learning import EvalRequest, TrainRequest, learning_of, trainable_skills
+    from mosaic_spec.learning.push import PushLearning
     from mosaic_spec.learning.push.dataset import DatasetConfig
     from mosaic_spec.learning.push.evaluate import EvalConfig
     from mosaic_spec.learning.push.train import TrainConfig, TrainPushOptions
 
-    train = inspect.signature(train_push_command).parameters
-    assert train["episodes"].default == DatasetConfig().episodes
-    assert train["steps"].default == TrainConfig().steps
-    assert train["data_dir"].default == TrainPushOptions().data_dir
-    assert train["checkpoint"].default == TrainPushOptions().checkpoint
-    assert train["eval_pairs"].default == TrainPushOptions().eval_pairs
-    assert str(train["task"].default) == DatasetConfig().task
-    evaluate = inspect.signature(eval_push_command).parameters
-    assert evaluate["pairs"].default == EvalConfig().pairs
-    assert evaluate["approach"].default == EvalConfig().approach
+    # The commands' defaults are the requests'; the push pipeline's are the library's.
+    train = inspect.signature(train_command).parameters
+    assert train["episodes"].default == TrainRequest().episodes == DatasetConfig().episodes
+    assert train["steps"].default == TrainRequest().steps == TrainConfig().steps
+    assert train["eval_pairs"].default == TrainRequest().eval_pairs \
+        == TrainPushOptions().eval_pairs
+    assert PushLearning.data_dir == TrainPushOptions().data_dir
+    assert PushLearning.checkpoint == TrainPushOptions().checkpoint
+    evaluate = inspect.signature(eval_command).parameters
+    assert evaluate["pairs"].default == EvalRequest().pairs == EvalConfig().pairs
+    assert evaluate["approach"].default == EvalRequest().approach == EvalConfig().approach
+    # Found through the registry: push declares its pipeline, the others none.
+    assert trainable_skills() == ["push"]
+    assert isinstance(learning_of("push"), PushLearning)
+
+
+def test_a_skill_without_a_pipeline_is_a_usage_error_naming_the_trainable_ones():
+    from typer.testing import CliRunner
+
+    from mosaic_spec.cli import app
+
+    result = CliRunner().invoke(app, ["train", "transport"])
+    assert result.exit_code == 2
+    assert "no learning pipeline" in result.output and "push" in result.output
+
+
+def test_importing_the_policy_loads_no_drake():
+    import subprocess
+    import sys
+
+    code = "import sys, mosaic_spec.learning.push.policy; print('pydrake' in sys.modules)"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          cwd=REPO, env={**__import__("os").environ, "PYTHONPATH": str(REPO)})
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "False"
 
 
 # -- the command line -----------------------------------------------------------------------

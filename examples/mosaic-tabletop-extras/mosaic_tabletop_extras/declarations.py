@@ -1,21 +1,27 @@
-"""The ``side_pick`` skill type, declared without importing Drake."""
+"""The ``side_pick`` skill type, declared without importing Drake.
+
+``side_pick`` is the built-in ``edge_pick`` with its islands pinned to one side: a
+params model of its own (the built-in's, plus ``side``) on the built-in's
+implementation, so there is no class to write.
+"""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Literal
 
 from pydantic import model_validator
 
-from mosaic_spec.registry import SkillDeclaration
-from mosaic_spec.skills.declarations import Edge, EdgePickParams
+from mosaic_spec.sdk import SkillDeclaration, builtin_skill
 
 __all__ = ["SIDE_PICK", "SidePickParams"]
 
+EDGE_PICK = builtin_skill("edge_pick")
 
-class SidePickParams(EdgePickParams):
+
+class SidePickParams(EDGE_PICK.params):  # type: ignore[name-defined,misc]
     """Parameters of ``side_pick``: an edge pick from one named side of the table."""
 
-    side: Edge = "-y"
+    side: Literal["+x", "-x", "+y", "-y"] = "-y"
     """The one edge the plate is picked from, by outward normal (the side nearest the bin
     in the tabletop scenarios)."""
 
@@ -32,7 +38,7 @@ class SidePickParams(EdgePickParams):
 
 
 SIDE_PICK = SkillDeclaration(
-    implementation="mosaic_tabletop_extras.side_pick:SidePick",
+    implementation=EDGE_PICK.implementation,
     params=SidePickParams,
     roles=("generator",),
     summary="Pinch the rim of a plate overhanging one chosen table edge, and lift it.",
