@@ -130,7 +130,7 @@ def test_the_library_schema_types_every_builtin_param_by_the_skills_type(tmp_pat
 def test_mosaic_schema_types_installed_plugins_params_but_not_in_the_shipped_folder(
         tmp_path: Path):
     from mosaic_spec.registry import SKILLS, SkillDeclaration
-    from mosaic_spec.skills import SkillParams
+    from mosaic_spec.sdk import SkillParams
 
     class SuctionParams(SkillParams):
         vacuum_kpa: float = 60.0

@@ -20,8 +20,9 @@ import numpy as np
 
 from mosaic_spec.errors import MosaicError, PluginError
 from mosaic_spec.profiling import PhaseProfile
+from mosaic_spec.results import SkillCrash
 from mosaic_spec.runtime.task import CompiledTask, TaskRef, check_task, open_task
-from mosaic_spec.skills.base import Connector, Generator, SkillCrash, SkillResult, Target
+from mosaic_spec.sdk import Connector, Generator, SkillResult, Target
 from mosaic_spec.state import WorldState
 
 __all__ = ["SkillBenchRow", "bench_skills", "bench_task_skills"]

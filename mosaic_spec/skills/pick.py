@@ -32,14 +32,23 @@ Reasons it returns:
 from __future__ import annotations
 
 import time
-from typing import ClassVar
+from typing import cast
 
 import numpy as np
-from pydrake.math import RigidTransform
 
-from mosaic_spec.reasons import Reason
-from mosaic_spec.registry import SKILLS
-from mosaic_spec.sim.rollout import ContactRules
+from mosaic_spec.sdk import (
+    CommandBuilder,
+    Generator,
+    Reason,
+    RigidTransform,
+    Role,
+    SkillContext,
+    SkillResult,
+    Theta,
+    ThetaRange,
+    ThetaSpace,
+    WorldState,
+)
 from mosaic_spec.skills._islands import (
     NORMALS,
     EdgeIslands,
@@ -48,36 +57,35 @@ from mosaic_spec.skills._islands import (
     grasp_pose,
     island_xy,
 )
-from mosaic_spec.skills.base import (
-    Generator,
-    Role,
-    SkillContext,
-    SkillParams,
-    SkillResult,
-    Theta,
-    ThetaRange,
-    ThetaSpace,
-)
-from mosaic_spec.skills.command_builder import CommandBuilder
 from mosaic_spec.skills.declarations import EdgePickParams
 from mosaic_spec.spec.free_space import footprints_on, swept
-from mosaic_spec.spec.skill_refs import resolve_params
-from mosaic_spec.state import WorldState
 
 __all__ = ["EdgePick", "EdgePickParams"]
 
 
-@SKILLS.register("edge_pick")
+class _GripperResolved(EdgePickParams):
+    """Edge-pick params (or a model extending them) with the gripper's geometry filled in
+    from the robot model: the type ``self.p`` has once the constructor ran."""
+
+    jaw_open_m: float
+    pad_outside_edge_m: float
+    corridor_m: float
+
+
 class EdgePick(Generator[EdgePickParams]):
     """Pinch the rim of a plate that overhangs a table edge, and lift it."""
 
-    Params: ClassVar[type[SkillParams]] = EdgePickParams
-    supported_roles: ClassVar[tuple[Role, ...]] = ("generator",)
-
     def __init__(self, name: str, context: SkillContext, params: EdgePickParams,
                  roles: tuple[Role, ...]) -> None:
-        params = resolve_params(params, context.scene.geometry, name)[0]
         super().__init__(name, context, params, roles)
+        # What the library leaves out of the gripper's geometry, the robot model says.
+        hand, given = context.robot.hand, self.params
+        self.params = given.model_copy(update={
+            "jaw_open_m": given.jaw_open_m or hand.approach_opening_m,
+            "pad_outside_edge_m": given.pad_outside_edge_m
+            if given.pad_outside_edge_m is not None else hand.edge_clearance_m,
+            "corridor_m": given.corridor_m or hand.corridor_m})
+        self._resolved = cast(_GripperResolved, self.params)
         p = self.p
         self.obj: str = p.object or ""
         self.fixture: str = p.fixture or ""
@@ -87,6 +95,11 @@ class EdgePick(Generator[EdgePickParams]):
                                    p.overhang_m, self.radius, p.pad_outside_edge_m,
                                    p.approach_m, p.clearance_m, p.corridor_m,
                                    p.goal_distance_scale_m)
+
+    @property
+    def p(self) -> _GripperResolved:
+        """The parameters, with the gripper's geometry from the robot model."""
+        return self._resolved
 
     def sample_theta(self, rng: np.random.Generator) -> Theta:
         """Edge index, position along the edge and overhang, weighted by reach, free space
@@ -253,8 +266,7 @@ class EdgePick(Generator[EdgePickParams]):
                    .hold(0.3)
                    .build())
         solve_time = time.perf_counter() - t0
-        rollout = self.context.sim.run(state, command,
-                                       rules=ContactRules(robot_may_touch=(self.obj,)))
+        rollout = self.context.rollout(state, command, touching=(self.obj,))
         if not rollout.ok:
             return SkillResult.rollout_failed(self.name, state, theta, solve_time, rollout,
                                               command)

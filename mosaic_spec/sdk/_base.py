@@ -1,0 +1,177 @@
+"""The skill interface: generators and connectors that return physics-validated results.
+
+A *generator* proposes a trajectory together with the world it starts from
+(an "island of competence"); a *connector* solves a boundary value problem
+from a start state to a target state or condition. Both return a
+:class:`~mosaic_spec.results.SkillResult`, successful or not; failures carry a
+:class:`~mosaic_spec.reasons.Reason`.
+
+What a skill type *is* is said once, in its declaration
+(:class:`~mosaic_spec.registry.SkillDeclaration`): its params model and its roles.
+The class says how it works. Its roles follow from the classes it subclasses
+(:func:`roles_of`), its params are validated against the declared model and then
+resolved against the scene (names the library leaves out) by :class:`Skill` before
+the subclass sees them, and a file a params key names is found by
+:meth:`Skill.params_file`.
+
+Every skill begins with its own collision-free approach from whatever arm
+configuration it is handed and ends by retreating, so two results join when
+their object poses and grasp agree (docs/architecture.md).
+"""
+
+from __future__ import annotations
+
+import abc
+from collections.abc import Mapping
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Generic, TypeVar, get_args
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict
+
+from mosaic_spec.reasons import Reason
+from mosaic_spec.results import Role, Target, Theta, ThetaSpace
+from mosaic_spec.spec.skill_refs import resolve_params, skill_key_path
+from mosaic_spec.state import WorldState
+
+if TYPE_CHECKING:
+    from mosaic_spec.results import SkillResult
+    from mosaic_spec.sdk._services import SkillContext
+
+__all__ = ["Connector", "Generator", "ParamsT", "Skill", "SkillParams", "params_type_of",
+           "roles_of"]
+
+
+class SkillParams(BaseModel):
+    """Base of every skill's ``Params`` model (the library's ``params:`` block)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True, use_attribute_docstrings=True)
+
+
+ParamsT = TypeVar("ParamsT", bound=SkillParams)
+"""A skill type's ``Params`` model, so that ``self.p`` is typed as it."""
+
+
+class Skill(abc.ABC, Generic[ParamsT]):
+    """What generators and connectors share: a name, roles, parameters and a context.
+
+    Subclass with the type of the declared ``Params`` model,
+    ``class MySkill(Connector[MyParams])``, and ``self.p`` is typed as it.
+
+    Args:
+        name: The skill's name in the library.
+        context: The scene services.
+        params: The validated ``params:`` block. Every scene name it leaves out (a
+            ``SceneRef`` with a ``resolve`` rule) is filled in from the task here, so the
+            subclass sees a complete model.
+        roles: The roles the library offers it in (a subset of :func:`roles_of`).
+    """
+
+    def __init__(self, name: str, context: SkillContext, params: ParamsT,
+                 roles: tuple[Role, ...]) -> None:
+        self.name = name
+        self.context = context
+        self.params: ParamsT = resolve_params(params, context.scene.geometry, name)[0]
+        self.roles = roles
+
+    @property
+    def p(self) -> ParamsT:
+        """The parameters, typed as this skill type's ``Params`` model."""
+        return self.params
+
+    def params_file(self, key: str, what: str = "file") -> Path:
+        """The file a params key names (e.g. a checkpoint), resolved as the library names
+        it: relative to the library file, confined to its root, ``pkg:`` names allowed.
+
+        Raises:
+            SpecError: Located at the key in the library: the file is missing or outside
+                the root.
+        """
+        return self.context.scene.loaded.resolve(str(getattr(self.p, key)),
+                                                 key_path=skill_key_path(self.name, "params",
+                                                                         key),
+                                                 what=what)
+
+    @property
+    def is_generator(self) -> bool:
+        """Whether the library offers this skill as a generator."""
+        return "generator" in self.roles
+
+    @property
+    def is_connector(self) -> bool:
+        """Whether the library offers this skill as a connector."""
+        return "connector" in self.roles
+
+    @abc.abstractmethod
+    def sample_theta(self, rng: np.random.Generator) -> Theta:
+        """Draw parameters from the skill's ranges."""
+
+    @abc.abstractmethod
+    def theta_space(self) -> ThetaSpace:
+        """The declared range of every entry :meth:`sample_theta` draws (planners that
+        search over theta, such as CEM, stay inside it)."""
+
+    def precheck(self, start: WorldState, target: Target) -> tuple[Reason, str] | None:
+        """A cheap test that a call cannot work, with the reason; None if it might.
+
+        Generators are asked with ``target`` the state they would start from; connectors
+        with their target state or condition.
+        """
+        return None
+
+    def describe(self) -> Mapping[str, Any]:
+        """Parameters for reports."""
+        return self.params.model_dump()
+
+
+class Generator(Skill[ParamsT]):
+    """A skill that proposes trajectories from states of its own choosing."""
+
+    @abc.abstractmethod
+    def generate(self, state: WorldState | None, theta: Theta,
+                 rng: np.random.Generator) -> SkillResult:
+        """Propose and simulate a trajectory.
+
+        Args:
+            state: A world to start from, or None to let the skill choose (from the task's
+                start, changing only what the skill is about).
+            theta: Parameters from :meth:`sample_theta`.
+            rng: The only source of randomness.
+        """
+
+
+class Connector(Skill[ParamsT]):
+    """A skill that solves a boundary value problem between a state and a target."""
+
+    @abc.abstractmethod
+    def connect(self, start: WorldState, target: Target, theta: Theta,
+                rng: np.random.Generator) -> SkillResult:
+        """Move the world from ``start`` to a state that matches ``target``.
+
+        Args:
+            start: The world to start from.
+            target: A world state to match (objects and grasp) or a condition to satisfy.
+            theta: Parameters from :meth:`sample_theta`.
+            rng: The only source of randomness.
+        """
+
+
+def roles_of(cls: type[Skill[Any]]) -> tuple[Role, ...]:
+    """The roles a skill class can play: what it subclasses, Generator and/or Connector."""
+    roles: list[Role] = []
+    if issubclass(cls, Generator):
+        roles.append("generator")
+    if issubclass(cls, Connector):
+        roles.append("connector")
+    return tuple(roles)
+
+
+def params_type_of(cls: type[Skill[Any]]) -> type[SkillParams] | None:
+    """The params model a skill class is written for (``Connector[MyParams]``), or None
+    when it names none."""
+    for klass in cls.__mro__:
+        for base in getattr(klass, "__orig_bases__", ()):
+            for arg in get_args(base):
+                if isinstance(arg, type) and issubclass(arg, SkillParams):
+                    return arg
+    return None
