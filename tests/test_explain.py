@@ -24,10 +24,11 @@ from .planners.fakes import FakeEvaluator
 runner = CliRunner()
 
 
-def write_fake_plan(folder: Path, seed: int = 0) -> tuple[Path, int]:
+def write_fake_plan(folder: Path, seed: int = 0,
+                    options: MosaicOptions | None = None) -> tuple[Path, int]:
     """A plan file of a fake MOSAIC solve, for the shipped scenario (a); its call count."""
     evaluator = FakeEvaluator()
-    result = Mosaic(MosaicOptions()).solve(evaluator.problem, evaluator,
+    result = Mosaic(options or MosaicOptions()).solve(evaluator.problem, evaluator,
                                            Budget(30.0, max_evaluations=300),
                                            np.random.default_rng(seed))
     plan = plan_file_from(result, task_path=TASKS / "plate_transport.yaml",
@@ -60,7 +61,10 @@ def test_json_counts_every_call_once(tmp_path: Path):
 
 
 def test_the_calls_off_the_path_are_listed_under_their_kind(tmp_path: Path):
-    path, _ = write_fake_plan(tmp_path)
+    # The paper's pairing, which spends calls out of islands the start does not reach.
+    paper = MosaicOptions.model_validate({"oracle": {"reachable_sources_first": False,
+                                                     "retire_reached_islands": False}})
+    path, _ = write_fake_plan(tmp_path, options=paper)
     result = runner.invoke(app, ["explain", str(path)])
     assert result.exit_code == 0, result.output
     assert f"{Spend.UNREACHED_SOURCE} (" in result.output

@@ -19,11 +19,15 @@ from mosaic_spec.registry import PLANNERS
 from .fakes import FakeEvaluator, ok, state
 
 SEEDS = range(12)
+# Every pairing switch off: the paper's oracle, against which each switch is measured.
+PAPER = {"bridge_components": False, "reachable_sources_first": False,
+         "retire_reached_islands": False}
 
 
 def solve_mosaic(seed: int, workers: int = 1, **switches: bool) -> PlanResult:
+    """MOSAIC on the fake world with the paper's pairing, but for ``switches``."""
     evaluator = FakeEvaluator(workers=workers)
-    planner = Mosaic(MosaicOptions(oracle=OracleConfig(**switches)))
+    planner = Mosaic(MosaicOptions(oracle=OracleConfig(**{**PAPER, **switches})))
     return planner.solve(evaluator.problem, evaluator, Budget(30.0, max_evaluations=300),
                          np.random.default_rng(seed))
 
@@ -182,10 +186,12 @@ def test_each_switch_still_solves_with_a_verified_plan(switch: str):
             assert [s.skill for s in result.steps] == ["push", "pick", "transport"]
 
 
-def test_the_switches_are_off_by_default():
+def test_the_pruning_switches_are_on_by_default_and_each_can_be_switched_off():
     config = OracleConfig()
-    assert not (config.bridge_components or config.reachable_sources_first
-                or config.retire_reached_islands)
+    assert config.reachable_sources_first and config.retire_reached_islands
+    assert not config.bridge_components
     options = MosaicOptions.model_validate(
-        {"oracle": {"bridge_components": True, "reachable_sources_first": True}})
-    assert options.oracle.bridge_components and not options.oracle.retire_reached_islands
+        {"oracle": {"bridge_components": True, "reachable_sources_first": False,
+                    "retire_reached_islands": False}})
+    assert options.oracle.bridge_components
+    assert not (options.oracle.reachable_sources_first or options.oracle.retire_reached_islands)

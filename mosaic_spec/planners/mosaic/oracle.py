@@ -48,25 +48,27 @@ class OracleConfig(BaseModel):
     """Added to a pair's pairing distance per previous failure, so repeated failures fade."""
     max_pair_failures: Annotated[int, Field(ge=1)] = 3
     """A boundary pair that failed this often is not proposed again."""
-    # The switches below are issue 20's changes; each is off by default, which is the
-    # paper's oracle as it was, and each is tested by showing the call it saves.
+    # The switches below are changes to the pairing inside the paper's oracle (its arms,
+    # scores and ratio rule are untouched). Each is tested by showing the call it saves and
+    # can be switched off; the two that only drop pairs which can never be on a path here
+    # are on by default.
     bridge_components: bool = False
     """Prefer pairs that join the start's component to the goal's: from a node the start
     reaches to the goal, or to an island that already reaches the goal. When any connector
     admits such a pair, only such pairs are proposed (the skill is still chosen by U among
     the connectors that admit one); otherwise pairing is as the paper's. Off by default:
     the paper's oracle pairs without regard to the components."""
-    reachable_sources_first: bool = False
+    reachable_sources_first: bool = True
     """Connect out of nodes the start reaches while any connector admits such a pair.
     An edge out of an island the start does not reach is never on a path here: a
     connection into an island re-runs its generator from the state reached, and that
     re-run is a new node without the island's out-edges (seen: 7 of 8 Transport calls of
-    scenario (d) seed 0 were from such islands). Off by default: the paper's oracle pairs
-    any node's end with any target."""
-    retire_reached_islands: bool = False
+    scenario (d) seed 0 were from such islands). On by default; off, the oracle pairs any
+    node's end with any target, as the paper's did."""
+    retire_reached_islands: bool = True
     """Stop offering an island as a connector target once a connection reached it (its
-    re-validated copy is in the graph and the start reaches that copy). Off by default,
-    which offers the island again, so that a second connection into it from the start
+    re-validated copy is in the graph and the start reaches that copy). On by default;
+    off, the island is offered again, so that a second connection into it from the start
     can repeat the first one."""
 
 Kind = Literal["generator", "connector"]
