@@ -97,3 +97,21 @@ def test_a_target_beyond_reach_fails_before_any_optimisation(motion, start):
     assert not answer.ok
     assert "beyond the arm's reach" in answer.message
     assert answer.solve_time_s < 0.05
+
+
+def test_one_planning_plant_serves_every_world_through_its_frame_parameters(motion, start):
+    # Clearance of the same arm pose to the plate, with the plate where it starts and then
+    # moved 30 cm; and back again: the cached plant follows the state every time.
+    from pydrake.math import RigidTransform, RotationMatrix
+
+    low = RigidTransform(RotationMatrix.MakeXRotation(np.pi),
+                         start.position("plate") + np.array([0.0, 0.0, 0.03]))
+    over = motion.ik(start, low, np.random.default_rng(0), min_distance_m=0.0)
+    assert over.ok, over.message
+    moved = start.with_objects(plate=start.X_WO["plate"] + np.array([0.3, 0, 0, 0, 0, 0, 0]))
+    near, pair_near = motion.clearance(start, over.q_arm, max_distance=1.0)
+    far, _ = motion.clearance(moved, over.q_arm, max_distance=1.0)
+    again, _ = motion.clearance(start, over.q_arm, max_distance=1.0)
+    assert "plate" in pair_near
+    assert far > near + 0.01  # then the closest pair is another one, farther away
+    assert again == pytest.approx(near, abs=1e-9)
