@@ -9,6 +9,7 @@ failed :class:`Rollout`, never as an exception.
 from __future__ import annotations
 
 import logging
+import math
 import time
 from collections.abc import Callable, Collection
 from dataclasses import dataclass, field
@@ -210,29 +211,29 @@ class Simulation:
 
     # -- monitors -------------------------------------------------------------------------
 
-    def _contacts(self, results: ContactResults) -> list[tuple[str, str, float]]:
+    def _scan(self, results: ContactResults) -> tuple[list[tuple[str, str, float]], str | None]:
+        """Every contact as (owner, owner, normal force in N), and the held object, in one
+        pass over the contact results (two passes were a tenth of a rollout's monitors)."""
         owner = self.scene.parts.geometry_owner
-        out = []
-        for i in range(results.num_point_pair_contacts()):
-            info = results.point_pair_contact_info(i)
-            pair = info.point_pair()
-            a, b = owner.get(pair.id_A, "?"), owner.get(pair.id_B, "?")
-            out.append((a, b, float(np.linalg.norm(info.contact_force()))))
-        return out
-
-    def held_object(self, results: ContactResults) -> str | None:
-        """The object touched by every jaw, if any (the definition of 'grasped')."""
+        jaws, body_owner = self._jaw_bodies, self._body_owner
+        contacts = []
         touching: dict[str, set[BodyIndex]] = {}
         for i in range(results.num_point_pair_contacts()):
             info = results.point_pair_contact_info(i)
+            pair = info.point_pair()
+            force = info.contact_force()
+            contacts.append((owner.get(pair.id_A, "?"), owner.get(pair.id_B, "?"),
+                             math.sqrt(float(force @ force))))
             a, b = info.bodyA_index(), info.bodyB_index()
             for jaw, other in ((a, b), (b, a)):
-                if jaw in self._jaw_bodies and other in self._body_owner:
-                    touching.setdefault(self._body_owner[other], set()).add(jaw)
-        for name, jaws in touching.items():
-            if jaws == self._jaw_bodies:
-                return name
-        return None
+                if jaw in jaws and other in body_owner:
+                    touching.setdefault(body_owner[other], set()).add(jaw)
+        held = next((name for name, touched in touching.items() if touched == jaws), None)
+        return contacts, held
+
+    def held_object(self, results: ContactResults) -> str | None:
+        """The object touched by every jaw, if any (the definition of 'grasped')."""
+        return self._scan(results)[1]
 
     def _check(self, rules: ContactRules, contacts: list[tuple[str, str, float]],
                state: WorldState, start: WorldState,
@@ -394,10 +395,11 @@ class Simulation:
             return Reason.SIM_DIVERGED, f"non-finite positions at t = {t:.2f} s"
         results = cast(ContactResults,
                        scene.plant.get_contact_results_output_port().Eval(plant_ctx))
-        state = scene.read_state(context, grasped=self.held_object(results))
+        contacts, held = self._scan(results)
+        state = scene.read_state(context, grasped=held)
         log.times.append(t)
         log.states.append(state)
-        failure = self._check(rules, self._contacts(results), state, log.start, log.peak)
+        failure = self._check(rules, contacts, state, log.start, log.peak)
         if failure is None and time.perf_counter() - wall_start > wall_time_limit_s:
             failure = (Reason.TIMEOUT,
                        f"simulating took over {wall_time_limit_s:.0f} s of wall time "
