@@ -152,8 +152,23 @@ class MotionPlanner:
             angle_tol_rad: Allowed orientation error.
             min_distance_m: Clearance; the settings' default when omitted, 0 to ignore.
             restarts: Random restarts after the seeded attempt (the settings' by default).
+
+        A query without clearance and without restarts asks for the solution next to the
+        seed (a closed-loop controller's next point, a point along a line): Newton steps
+        from the seed answer it in a fraction of a millisecond, and the full IK runs only
+        where they do not converge.
         """
         p = X_WT.translation()
+        if min_distance_m == 0.0 and restarts == 0:
+            t0 = time.perf_counter()
+            q_start = state.q_arm if q_seed is None else q_seed
+            with phase("ik"):
+                q = newton_pose_ik(self._plants.get(state, held), np.asarray(q_start, float),
+                                   state.q_gripper, X_WT,
+                                   position_tol_m=min(position_tol_m, 3e-4),
+                                   angle_tol_rad=min(angle_tol_rad, 5e-3))
+            if q is not None:
+                return IkResult(q, solve_time_s=time.perf_counter() - t0)
         return self.ik_region(state, rng, p_TQ=np.zeros(3), lo_W=p - position_tol_m,
                               hi_W=p + position_tol_m, R_WT=X_WT.rotation(),
                               angle_tol_rad=angle_tol_rad, held=held, q_seed=q_seed,
