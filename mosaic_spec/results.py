@@ -23,7 +23,8 @@ from mosaic_spec.trajectory import JointTrajectory
 if TYPE_CHECKING:
     from mosaic_spec.sim.rollout import Rollout
 
-__all__ = ["Role", "SkillCrash", "SkillResult", "Target", "Theta", "ThetaRange", "ThetaSpace"]
+__all__ = ["Role", "SkillCrash", "SkillResult", "Target", "Theta", "ThetaRange", "ThetaSpace",
+           "bound_skill_name", "split_skill_name"]
 
 Role = Literal["generator", "connector"]
 Theta = dict[str, float]
@@ -49,6 +50,22 @@ ThetaSpace = dict[str, ThetaRange]
 """A skill's declared parameter space: the range of every entry of theta, by name."""
 Target = WorldState | CompiledCondition
 """What a connector must reach: a state (matched on objects and grasp) or a condition."""
+
+
+def bound_skill_name(skill: str, obj: str) -> str:
+    """The name a planner knows a library skill by when each call chooses its object:
+    ``transport[can]`` is ``transport`` acting on ``can`` (an arm of the oracle, a skill of
+    the problem)."""
+    return f"{skill}[{obj}]"
+
+
+def split_skill_name(name: str) -> tuple[str, str | None]:
+    """The library skill and the object of a name :func:`bound_skill_name` made; a plain
+    name is its own skill, with no object of its own (``("pick", None)``)."""
+    if name.endswith("]") and "[" in name:
+        skill, _, obj = name[:-1].partition("[")
+        return skill, obj
+    return name, None
 
 
 @dataclass(frozen=True)

@@ -8,6 +8,11 @@ from the state the connector actually reached before the edge is added (the
 re-run is a node that ``validates`` the island). Identity edges (cost 0, no
 trajectory) join a node whose start *is* another node's end.
 
+A goal over several objects is reached in parts: a connector towards the goal that
+achieves one object's part of it (the plate in the bin, the can still on the table)
+ends in a *waypoint*, a node with no trajectory of its own, from which connectors go
+on (:meth:`SkillGraph.reach_goal`, :func:`makes_progress`).
+
 MOSAIC (:class:`~mosaic_spec.planners.mosaic.graph.MosaicGraph`) extends this graph
 with counts of failed boundary pairs; the baselines use it as it is.
 """
@@ -22,9 +27,11 @@ from typing import Any
 
 from mosaic_spec.planners.base import PlanStep
 from mosaic_spec.results import SkillResult
+from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState, state_distance
 
-__all__ = ["GOAL", "START", "GraphEdge", "GraphNode", "SkillGraph", "same_state"]
+__all__ = ["GOAL", "START", "GraphEdge", "GraphNode", "SkillGraph", "makes_progress",
+           "same_state"]
 
 START = "start"
 GOAL = "goal"
@@ -37,6 +44,15 @@ _SAME_STATE_DISTANCE = 1e-9
 def same_state(a: WorldState, b: WorldState) -> bool:
     """Whether two states are the same world (an identity join needs no trajectory)."""
     return state_distance(a, b) < _SAME_STATE_DISTANCE
+
+
+def makes_progress(goal: CompiledCondition, start: WorldState, end: WorldState) -> bool:
+    """Whether a step from ``start`` to ``end`` is progress towards a goal over several
+    parts: some part that did not hold now holds, and every part that held still does
+    (an object already put where the goal wants it stays there)."""
+    before, after = goal.part_holds(start), goal.part_holds(end)
+    kept = all(a for b, a in zip(before, after, strict=True) if b)
+    return kept and sum(after) > sum(before)
 
 
 @dataclass
@@ -52,6 +68,8 @@ class GraphNode:
         island: Whether the generator chose its own start (``start=None``), so that the
             node is a target for connectors; a node re-run from a reached state is not.
         validates: Key of the island this node re-runs from a reached state, if any.
+        waypoint: Whether the node is where a connector towards the goal achieved a part
+            of it (no trajectory of its own: the connector's edge leads into it).
     """
 
     key: str
@@ -61,6 +79,7 @@ class GraphNode:
     result: SkillResult | None = None
     island: bool = False
     validates: str | None = None
+    waypoint: bool = False
 
 
 @dataclass
@@ -122,6 +141,29 @@ class SkillGraph:
         """Add a successful connector result from ``source``'s end to ``target`` or GOAL."""
         self.out_edges[source].append(GraphEdge(source, target, result.skill, result))
 
+    def reach_goal(self, source: str, result: SkillResult, goal: CompiledCondition
+                   ) -> str | None:
+        """Fold a successful connection from ``source`` towards the goal: an edge to
+        ``GOAL`` where the goal holds at its end, a waypoint where it achieved a part of
+        the goal without undoing another (:func:`makes_progress`).
+
+        Returns:
+            ``GOAL``, the waypoint's key, or None when the result is neither (the skill
+            met its own part, but that undid another).
+        """
+        if result.end is None:
+            return None
+        if goal.holds(result.end):
+            self.add_edge(source, GOAL, result)
+            return GOAL
+        if not makes_progress(goal, self.nodes[source].end, result.end):
+            return None
+        key = f"{self._prefix}{next(self._counter)}"
+        self.nodes[key] = GraphNode(key, None, result.end, result.end, waypoint=True)
+        self.out_edges[key] = []
+        self.add_edge(source, key, result)
+        return key
+
     def join_goal(self, key: str) -> None:
         """Mark a node whose end satisfies the goal (an identity edge to GOAL)."""
         if not self.has_edge(key, GOAL):
@@ -172,8 +214,8 @@ class SkillGraph:
         return [n for n in self.nodes.values() if n.island]
 
     def generator_nodes(self) -> Iterator[GraphNode]:
-        """Every node but the start."""
-        return (n for n in self.nodes.values() if n.key != START)
+        """Every node a generator made (not the start, not a waypoint)."""
+        return (n for n in self.nodes.values() if n.key != START and not n.waypoint)
 
     def reachable(self) -> list[str]:
         """Keys of nodes reachable from the start (the start included), in node order."""
@@ -242,7 +284,8 @@ class SkillGraph:
         return {
             "nodes": [{"key": n.key, "skill": n.skill, "validates": n.validates,
                        "island": n.island,
-                       "cost": None if n.result is None else n.result.cost}
+                       "cost": None if n.result is None else n.result.cost,
+                       **({"waypoint": True} if n.waypoint else {})}
                       for n in self.nodes.values()],
             "edges": [{"source": e.source, "target": e.target, "skill": e.skill,
                        "cost": e.cost} for e in self.edges()],

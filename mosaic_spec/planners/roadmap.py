@@ -262,7 +262,8 @@ class _Builder:
             self.clock.trace.made_node(result, key)
             graph.add_edge(job.source, key, job.edge_result)
         elif job.target == GOAL:
-            graph.add_edge(job.source, GOAL, result)
+            # A part of a goal over several objects ends in a waypoint, a new source.
+            graph.reach_goal(job.source, result, goal)
             return None
         else:
             island = graph.nodes.get(job.target)

@@ -26,13 +26,14 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict
 
 from mosaic_spec.reasons import Reason
-from mosaic_spec.results import SkillResult
+from mosaic_spec.results import SkillResult, split_skill_name
 from mosaic_spec.state import WorldState
 
 if TYPE_CHECKING:
     from mosaic_spec.planners.base import PlanStep, SkillCall
 
-__all__ = ["GOAL_BOUNDARY", "CallPurpose", "CallTrace", "Spend", "TracedCall", "spending"]
+__all__ = ["GOAL_BOUNDARY", "CallPurpose", "CallTrace", "Spend", "TracedCall", "acted_on",
+           "spending"]
 
 GOAL_BOUNDARY = "goal"
 """The boundary name of the goal condition (the graph's ``GOAL`` key)."""
@@ -79,8 +80,9 @@ class TracedCall(BaseModel):
     purpose: Purpose | None = None
     """What the planner asked for (graph planners): island, connect or revalidate."""
     object: str | None = None
-    """The object the call acted on: the one that moved most between the call's start and
-    its end (or the state it aimed at), else the one held; None when nothing moved."""
+    """The object the call acted on: the one its skill instance is for (`transport[can]`),
+    else the one that moved most between the call's start and its end (or the state it
+    aimed at), else the one held; None when nothing moved."""
     source: str | None = None
     """The node the call started from (a node key, or `start`), for connections."""
     target: str | None = None
@@ -104,7 +106,7 @@ class TracedCall(BaseModel):
     """Whether the call's result is a step of the returned plan."""
 
 
-def _acted_on(start: WorldState, other: WorldState | None) -> str | None:
+def acted_on(start: WorldState, other: WorldState | None) -> str | None:
     """The object that moved most from ``start`` to ``other``, else the one held."""
     best, moved = None, _MOVED_M
     if other is not None:
@@ -157,7 +159,8 @@ class CallTrace:
         if other is None:
             other = call.target if call.target is not None else (
                 self.origin if call.start is None else None)
-        name = _acted_on(result.start, other)
+        # A skill whose calls choose their object names it (``transport[can]``).
+        name = split_skill_name(call.skill)[1] or acted_on(result.start, other)
         entry = TracedCall(
             index=len(self.calls), skill=call.skill, role=call.role,
             purpose=None if purpose is None else purpose.kind, object=name,

@@ -16,7 +16,7 @@ import logging
 import time
 from collections import Counter, deque
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, TypeVar
 
 import numpy as np
@@ -24,7 +24,15 @@ import numpy as np
 from mosaic_spec.planners.base import PlannerSkill, PlanStep, SkillCall, SolveStopped
 from mosaic_spec.planners.stats import Stats
 from mosaic_spec.reasons import Reason
-from mosaic_spec.results import Role, SkillCrash, SkillResult, Target, Theta, ThetaSpace
+from mosaic_spec.results import (
+    Role,
+    SkillCrash,
+    SkillResult,
+    Target,
+    Theta,
+    ThetaSpace,
+    split_skill_name,
+)
 from mosaic_spec.runtime.executors import Executor, InlineExecutor, Pending
 from mosaic_spec.runtime.task import CompiledTask, TaskRef, open_task
 from mosaic_spec.sdk import Connector, Generator
@@ -33,7 +41,8 @@ from mosaic_spec.state import WorldState
 from mosaic_spec.trajectory import JointTrajectory
 from mosaic_spec.verification import Verification
 
-__all__ = ["GuardedProblem", "TaskEvaluator", "run_call", "verify_chain_of", "verify_steps"]
+__all__ = ["GuardedProblem", "TaskEvaluator", "placed_then_undone", "run_call",
+           "verify_chain_of", "verify_steps"]
 
 _log = logging.getLogger(__name__)
 R = TypeVar("R")
@@ -69,7 +78,48 @@ def verify_chain_of(task: CompiledTask,
     from mosaic_spec.sim.rollout import Simulation
     from mosaic_spec.sim.verify import verify_chain
 
-    return verify_chain(Simulation(task.scene), task.start, task.goal, list(chain))
+    verification = verify_chain(Simulation(task.scene), task.start, task.goal, list(chain))
+    if not verification.ok:
+        return verification
+    undone = placed_then_undone(task.goal, verification,
+                                [t.duration for t, _ in chain if t is not None])
+    if undone is None:
+        return verification
+    step, message = undone
+    return replace(verification, ok=False, message=message, weak_link=step)
+
+
+def placed_then_undone(goal: CompiledCondition, replay: Verification,
+                       durations: Sequence[float]) -> tuple[int, str] | None:
+    """The first step of a replayed plan that takes an object out of where the goal puts it
+    after an earlier step had put it there, with the words for it; None if none does.
+
+    The goal need only hold at the end, so a plan whose last step knocks the plate back out
+    of the bin already fails the replay; this names, for a goal over several objects, the
+    step that disturbed an object placed before and then put it back by luck, or the step
+    that moved it at all.
+
+    Args:
+        goal: The task's goal.
+        replay: The replay of the plan, its states and their times.
+        durations: Each step's trajectory duration, seconds, in order.
+    """
+    parts = [p for p in goal.parts if p.places]
+    if len(parts) < 2 or not replay.states:
+        return None
+    held_since: dict[int, int] = {}
+    boundary = 0.0
+    for step, duration in enumerate(durations):
+        boundary += duration
+        k = min(int(np.searchsorted(replay.times, boundary)), len(replay.states) - 1)
+        state = replay.states[k]
+        for index, part in enumerate(parts):
+            if part.holds(state):
+                held_since.setdefault(index, step)
+            elif index in held_since:
+                return step, (f"the replay's step {step + 1} undid '{part.text}', which held "
+                              f"after step {held_since[index] + 1}")
+    return None
 
 
 def verify_steps(task: CompiledTask, steps: Sequence[PlanStep]) -> Verification:
@@ -188,7 +238,7 @@ class TaskEvaluator:
             _log_crash(skill, crash, "a call")
         if not crash.mistake and count < self.max_same_crash:
             return
-        params = self.task().loaded.task.library().skills[skill].params
+        params = self.task().loaded.task.library().skills[split_skill_name(skill)[0]].params
         raise _stopped(skill, crash, params, count)
 
 
@@ -266,8 +316,9 @@ class GuardedProblem:
     def of(cls, task: CompiledTask) -> GuardedProblem:
         """The problem of a compiled task."""
         library = task.loaded.task.library().skills
-        return cls(task.start, task.goal, {name: _GuardedSkill(skill, library[name].params)
-                                           for name, skill in task.skills.items()})
+        return cls(task.start, task.goal,
+                   {name: _GuardedSkill(skill, library[split_skill_name(name)[0]].params)
+                    for name, skill in task.skills.items()})
 
 
 @dataclass(frozen=True)

@@ -23,7 +23,8 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from mosaic_spec.errors import PlanFileError
 from mosaic_spec.planners.base import PlanResult
-from mosaic_spec.planners.trace import TracedCall
+from mosaic_spec.planners.trace import TracedCall, acted_on
+from mosaic_spec.results import split_skill_name
 from mosaic_spec.spec.schema import SCHEMA_BASE_URL
 from mosaic_spec.state import WorldState
 from mosaic_spec.trajectory import JointTrajectory
@@ -74,6 +75,10 @@ class PlanStepRecord(_Record):
 
     skill: str
     """Skill name in the library."""
+    object: str | None = None
+    """The object the step acts on: the one its call chose (a skill the library leaves
+    `object` out of, when the goal places several objects it fits), else the one that
+    moved most in the step, else the one held. None in files written before it existed."""
     role: str
     """generator or connector."""
     theta: dict[str, float]
@@ -149,8 +154,10 @@ def plan_file_from(result: PlanResult, *, task_path: Path, task_name: str, plann
         if r.trajectory is None or r.end is None:
             raise PlanFileError(f"step '{step.skill}' of a plan has no trajectory or end state",
                                 code="incomplete_step")
+        skill, obj = split_skill_name(step.skill)
         steps.append(PlanStepRecord(
-            skill=step.skill, role=step.role, theta=dict(r.theta), cost=float(r.cost),
+            skill=skill, object=obj or acted_on(r.start, r.end), role=step.role,
+            theta=dict(r.theta), cost=float(r.cost),
             trajectory=TrajectoryRecord(**r.trajectory.to_json()),
             start=StateRecord.of(r.start), expected_end=StateRecord.of(r.end)))
     verification = None

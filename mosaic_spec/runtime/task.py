@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from mosaic_spec.errors import Issue, MosaicError, PluginError, SpecError
 from mosaic_spec.spec.compile_conditions import CompiledCondition, compile_condition
@@ -21,6 +21,7 @@ from mosaic_spec.state import WorldState
 
 if TYPE_CHECKING:
     from mosaic_spec.registry import SkillDeclaration
+    from mosaic_spec.results import Role
     from mosaic_spec.scene.compiler import CompiledScene
     from mosaic_spec.sdk import Skill, SkillContext
 
@@ -64,7 +65,9 @@ class CompiledTask:
         loaded: The loaded task.
         scene: The compiled Drake scene.
         context: The skill services (simulation, motion) on that scene.
-        skills: The library's enabled skills, by name, bound to this scene.
+        skills: The library's enabled skills, bound to this scene, by the name the planner
+            knows each by: the library's name, or ``name[object]`` for each object of a
+            skill whose calls choose their object (:func:`build_skills`).
         goal: The compiled goal condition.
         start: The start state.
     """
@@ -114,7 +117,7 @@ def build_skills(loaded: LoadedTask, context: SkillContext) -> dict[str, Skill]:
             raise PluginError(f"skill '{name}' ({spec.type}) supports none of the roles "
                               f"{spec.roles}")
         try:
-            skills[name] = cls(name, context, params, roles)
+            skills.update(_instances(name, cls, context, params, roles))
         except MosaicError:
             raise
         except Exception as exc:  # a bug in the skill: name it, not a traceback
@@ -124,6 +127,24 @@ def build_skills(loaded: LoadedTask, context: SkillContext) -> dict[str, Skill]:
                               f"{dict(spec.params)})", code="skill_crashed",
                               location=loaded.locate(("skills", "skills", name))) from exc
     return skills
+
+
+def _instances(name: str, cls: type[Skill], context: SkillContext, params: Any,
+               roles: tuple[Role, ...]) -> dict[str, Skill]:
+    """The instances of one library skill, by the name the planner knows each by: the skill
+    itself, or, when its params leave the object to each call (the goal puts several
+    objects in regions that it fits), one per object, ``name[object]``, each with its
+    object named and the rest of its params resolved for it."""
+    from mosaic_spec.results import bound_skill_name
+    from mosaic_spec.spec.skill_refs import object_choices
+
+    choices = object_choices(params, context.scene.geometry)
+    if not choices:
+        return {name: cls(name, context, params, roles)}
+    (field, objects), *_ = choices.items()  # the shipped models have one object field
+    return {bound_skill_name(name, obj): cls(bound_skill_name(name, obj), context,
+                                             params.model_copy(update={field: obj}), roles)
+            for obj in objects}
 
 
 def check_skill_class(type_name: str, cls: type[Skill], declared: SkillDeclaration) -> None:

@@ -6,7 +6,7 @@ import numpy as np
 
 from mosaic_spec.scene.compiler import CompiledScene
 from mosaic_spec.spec.compile_conditions import compile_condition
-from mosaic_spec.spec.skill_refs import library_resolutions
+from mosaic_spec.spec.skill_refs import library_fits, library_resolutions
 
 __all__ = ["describe_scene"]
 
@@ -51,7 +51,14 @@ def describe_scene(scene: CompiledScene) -> str:
     library = task.library()
     lines.append(f"skills ({library.library}):")
     chosen = library_resolutions(scene.loaded, scene.geometry)
+    fits = library_fits(scene.loaded, scene.geometry)
     for name, skill in library.skills.items():
         lines.append(f"  {name:12s} {skill.type:12s} {', '.join(skill.roles)}")
         lines += [f"    {resolution}" for resolution in chosen.get(name, [])]
+        table = fits.get(name, {})
+        if table:
+            fitting = [obj for obj, why in table.items() if why is None]
+            lines.append(f"    fits: {', '.join(fitting) if fitting else 'no object'}")
+            lines += [f"    does not fit {obj}: {why}" for obj, why in table.items()
+                      if why is not None]
     return "\n".join(lines)

@@ -30,13 +30,14 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict
 
 from mosaic_spec.reasons import Reason
-from mosaic_spec.results import Role, Target, Theta, ThetaSpace
+from mosaic_spec.results import Role, Target, Theta, ThetaSpace, split_skill_name
 from mosaic_spec.spec.skill_refs import resolve_params, skill_key_path
 from mosaic_spec.state import WorldState
 
 if TYPE_CHECKING:
     from mosaic_spec.results import SkillResult
     from mosaic_spec.sdk._services import SkillContext
+    from mosaic_spec.spec.task_geometry import TaskGeometry
 
 __all__ = ["Connector", "Generator", "ParamsT", "Skill", "SkillParams", "params_type_of",
            "roles_of"]
@@ -46,6 +47,19 @@ class SkillParams(BaseModel):
     """Base of every skill's ``Params`` model (the library's ``params:`` block)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, use_attribute_docstrings=True)
+
+    def object_fits(self, geometry: TaskGeometry, obj: str) -> str | None:
+        """The skill's fit test: why it cannot act on ``obj`` (too wide, not flat, not
+        ``movable``), or None when it can. When the library leaves ``object`` out and the
+        goal puts several objects in regions, the skill acts on each of them that it fits,
+        the planner choosing per call. Without Drake: it reads the spec's shapes only.
+        The default fits every object.
+
+        Args:
+            geometry: The task's geometry (shapes, poses, regions).
+            obj: An object of the scene.
+        """
+        return None
 
 
 ParamsT = TypeVar("ParamsT", bound=SkillParams)
@@ -79,6 +93,12 @@ class Skill(abc.ABC, Generic[ParamsT]):
         """The parameters, typed as this skill type's ``Params`` model."""
         return self.params
 
+    @property
+    def library_name(self) -> str:
+        """The skill's name in the library (``transport`` for ``transport[can]``, the
+        instance acting on ``can``)."""
+        return split_skill_name(self.name)[0]
+
     def params_file(self, key: str, what: str = "file") -> Path:
         """The file a params key names (e.g. a checkpoint), resolved as the library names
         it: relative to the library file, confined to its root, ``pkg:`` names allowed.
@@ -88,8 +108,8 @@ class Skill(abc.ABC, Generic[ParamsT]):
                 the root.
         """
         return self.context.scene.loaded.resolve(str(getattr(self.p, key)),
-                                                 key_path=skill_key_path(self.name, "params",
-                                                                         key),
+                                                 key_path=skill_key_path(self.library_name,
+                                                                         "params", key),
                                                  what=what)
 
     @property

@@ -20,7 +20,9 @@ from pydantic import Field
 
 from mosaic_spec.registry import SKILLS, SkillDeclaration, builtin_origin
 from mosaic_spec.sdk import SkillParams, ThetaRange, ThetaSpace
+from mosaic_spec.spec.free_space import plan_radius
 from mosaic_spec.spec.skill_refs import SceneRef
+from mosaic_spec.spec.task_geometry import TaskGeometry
 
 __all__ = [
     "BUILTIN_SKILLS",
@@ -35,6 +37,29 @@ __all__ = [
 
 Edge = Literal["+x", "-x", "+y", "-y"]
 """A table edge, by its outward normal."""
+
+
+def _not_movable(geometry: TaskGeometry, obj: str) -> str | None:
+    """Why ``obj`` may not be moved on purpose, or None."""
+    if not geometry.task.scene.objects[obj].movable:
+        return f"'{obj}' is movable: false"
+    return None
+
+
+def _not_flat(geometry: TaskGeometry, obj: str) -> str | None:
+    """Why ``obj`` is not a flat, movable cylinder (a plate lying on its face), or None.
+    Flat: no longer than its radius (the plate: 2 cm against 12 cm; a can, 12 cm against
+    4 cm, would tip over under a push and has no rim to pinch)."""
+    moved = _not_movable(geometry, obj)
+    if moved is not None:
+        return moved
+    cylinder = geometry.object_body(obj).cylinder
+    if cylinder is None:
+        return f"'{obj}' is a {geometry.object_body(obj).shape_kind}, not a flat cylinder"
+    if cylinder.length > cylinder.radius:
+        return (f"'{obj}' is not flat: {cylinder.length * 100:.0f} cm long, radius "
+                f"{cylinder.radius * 100:.0f} cm")
+    return None
 
 
 class EdgePickParams(SkillParams):
@@ -82,6 +107,10 @@ class EdgePickParams(SkillParams):
     table nearer the bin is drawn about 4 times as often as one on the far side (0.4 m
     against 1.2 m from the bin in scenario (a))."""
 
+    def object_fits(self, geometry: TaskGeometry, obj: str) -> str | None:
+        """A rim pinch needs a flat, movable cylinder."""
+        return _not_flat(geometry, obj)
+
 
 class PushParams(SkillParams):
     """Parameters of ``push``."""
@@ -114,6 +143,10 @@ class PushParams(SkillParams):
     fixture or other object on the table, metres: pushes end up to ``tolerance_m`` off the
     line, and a push whose line passes closer is not tried."""
 
+    def object_fits(self, geometry: TaskGeometry, obj: str) -> str | None:
+        """The push policy slides flat, movable cylinders (it was trained on plates)."""
+        return _not_flat(geometry, obj)
+
 
 class TransportParams(SkillParams):
     """Parameters of ``transport``."""
@@ -137,13 +170,19 @@ class TransportParams(SkillParams):
     pose there). Off by default: transport is for carrying into a goal region, and the
     oracle then spends no calls on placing plates back onto the table."""
 
+    def object_fits(self, geometry: TaskGeometry, obj: str) -> str | None:
+        """Transport carries whatever is held, if it may be moved."""
+        return _not_movable(geometry, obj)
+
 
 class RearrangeParams(SkillParams):
     """Parameters of ``rearrange``."""
 
-    exclude: Annotated[tuple[str, ...] | None, SceneRef("object", resolve="goal_objects")] = None
+    exclude: Annotated[tuple[str, ...] | None,
+                       SceneRef("object", resolve="unfit_goal_objects")] = None
     """Objects this skill never moves (other skills handle them); when omitted, every
-    object the goal names."""
+    object the goal names that it cannot move (too wide for the open jaws, not upright, or
+    ``movable: false``). A goal object it can move it may put into its goal region."""
     objects: Annotated[tuple[str, ...], SceneRef("object", movable=True)] = ()
     """The objects it may move (every movable object not excluded, if empty)."""
     parking_region: Annotated[str | None, SceneRef("region")] = None
@@ -158,6 +197,27 @@ class RearrangeParams(SkillParams):
     """Height objects are lifted while carried, metres."""
     grip_height_m: float = Field(0.02, ge=0)
     """Height of the tool centre above the object's centre when grasping, metres."""
+    max_width_m: float = Field(0.1, gt=0)
+    """Widest object footprint (twice its radius about its origin) a top grasp takes,
+    metres: the open jaws span 10 cm on the shipped gripper."""
+    drop_clearance_m: float = Field(0.03, ge=0)
+    """Into a region inside a container (an open box), the object is released with its
+    lowest point this far above the container's rim, metres: the jaws cannot reach past
+    its walls."""
+
+    def object_fits(self, geometry: TaskGeometry, obj: str) -> str | None:
+        """A top grasp takes a movable upright cylinder or box no wider than the jaws."""
+        moved = _not_movable(geometry, obj)
+        if moved is not None:
+            return moved
+        body = geometry.object_body(obj)
+        if body.cylinder is None and body.box is None:
+            return f"'{obj}' is a {body.shape_kind}; a top grasp takes cylinders and boxes"
+        width = 2 * plan_radius(geometry, obj)
+        if width > self.max_width_m:
+            return (f"'{obj}' is {width * 100:.0f} cm wide; the open jaws take "
+                    f"{self.max_width_m * 100:.0f} cm")
+        return None
 
 
 def push_theta_space(p: PushParams) -> ThetaSpace:

@@ -14,16 +14,22 @@ Roles:
         world to islands that need it (an edge pick behind a can). In a scene with
         nothing it may move the generator role is switched off (and logged).
     connector: targets a world state (every movable object, except those in
-        ``params.exclude``, is moved to its pose there) or a condition (the objects in
-        ``params.objects`` are moved to sampled spots in ``params.parking_region``
-        until the condition holds).
+        ``params.exclude``, is moved to its pose there; a target that would take an
+        object out of the region the goal puts it in is refused) or a condition. Towards
+        a condition that puts objects it may move into regions (a goal over several
+        objects: "the can in the bin"), one of them per call (theta's ``object``) is put
+        into its region: set down on the face under it, or dropped into a container over
+        its rim (``_placing``); the call succeeds when that object's part of the
+        condition holds. Towards any other condition the objects in ``params.objects``
+        are moved to sampled spots in ``params.parking_region`` until it holds.
 
 Assumptions: the moved objects are upright cylinders or boxes narrower than the
 open gripper (10 cm), standing on a fixture.
 
 Reasons it returns:
-    not_applicable: nothing needs to move, an object is too wide or not movable, or
-        there is no free spot to put it.
+    not_applicable: nothing needs to move, an object is too wide or not movable, there
+        is no free spot to put it, or a target would take an object out of its goal
+        region.
     ik_failed: no collision-free configuration above, at, or over the new spot.
     trajopt_failed: no collision-free motion between them.
     collision: the simulated arm touched something else, or disturbed a still object.
@@ -59,8 +65,11 @@ from mosaic_spec.sdk import (
     pose_to_rigid_transform,
     rigid_transform_to_pose,
 )
+from mosaic_spec.skills._placing import in_container, region_placement
 from mosaic_spec.skills.declarations import RearrangeParams
+from mosaic_spec.spec.compile_conditions import compile_condition
 from mosaic_spec.spec.free_space import footprints_on, free_spot, plan_radius
+from mosaic_spec.spec.skill_refs import goal_regions
 
 __all__ = ["Rearrange", "RearrangeParams"]
 
@@ -82,6 +91,13 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
             _log.info("skill '%s': no object it may move in this scene; generator role off",
                       name)
             self.roles = tuple(r for r in roles if r != "generator")
+        # The goal's part about each object it may move that the goal puts in a region:
+        # what a call towards the goal must achieve, and what a call must not undo. Empty
+        # for a goal that places none of them (scenarios (a)-(d)).
+        geometry = context.scene.geometry
+        placed = [n for n in self._movable() if goal_regions(geometry.task, n)]
+        goal = compile_condition(geometry.task.goal, geometry) if placed else None
+        self._goal_parts = {n: goal.about(n) for n in placed} if goal is not None else {}
 
     @staticmethod
     def _candidates_of(context: SkillContext, params: RearrangeParams) -> list[str]:
@@ -157,10 +173,17 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
         """Nothing to do, or a target that asks to move an excluded object."""
         if start.grasped is not None:
             return Reason.NOT_APPLICABLE, f"the gripper is holding '{start.grasped}'"
+        if not isinstance(target, WorldState) and self._to_place(start, target):
+            return None
         if not isinstance(target, WorldState) and self.p.parking_region is None:
             return (Reason.NOT_APPLICABLE,
                     "a condition target needs params.parking_region to put objects in")
         if isinstance(target, WorldState):
+            undone = [n for n, part in self._goal_parts.items()
+                      if part.holds(start) and not part.holds(target)]
+            if undone:
+                return (Reason.NOT_APPLICABLE, f"the target takes {', '.join(undone)} out of "
+                                               "where the goal puts it")
             fixed = [n for n in start.X_WO if n not in self._movable()
                      and np.linalg.norm(target.position(n) - start.position(n))
                      > self.p.position_tol_m]
@@ -170,6 +193,12 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
             if not self._goals(start, target, {}):
                 return Reason.NOT_APPLICABLE, "no movable object differs from the target"
         return None
+
+    def _to_place(self, start: WorldState, target: CompiledCondition) -> list[str]:
+        """The objects it may move that ``target`` puts in a region and that are not there
+        in ``start``, in scene order."""
+        return [n for n in self._goal_parts
+                if n in target.places and not target.about(n).holds(start)]
 
     def cleared_pose(self, state: WorldState, name: str, theta: Theta) -> np.ndarray | str:
         """Where the generator puts ``name`` down: a free spot at fractions (u, v) of the
@@ -275,6 +304,19 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
         refused = self.precheck(start, target)
         if refused is not None:
             return SkillResult.failure(self.name, refused[0], refused[1], start, theta)
+        if isinstance(target, CompiledCondition) and (pending := self._to_place(start, target)):
+            name = pending[int(theta.get("object", 0.0)) % len(pending)]
+            geometry = self.context.scene.geometry
+            placed = region_placement(geometry, start, name, goal_regions(geometry.task, name)[0],
+                                      np.array([theta.get("u", 0.5), theta.get("v", 0.5)]),
+                                      clearance_m=self.p.clearance_m,
+                                      drop_clearance_m=self.p.drop_clearance_m)
+            if isinstance(placed, str):
+                return SkillResult.failure(self.name, Reason.NOT_APPLICABLE, placed, start, theta)
+            theta = {**theta, "target_x": float(placed.X_WO[0]),
+                     "target_y": float(placed.X_WO[1])}
+            return self._execute(start, {name: placed.X_WO}, target.about(name), theta, rng,
+                                 drop_into=placed.fixture if placed.drop else None)
         goals = self._goals(start, target, theta)
         if not goals:
             return SkillResult.failure(self.name, Reason.NOT_APPLICABLE,
@@ -282,7 +324,13 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
         return self._execute(start, goals, target, theta, rng)
 
     def _execute(self, start: WorldState, goals: dict[str, np.ndarray], target: Target | None,
-                 theta: Theta, rng: np.random.Generator) -> SkillResult:
+                 theta: Theta, rng: np.random.Generator, drop_into: str | None = None
+                 ) -> SkillResult:
+        """Pick and place every object of ``goals`` in one rollout, and check the outcome.
+        With ``drop_into`` (a container), the one object is released above it and falls:
+        then the target (its part of the goal) is what must hold, not a pose, and what
+        already lies in the container may be nudged by it (the planner checks that it stays
+        where the goal wants it)."""
         t0 = time.perf_counter()
         builder = CommandBuilder(start.q_arm, start.q_gripper)
         state = start
@@ -296,12 +344,15 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
         command = builder.hold(0.3).build()
         solve_time = time.perf_counter() - t0
         still = [n for n in start.X_WO if n not in goals]
+        if drop_into is not None:
+            geometry = self.context.scene.geometry
+            still = [n for n in still if not in_container(geometry, drop_into, start, n)]
         rollout = self.context.rollout(start, command, touching=tuple(goals), still=still)
         if not rollout.ok:
             return SkillResult.rollout_failed(self.name, start, theta, solve_time, rollout,
                                               command)
         end = rollout.end
-        for name, goal in goals.items():
+        for name, goal in ({} if drop_into else goals).items():
             miss = float(np.linalg.norm(end.position(name) - goal[:3]))
             if miss > self.p.position_tol_m:
                 return SkillResult.failure(self.name, Reason.TARGET_MISSED,

@@ -8,7 +8,10 @@ and the arm retreats.
 
 Roles: connector. Targets: a condition (the release point is sampled inside
 ``params.region``; when the library leaves it out, the region the goal puts the
-object in) or a world state (released just above the object's pose in it).
+object in) or a world state (released just above the object's pose in it). Towards a
+goal over several objects, the call succeeds when the carried object's part of it
+holds (``CompiledCondition.about``). When the library leaves ``object`` out and the goal
+places several objects, there is one instance per movable one (``transport[can]``).
 
 Reasons it returns:
     not_applicable: nothing (or something else) is held in the start state.
@@ -157,6 +160,9 @@ class Transport(Connector[TransportParams]):
                                               command)
         end = rollout.end
         if isinstance(target, CompiledCondition):
+            # Of a goal over several objects, the part about the one carried (its region);
+            # the planner tells a part from the whole goal.
+            target = target.about(self.obj)
             if not target.holds(end):
                 return SkillResult.failure(
                     self.name, Reason.TARGET_MISSED,

@@ -41,11 +41,33 @@ class CompiledCondition:
         distance: A measure >= 0 of how far the state is from satisfying it; 0 exactly
             where ``holds`` is true.
         text: A short human-readable form, for logs and reports.
+        names: The objects the condition names.
+        places: The objects it puts in a region (``object_in_region``, not negated).
+        parts: The conjuncts of an ``all``, compiled (empty for any other condition).
     """
 
     holds: Callable[[WorldState], bool]
     distance: Callable[[WorldState], float]
     text: str
+    names: frozenset[str] = frozenset()
+    places: frozenset[str] = frozenset()
+    parts: tuple[CompiledCondition, ...] = ()
+
+    def about(self, obj: str) -> CompiledCondition:
+        """The part of the condition a skill acting on ``obj`` must achieve: the condition
+        without the conjuncts that name only *other* objects it places in regions (a goal
+        "plate and can in the bin" is "plate in the bin" for a skill that carries the
+        plate). A condition that places no other object is returned as it is.
+        """
+        others = {name for part in self.parts for name in part.places} - {obj}
+        keep = [p for p in self.parts if not (p.names and p.names <= others)]
+        if len(keep) == len(self.parts):
+            return self
+        return _junction(keep, all, sum, " and ")
+
+    def part_holds(self, state: WorldState) -> tuple[bool, ...]:
+        """Whether each conjunct holds (the condition itself when it is not an ``all``)."""
+        return tuple(p.holds(state) for p in self.parts) if self.parts else (self.holds(state),)
 
 
 def compile_condition(cond: c.Condition, geometry: TaskGeometry,
@@ -119,9 +141,10 @@ def _add_pose_excess(total: float, p: FloatArray, p_target: FloatArray, position
     return total
 
 
-def _by_distance(distance: Callable[[WorldState], float], text: str) -> CompiledCondition:
+def _by_distance(distance: Callable[[WorldState], float], text: str,
+                 names: Iterable[str] = ()) -> CompiledCondition:
     """A condition that holds exactly where its distance is 0."""
-    return CompiledCondition(lambda s: distance(s) == 0.0, distance, text)
+    return CompiledCondition(lambda s: distance(s) == 0.0, distance, text, frozenset(names))
 
 
 @singledispatch
@@ -137,7 +160,8 @@ def _object_in_region(cond: c.ObjectInRegion, compiler: _Compiler,
     region = g.regions.get(a.region, AxisAlignedBox(np.zeros(3), np.zeros(3)))
     return CompiledCondition(lambda s: region.contains(s.position(a.object)),
                              lambda s: region.distance(s.position(a.object)),
-                             f"{a.object} in {a.region}")
+                             f"{a.object} in {a.region}", frozenset({a.object}),
+                             frozenset({a.object}))
 
 
 @_compile.register(c.ObjectNearPose)
@@ -154,7 +178,7 @@ def _object_near_pose(cond: c.ObjectNearPose, compiler: _Compiler,
         return _add_pose_excess(0.0, s.position(n.object), target_p, n.position_tol,
                                 s.quaternion(n.object), target_q, tol_angle)
 
-    return _by_distance(near_distance, f"{n.object} near {list(n.pose.xyz)}")
+    return _by_distance(near_distance, f"{n.object} near {list(n.pose.xyz)}", [n.object])
 
 
 @_compile.register(c.ObjectNotMoved)
@@ -175,7 +199,7 @@ def _object_not_moved(cond: c.ObjectNotMoved, compiler: _Compiler,
                                      tol_angle)
         return total
 
-    return _by_distance(moved_distance, f"{', '.join(m.objects)} not moved")
+    return _by_distance(moved_distance, f"{', '.join(m.objects)} not moved", m.objects)
 
 
 @_compile.register(c.ObjectOverhangs)
@@ -189,7 +213,7 @@ def _object_overhangs(cond: c.ObjectOverhangs, compiler: _Compiler,
         return _excess(o.min_overhang_m, g.overhang(o.object, s.X_WO[o.object], o.fixture))
 
     return _by_distance(overhang_distance,
-                        f"{o.object} overhangs {o.fixture} by {o.min_overhang_m} m")
+                        f"{o.object} overhangs {o.fixture} by {o.min_overhang_m} m", [o.object])
 
 
 @_compile.register(c.RobotNear)
@@ -217,7 +241,7 @@ def _grasped(cond: c.Grasped, compiler: _Compiler, path: _Path) -> CompiledCondi
     compiler.check_name("object", name, compiler.objects, (*path, "grasped", "object"))
     return CompiledCondition(lambda s: s.grasped == name,
                              lambda s: 0.0 if s.grasped == name else 1.0,
-                             f"{name} grasped")
+                             f"{name} grasped", frozenset({name}))
 
 
 @_compile.register(c.RestingOn)
@@ -234,7 +258,7 @@ def _resting_on(cond: c.RestingOn, compiler: _Compiler, path: _Path) -> Compiled
         outside = np.maximum(0.0, np.maximum(face.lo - xy, xy - face.hi))
         return _excess(gap, ro.height_tol) + float(np.linalg.norm(outside))
 
-    return _by_distance(resting_distance, f"{ro.object} resting on {ro.fixture}")
+    return _by_distance(resting_distance, f"{ro.object} resting on {ro.fixture}", [ro.object])
 
 
 @_compile.register(c.All)
@@ -249,10 +273,20 @@ def _any(cond: c.Any_, compiler: _Compiler, path: _Path) -> CompiledCondition:
 
 def _junction(parts: list[CompiledCondition], holds: Callable[[Iterable[bool]], bool],
               total: Callable[[Iterable[float]], float], word: str) -> CompiledCondition:
-    """``all`` (distances summed) or ``any`` (the nearest distance) of compiled parts."""
+    """``all`` (distances summed) or ``any`` (the nearest distance) of compiled parts.
+
+    An ``all`` keeps its conjuncts (``parts``), so that a planner sees which of a goal's
+    objects are placed, and a skill the part about its own object (``about``). An ``any``
+    places an object only if every alternative does.
+    """
+    names = frozenset().union(*(q.names for q in parts))
+    conjunction = holds is all
+    places = (frozenset().union(*(q.places for q in parts)) if conjunction else
+              frozenset.intersection(*(q.places for q in parts)) if parts else frozenset())
     return CompiledCondition(lambda s: holds(q.holds(s) for q in parts),
                              lambda s: total(q.distance(s) for q in parts),
-                             word.join(f"({q.text})" for q in parts))
+                             word.join(f"({q.text})" for q in parts), names, places,
+                             tuple(parts) if conjunction else ())
 
 
 @_compile.register(c.Not)
@@ -261,4 +295,4 @@ def _not(cond: c.Not, compiler: _Compiler, path: _Path) -> CompiledCondition:
     # A negation has no metric; a constant keeps "0 exactly where it holds".
     return CompiledCondition(lambda s: not inner.holds(s),
                              lambda s: 1.0 if inner.holds(s) else 0.0,
-                             f"not ({inner.text})")
+                             f"not ({inner.text})", inner.names)

@@ -35,10 +35,15 @@ from mosaic_spec.spec.task_geometry import TaskGeometry
 __all__ = [
     "Resolution",
     "SceneRef",
+    "fit_table",
     "goal_objects",
     "goal_regions",
+    "library_fits",
     "library_resolutions",
+    "object_choices",
+    "object_fit",
     "param_rows",
+    "placed_objects",
     "resolve_params",
     "scene_refs",
     "skill_key_path",
@@ -56,14 +61,18 @@ def skill_key_path(skill: str, *keys: str) -> tuple[str, ...]:
     return ("skills", "skills", skill, *keys)
 
 Kind = Literal["object", "fixture", "region"]
-Rule = Literal["goal_object", "support", "goal_region", "goal_objects"]
+Rule = Literal["goal_object", "support", "goal_region", "goal_objects", "unfit_goal_objects"]
 
 _RULE_WORDS = {
-    "goal_object": "the object the goal puts in a region",
+    "goal_object": "the object the goal puts in a region (when it puts several there, each "
+                   "that the skill fits, chosen per call)",
     "support": "the fixture under that object at the start",
     "goal_region": "the region the goal puts that object in",
     "goal_objects": "the objects the goal names",
+    "unfit_goal_objects": "the objects the goal names that the skill cannot move",
 }
+
+_PER_CALL_WORDS = "chosen per call: the objects the goal puts in regions that the skill fits"
 
 
 @dataclass(frozen=True)
@@ -101,6 +110,25 @@ class Resolution:
 
     def __str__(self) -> str:
         return f"params.{self.field} = {self.value!r} ({self.why})"
+
+
+def object_fit(params: BaseModel, geometry: TaskGeometry, obj: str) -> str | None:
+    """Why a skill with these params cannot act on ``obj`` (its own fit test: size, shape,
+    ``movable``), or None when it can. Params without a fit test fit every object."""
+    test = getattr(params, "object_fits", None)
+    return None if test is None else test(geometry, obj)
+
+
+def fit_table(params: BaseModel, geometry: TaskGeometry) -> dict[str, str | None]:
+    """For every object of the scene, why the skill does not fit it, or None if it does."""
+    return {name: object_fit(params, geometry, name) for name in geometry.task.scene.objects}
+
+
+@dataclass(frozen=True)
+class _PerCall:
+    """The answer of ``goal_object`` when several placed objects fit: each call chooses."""
+
+    objects: tuple[str, ...]
 
 
 def scene_refs(model: type[BaseModel]) -> dict[str, SceneRef]:
@@ -160,21 +188,44 @@ def support_of(geometry: TaskGeometry, obj: str) -> str | None:
     return min(under)[1] if under else None
 
 
-def _resolve_one(rule: Rule, ref: SceneRef, values: Mapping[str, Any],
-                 geometry: TaskGeometry) -> tuple[Any, str] | str:
+def placed_objects(task: Any) -> list[str]:
+    """The objects the goal puts in regions (``object_in_region``, not negated), once each."""
+    placed = [leaf.object_in_region.object for leaf, negated in _positive(task.goal)
+              if not negated and isinstance(leaf, c.ObjectInRegion)]
+    return list(dict.fromkeys(placed))
+
+
+def _goal_object(params: BaseModel, geometry: TaskGeometry) -> tuple[Any, str] | _PerCall | str:
+    """``goal_object``: the one object the goal places (as before goals over several objects
+    existed, whatever its fit); of several, those the skill fits (one: that one; more:
+    each call chooses); or why there is none."""
+    placed = placed_objects(geometry.task)
+    if len(placed) == 1:
+        return placed[0], "the object the goal puts in a region"
+    if not placed:
+        return "the goal puts no object in a region"
+    why = {name: object_fit(params, geometry, name) for name in placed}
+    fitting = [name for name in placed if why[name] is None]
+    if len(fitting) == 1:
+        return fitting[0], ("the only object the goal puts in a region that the skill fits "
+                            f"(of {', '.join(placed)})")
+    if fitting:
+        return _PerCall(tuple(fitting))
+    return (f"the goal puts several objects in regions ({', '.join(placed)}) and the skill "
+            f"fits none: {'; '.join(str(w) for w in why.values())}")
+
+
+def _resolve_one(rule: Rule, ref: SceneRef, values: Mapping[str, Any], params: BaseModel,
+                 geometry: TaskGeometry) -> tuple[Any, str] | _PerCall | str:
     """The value a rule gives, with the words for it, or why there is none."""
     task = geometry.task
     if rule == "goal_objects":
         return tuple(goal_objects(task)), _RULE_WORDS[rule]
+    if rule == "unfit_goal_objects":
+        unfit = [n for n in goal_objects(task) if object_fit(params, geometry, n) is not None]
+        return tuple(unfit), _RULE_WORDS[rule]
     if rule == "goal_object":
-        placed = [leaf.object_in_region.object for leaf, negated in _positive(task.goal)
-                  if not negated and isinstance(leaf, c.ObjectInRegion)]
-        placed = list(dict.fromkeys(placed))
-        if len(placed) == 1:
-            return placed[0], _RULE_WORDS[rule]
-        if not placed:
-            return "the goal puts no object in a region"
-        return f"the goal puts several objects in regions ({', '.join(placed)})"
+        return _goal_object(params, geometry)
     obj = values.get(ref.of)
     if not isinstance(obj, str) or obj not in task.scene.objects:
         return f"params.{ref.of} names no object of the scene"
@@ -190,22 +241,39 @@ def _resolve_one(rule: Rule, ref: SceneRef, values: Mapping[str, Any],
 
 
 def _resolved_values(params: BaseModel, geometry: TaskGeometry
-                     ) -> tuple[dict[str, Any], list[Resolution], list[tuple[str, str]]]:
+                     ) -> tuple[dict[str, Any], list[Resolution], list[tuple[str, str]],
+                                dict[str, tuple[str, ...]]]:
+    """The params' values with every name left out filled, what was chosen, the problems,
+    and the fields whose object each call chooses (with the candidates)."""
     values = params.model_dump()
     chosen: list[Resolution] = []
     problems: list[tuple[str, str]] = []
+    per_call: dict[str, tuple[str, ...]] = {}
     # "goal_object" first: "support" and "goal_region" are about the object it fills in.
     refs = sorted(scene_refs(type(params)).items(), key=lambda kv: kv[1].resolve != "goal_object")
     for name, ref in refs:
         if values.get(name) is not None or ref.resolve is None:
             continue
-        answer = _resolve_one(ref.resolve, ref, values, geometry)
+        if ref.of in per_call:
+            continue  # about an object each call chooses: resolved for each object
+        answer = _resolve_one(ref.resolve, ref, values, params, geometry)
         if isinstance(answer, str):
             problems.append((name, answer))
             continue
+        if isinstance(answer, _PerCall):
+            per_call[name] = answer.objects
+            chosen.append(Resolution(name, answer.objects, _PER_CALL_WORDS))
+            continue
         values[name] = answer[0]
         chosen.append(Resolution(name, answer[0], answer[1]))
-    return values, chosen, problems
+    return values, chosen, problems, per_call
+
+
+def object_choices(params: BaseModel, geometry: TaskGeometry) -> dict[str, tuple[str, ...]]:
+    """The params fields left out whose object each call chooses, with the candidates: the
+    objects the goal puts in regions that the skill fits, when there are several of them
+    (``{"object": ("plate", "can")}``); empty when every name resolves to one value."""
+    return _resolved_values(params, geometry)[3]
 
 
 ParamsT = TypeVar("ParamsT", bound=BaseModel)
@@ -227,9 +295,12 @@ def resolve_params(params: ParamsT, geometry: TaskGeometry, skill: str
     Raises:
         SpecError: A name cannot be resolved (``mosaic validate`` reports where).
     """
-    values, chosen, problems = _resolved_values(params, geometry)
+    values, chosen, problems, per_call = _resolved_values(params, geometry)
     for resolution in chosen:
         _log.info("skill '%s': %s", skill, resolution)
+    problems += [(name, f"each call chooses it among {', '.join(objects)}, so one skill is "
+                        "built for each of them (mosaic_spec.runtime.build_skills)")
+                 for name, objects in per_call.items()]
     if problems:
         name, why = problems[0]
         raise SpecError.single("unresolved_param",
@@ -318,7 +389,7 @@ def skill_param_issues(loaded: LoadedTask, geometry: TaskGeometry, skill: str,
             if problem is not None:
                 issues.append(Issue(problem[0], problem[1], loaded.locate(key), key))
     if not issues:
-        _, _, problems = _resolved_values(params, geometry)
+        _, _, problems, _ = _resolved_values(params, geometry)
         for name, why in problems:
             issues.append(Issue("unresolved_param",
                                 f"{where}.{name} is not given and cannot be resolved: {why}; "
@@ -354,6 +425,23 @@ def library_resolutions(loaded: LoadedTask, geometry: TaskGeometry
         except (MosaicError, ValidationError):
             continue
         out[name] = _resolved_values(params, geometry)[1]
+    return out
+
+
+def library_fits(loaded: LoadedTask, geometry: TaskGeometry
+                 ) -> dict[str, dict[str, str | None]]:
+    """For every skill of a task's library whose params validate, which objects of the
+    scene it fits (None) and why it fits the others not (``mosaic show``)."""
+    from mosaic_spec.registry import SKILLS
+
+    out: dict[str, dict[str, str | None]] = {}
+    for name, spec in loaded.task.library().skills.items():
+        try:
+            model: Any = SKILLS.declaration(spec.type).params
+            params = model.model_validate(spec.params)
+        except (MosaicError, ValidationError):
+            continue
+        out[name] = fit_table(params, geometry)
     return out
 
 

@@ -113,6 +113,6 @@ def test_the_parameter_table_has_units_defaults_and_meanings():
     rows = {r["name"]: r for r in param_rows(EdgePickParams)}
     assert rows["lift_m"]["unit"] == "m" and rows["lift_m"]["default"] == "0.12"
     assert rows["object"]["type"] == "object name"
-    assert rows["object"]["default"] == "the object the goal puts in a region"
+    assert rows["object"]["default"].startswith("the object the goal puts in a region")
     assert all(r["meaning"] for r in rows.values())
     assert {r["name"] for r in param_rows(RearrangeParams)} >= {"exclude", "clearance_m"}

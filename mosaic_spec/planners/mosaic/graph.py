@@ -27,6 +27,9 @@ class MosaicGraph(SkillGraph):
     def __init__(self, start: WorldState) -> None:
         super().__init__(start, key_prefix="n")
         self.pair_failures: Counter[tuple[str, str]] = Counter()
+        # (source, connector) pairs whose connection towards the goal made a waypoint:
+        # that connector has achieved its part from there, and repeating it adds nothing.
+        self.progressed: set[tuple[str, str]] = set()
 
     def record_pair_failure(self, source: str, target: str) -> None:
         """Count a failed connection attempt between two boundaries."""
@@ -35,8 +38,8 @@ class MosaicGraph(SkillGraph):
     @property
     def island_count(self) -> int:
         """Nodes the oracle grew (the start and generator proposals); re-validations of a
-        node from a reached state are continuations, not new islands."""
-        return sum(1 for n in self.nodes.values() if n.validates is None)
+        node from a reached state and waypoints are continuations, not new islands."""
+        return sum(1 for n in self.nodes.values() if n.validates is None and not n.waypoint)
 
     def reachable_from_start(self) -> set[str]:
         """Keys of the nodes a path from the start reaches (the start included)."""

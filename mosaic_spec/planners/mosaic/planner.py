@@ -8,6 +8,11 @@
 3. The shortest path is re-simulated end to end; if that fails, its weak link
    is removed and penalised and the search goes on.
 
+A connection towards a goal over several objects that achieves one object's part
+ends in a waypoint (``SkillGraph.reach_goal``), a source for further connectors; the
+oracle's nearest-neighbour pairing towards the goal ranks sources by the composed
+goal's distance, so a waypoint, nearer the goal, is tried first.
+
 With ``workers > 1``, that many calls are kept in flight (a sliding window): the
 oldest result is folded into the graph, a new proposal is drawn from the graph as
 it then is, and so on, so that a seed and a worker count give the same graph
@@ -166,6 +171,8 @@ class _SolveState:
         graph, goal = self.graph, self.problem.goal
 
         def admissible(pair: BoundaryPair) -> bool:
+            if pair.target == GOAL and (pair.source, skill_name) in graph.progressed:
+                return False
             source = graph.nodes[pair.source].end
             target = goal if pair.target == GOAL else graph.nodes[pair.target].start
             return skill.precheck(source, target) is None
@@ -293,7 +300,13 @@ class _SolveState:
             graph.record_pair_failure(proposal.pair.source, proposal.pair.target)
             return
         if proposal.pair.target == GOAL:
-            graph.add_edge(proposal.pair.source, GOAL, result)
+            reached = graph.reach_goal(proposal.pair.source, result, self.problem.goal)
+            if reached is None:
+                graph.record_pair_failure(proposal.pair.source, GOAL)
+            elif reached != GOAL:
+                # A part of a goal over several objects: connectors go on from here.
+                graph.progressed.add((proposal.pair.source, call.skill))
+                self._join_goal(reached)
             return
         node = graph.nodes[proposal.pair.target]
         assert node.skill is not None and node.result is not None and result.end is not None

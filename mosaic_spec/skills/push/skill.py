@@ -178,6 +178,8 @@ class Push(Generator[PushParams], Connector[PushParams]):
     def precheck(self, start: WorldState, target: Target) -> tuple[Reason, str] | None:
         """Push needs the plate lying on the table, not held, and a target on the table."""
         obj = self.obj
+        if isinstance(target, CompiledCondition):
+            target = target.about(obj)  # of a goal over several objects, the plate's part
         if start.grasped is not None:
             return (Reason.NOT_APPLICABLE,
                     f"push needs free hands, but the gripper holds '{start.grasped}'")
@@ -245,7 +247,7 @@ class Push(Generator[PushParams], Connector[PushParams]):
             X = target.X_WO[self.obj]
             goal = np.array([X[0], X[1], yaw_of(X[3:])])
         else:
-            found = self._condition_target(start, target, rng)
+            found = self._condition_target(start, target.about(self.obj), rng)
             if found is None:
                 return SkillResult.failure(self.name, Reason.NOT_APPLICABLE,
                                            f"no pose of '{self.obj}' on the table "
