@@ -9,7 +9,10 @@ A skill's ``Params`` field that names an object, a fixture or a region carries a
 (:func:`skill_param_issues`: ``file:line:col``, a did-you-mean and the valid
 names, in the validator's words), and a skill built on a scene fills the names
 left out from the goal or the scene (:func:`resolve_params`), saying what it
-chose. Nothing here imports Drake.
+chose. When the goal puts several objects in regions, an ``object`` left out is
+each of them that the skill fits (its ``object_fits`` test): one, and it is
+resolved to that one; several, and each call chooses (:func:`object_choices`; the
+runtime builds one skill instance per object). Nothing here imports Drake.
 """
 
 from __future__ import annotations
@@ -17,18 +20,24 @@ from __future__ import annotations
 import difflib
 import json
 import logging
-from collections.abc import Iterator, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, Literal, TypeVar
 
-import numpy as np
 from pydantic import BaseModel, ValidationError
 
 from mosaic_spec.errors import Issue, MosaicError, SpecError
-from mosaic_spec.spec import conditions as c
 from mosaic_spec.spec._names import listing
 from mosaic_spec.spec._validation import issues_from_validation
 from mosaic_spec.spec._yaml import dotted
+from mosaic_spec.spec.goal_objects import (
+    fit_table,
+    goal_objects,
+    goal_regions,
+    object_fit,
+    placed_objects,
+    support_of,
+)
 from mosaic_spec.spec.loader import LoadedTask
 from mosaic_spec.spec.task_geometry import TaskGeometry
 
@@ -112,18 +121,6 @@ class Resolution:
         return f"params.{self.field} = {self.value!r} ({self.why})"
 
 
-def object_fit(params: BaseModel, geometry: TaskGeometry, obj: str) -> str | None:
-    """Why a skill with these params cannot act on ``obj`` (its own fit test: size, shape,
-    ``movable``), or None when it can. Params without a fit test fit every object."""
-    test = getattr(params, "object_fits", None)
-    return None if test is None else test(geometry, obj)
-
-
-def fit_table(params: BaseModel, geometry: TaskGeometry) -> dict[str, str | None]:
-    """For every object of the scene, why the skill does not fit it, or None if it does."""
-    return {name: object_fit(params, geometry, name) for name in geometry.task.scene.objects}
-
-
 @dataclass(frozen=True)
 class _PerCall:
     """The answer of ``goal_object`` when several placed objects fit: each call chooses."""
@@ -139,60 +136,6 @@ def scene_refs(model: type[BaseModel]) -> dict[str, SceneRef]:
             if isinstance(meta, SceneRef):
                 out[name] = meta
     return out
-
-
-# -- what the goal says ---------------------------------------------------------------------
-
-
-def _positive(cond: c.Condition, negated: bool = False) -> Iterator[tuple[Any, bool]]:
-    """Every leaf condition of a goal, with whether it sits under an odd number of ``not``."""
-    if isinstance(cond, c.All):
-        for sub in cond.all:
-            yield from _positive(sub, negated)
-    elif isinstance(cond, c.Any_):
-        for sub in cond.any:
-            yield from _positive(sub, negated)
-    elif isinstance(cond, c.Not):
-        yield from _positive(cond.not_, not negated)
-    else:
-        yield cond, negated
-
-
-def goal_regions(task: Any, obj: str) -> list[str]:
-    """The regions the goal puts ``obj`` in (``object_in_region``, not negated), in order."""
-    return [leaf.object_in_region.region for leaf, negated in _positive(task.goal)
-            if not negated and isinstance(leaf, c.ObjectInRegion)
-            and leaf.object_in_region.object == obj]
-
-
-def goal_objects(task: Any) -> list[str]:
-    """Every object the goal names (placed, held, kept still, ...), in order, once each."""
-    names: list[str] = []
-    for leaf, _ in _positive(task.goal):
-        args = next(iter(leaf.model_dump(by_alias=True).values()))
-        found = args.get("objects") or ([args["object"]] if "object" in args else [])
-        names += [n for n in found if n not in names]
-    return names
-
-
-def support_of(geometry: TaskGeometry, obj: str) -> str | None:
-    """The fixture under ``obj`` at the start: of the top faces below its centre's x-y,
-    the one nearest in height to its lowest point (it need not rest there yet: ``mosaic
-    validate`` reports a floating or sunken object on its own); None if there is none."""
-    X = geometry.X_WO_start.get(obj)
-    if X is None:
-        return None
-    bottom = geometry.lowest_z(obj, X)
-    under = [(abs(face.z - bottom), name) for name, face in geometry.top_faces.items()
-             if np.all(X[:2] >= face.lo) and np.all(X[:2] <= face.hi)]
-    return min(under)[1] if under else None
-
-
-def placed_objects(task: Any) -> list[str]:
-    """The objects the goal puts in regions (``object_in_region``, not negated), once each."""
-    placed = [leaf.object_in_region.object for leaf, negated in _positive(task.goal)
-              if not negated and isinstance(leaf, c.ObjectInRegion)]
-    return list(dict.fromkeys(placed))
 
 
 def _goal_object(params: BaseModel, geometry: TaskGeometry) -> tuple[Any, str] | _PerCall | str:
