@@ -8,18 +8,20 @@ STAMP   := $(VENV)/.installed
 
 .PHONY: setup solve validate test lint clean
 
-EXAMPLE := examples/mosaic-tabletop-extras
+# The example third-party libraries: a declaration on a built-in skill, and a skill
+# written on the face alone.
+EXAMPLES := examples/mosaic-tabletop-extras examples/mosaic-slide
 
-$(STAMP): pyproject.toml $(shell find $(EXAMPLE) -name '*.py' -o -name '*.yaml' -o -name '*.toml')
+$(STAMP): pyproject.toml $(shell find $(EXAMPLES) -name '*.py' -o -name '*.yaml' -o -name '*.toml')
 	@command -v $(PY) >/dev/null || { echo "need $(PY) on PATH"; exit 1; }
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
 	# The CPU wheel of torch 2.13.0 first; a plain `torch` would pull a multi-GB CUDA build.
 	$(BIN)/pip install --quiet torch==2.13.0
 	$(BIN)/pip install --quiet -e '.[dev,ray,robots]'
-	# The example third-party library, as a user would install it (not editable): the tests
-	# check that its skill is listed and its task solves.
-	$(BIN)/pip install --quiet --no-deps --force-reinstall ./$(EXAMPLE)
+	# The example third-party libraries, as a user would install them (not editable): the
+	# tests check that their skills are listed and their tasks solve.
+	$(BIN)/pip install --quiet --no-deps --force-reinstall $(addprefix ./,$(EXAMPLES))
 	touch $(STAMP)
 
 setup: $(STAMP)

@@ -33,7 +33,8 @@ What it holds:
   held objects) and the robot model they read (``context.robot``);
 * the motion table: :func:`compose` turns keyframes (:class:`Free`, :class:`Straight`)
   and timings (:class:`Grip`, :class:`Hold`, :class:`Attach`, :class:`Detach`) into one
-  arm-and-gripper command, or a :class:`Failure` with a typed reason;
+  arm-and-gripper command, or a :class:`Failure` with a typed reason; :func:`concatenate`
+  joins the commands of successive rollouts into the one a result carries;
 * pose helpers that need Drake (``RigidTransform``, ``RotationMatrix``,
   ``pose_to_rigid_transform``, ``rigid_transform_to_pose``), imported on first use.
 
@@ -74,7 +75,7 @@ from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.spec.free_space import Footprint
 from mosaic_spec.spec.skill_refs import SceneRef
 from mosaic_spec.state import WorldState, state_distance
-from mosaic_spec.trajectory import JointTrajectory
+from mosaic_spec.trajectory import JointTrajectory, concatenate
 
 if TYPE_CHECKING:
     from pydrake.math import RigidTransform, RotationMatrix
@@ -123,6 +124,7 @@ __all__ = [
     "WorldState",
     "builtin_skill",
     "compose",
+    "concatenate",
     "pose_to_rigid_transform",
     "rigid_transform_to_pose",
     "state_distance",

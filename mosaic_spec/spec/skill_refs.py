@@ -318,11 +318,31 @@ def skill_param_issues(loaded: LoadedTask, geometry: TaskGeometry, skill: str,
             if problem is not None:
                 issues.append(Issue(problem[0], problem[1], loaded.locate(key), key))
     if not issues:
-        _, _, problems = _resolved_values(params, geometry)
+        _, chosen, problems = _resolved_values(params, geometry)
         for name, why in problems:
             issues.append(Issue("unresolved_param",
                                 f"{where}.{name} is not given and cannot be resolved: {why}; "
                                 "name it", loaded.locate(base), (*base, name)))
+        issues += _resolved_issues(loaded, scene_refs(model), chosen, where, base, geometry)
+    return issues
+
+
+def _resolved_issues(loaded: LoadedTask, refs: Mapping[str, SceneRef],
+                     chosen: list[Resolution], where: str, base: tuple[str | int, ...],
+                     geometry: TaskGeometry) -> list[Issue]:
+    """A name the library left out must fit the skill as much as one it wrote: a push
+    resolved to a box would otherwise pass ``validate`` and stop the solve at its first
+    call."""
+    issues = []
+    for resolution in chosen:
+        value = resolution.value
+        for item in [value] if isinstance(value, str) else list(value):
+            text = f"{where}.{resolution.field} (left out, so {resolution.why})"
+            problem = _name_issue(refs[resolution.field].kind, refs[resolution.field], item,
+                                  text, loaded.task, geometry)
+            if problem is not None:
+                issues.append(Issue(problem[0], f"{problem[1]}; name one in the library",
+                                    loaded.locate(base), (*base, resolution.field)))
     return issues
 
 
