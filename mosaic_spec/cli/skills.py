@@ -73,7 +73,7 @@ def skills_list(output: FormatOption = OutputFormat.text, params: ParamsOption =
 def _add_params(rows: list[dict[str, Any]]) -> None:
     """Each row's parameter documentation, from its declared ``Params`` model."""
     from mosaic_spec.registry import SKILLS
-    from mosaic_spec.spec.skill_refs import param_rows
+    from mosaic_spec.spec.param_table import param_rows
 
     for row in rows:
         row["params"] = param_rows(SKILLS.declaration(str(row["type"])).params)

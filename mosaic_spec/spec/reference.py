@@ -73,7 +73,7 @@ def _section(name: str, schema: dict[str, Any]) -> list[str]:
 def _skill_sections() -> list[str]:
     """One section per registered skill type: its params, from its ``Params`` model."""
     from mosaic_spec.registry import SKILLS, builtin_origin
-    from mosaic_spec.spec.skill_refs import param_rows
+    from mosaic_spec.spec.param_table import param_rows
 
     lines = ["# Skill types", "",
              "The `params:` block of each built-in skill type (`mosaic skills list --params`)."

@@ -18,7 +18,6 @@ runtime builds one skill instance per object). Nothing here imports Drake.
 from __future__ import annotations
 
 import difflib
-import json
 import logging
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -51,7 +50,6 @@ __all__ = [
     "library_resolutions",
     "object_choices",
     "object_fit",
-    "param_rows",
     "placed_objects",
     "resolve_params",
     "scene_refs",
@@ -332,11 +330,31 @@ def skill_param_issues(loaded: LoadedTask, geometry: TaskGeometry, skill: str,
             if problem is not None:
                 issues.append(Issue(problem[0], problem[1], loaded.locate(key), key))
     if not issues:
-        _, _, problems, _ = _resolved_values(params, geometry)
+        _, chosen, problems, _ = _resolved_values(params, geometry)
         for name, why in problems:
             issues.append(Issue("unresolved_param",
                                 f"{where}.{name} is not given and cannot be resolved: {why}; "
                                 "name it", loaded.locate(base), (*base, name)))
+        issues += _resolved_issues(loaded, scene_refs(model), chosen, where, base, geometry)
+    return issues
+
+
+def _resolved_issues(loaded: LoadedTask, refs: Mapping[str, SceneRef],
+                     chosen: list[Resolution], where: str, base: tuple[str | int, ...],
+                     geometry: TaskGeometry) -> list[Issue]:
+    """A name the library left out must fit the skill as much as one it wrote: a push
+    resolved to a box would otherwise pass ``validate`` and stop the solve at its first
+    call."""
+    issues = []
+    for resolution in chosen:
+        value = resolution.value
+        for item in [value] if isinstance(value, str) else list(value):
+            text = f"{where}.{resolution.field} (left out, so {resolution.why})"
+            problem = _name_issue(refs[resolution.field].kind, refs[resolution.field], item,
+                                  text, loaded.task, geometry)
+            if problem is not None:
+                issues.append(Issue(problem[0], f"{problem[1]}; name one in the library",
+                                    loaded.locate(base), (*base, resolution.field)))
     return issues
 
 
@@ -389,44 +407,3 @@ def library_fits(loaded: LoadedTask, geometry: TaskGeometry
 
 
 # -- documentation ----------------------------------------------------------------------------
-
-_UNITS = {"_m": "m", "_s": "s", "_deg": "deg", "_rad": "rad", "_n": "N", "_m_s": "m/s",
-          "_rad_m": "rad/m"}
-
-
-def param_rows(model: type[BaseModel]) -> list[dict[str, str]]:
-    """One row per parameter of a ``Params`` model: name, type, unit, default and meaning,
-    from its annotations and attribute docstrings (``mosaic skills list``, the reference)."""
-    schema = model.model_json_schema()
-    refs = scene_refs(model)
-    rows = []
-    for name, info in model.model_fields.items():
-        prop = schema.get("properties", {}).get(name, {})
-        ref = refs.get(name)
-        unit = next((u for suffix, u in sorted(_UNITS.items(), key=lambda kv: -len(kv[0]))
-                     if name.endswith(suffix)), "")
-        if ref is not None:
-            kind = f"{ref.kind} name" + ("s" if "array" in str(prop) else "")
-            default = ("required" if info.is_required() else
-                       f"{_RULE_WORDS[ref.resolve]}" if ref.resolve and info.default is None
-                       else json.dumps(info.default))
-        else:
-            kind = _short_type(prop)
-            default = "required" if info.is_required() else json.dumps(info.default)
-        rows.append({"name": name, "type": kind, "unit": unit, "default": default,
-                     "meaning": " ".join((info.description or "").split())})
-    return rows
-
-
-def _short_type(prop: Mapping[str, Any]) -> str:
-    if "enum" in prop:
-        return " | ".join(str(v) for v in prop["enum"])
-    if "anyOf" in prop:
-        return " or ".join(_short_type(p) for p in prop["anyOf"])
-    kind = prop.get("type", "any")
-    if kind == "array":
-        items = prop.get("prefixItems")
-        if items:
-            return "[" + ", ".join(_short_type(p) for p in items) + "]"
-        return f"list of {_short_type(prop.get('items', {}))}"
-    return str(kind)

@@ -15,8 +15,8 @@ from mosaic_spec.skills.declarations import (
     TransportParams,
 )
 from mosaic_spec.spec.loader import load_task
+from mosaic_spec.spec.param_table import param_rows
 from mosaic_spec.spec.skill_refs import (
-    param_rows,
     resolve_params,
     skill_param_issues,
     support_of,
