@@ -91,9 +91,12 @@ directives:
       file: package://shop/cube.dmd.yaml
       model_namespace: shop
 """)
+    # The base library's rim pick names the plate: left to the goal it would resolve to the
+    # cube, a box, which validate refuses for a rim pick.
     task = _task(tmp_path, "scene.dmd.yaml", goal="""\
 packages: {shop: models}
 goal: {object_in_region: {object: "shop::cube", region: table_top}}
+skills: {skills: {pick: {params: {object: plate}}}}
 """)
     report = validate_file(task)
     assert report.ok, [str(i) for i in report.issues]

@@ -384,7 +384,9 @@ def test_alias_bomb_fails_fast_with_bounded_memory() -> None:
     elapsed = time.perf_counter() - started
     assert error.issues[0].code == "alias_bomb"
     assert "more than 100000 values" in error.issues[0].message
-    assert elapsed < 1.0
+    # A bomb that expanded would take minutes and gigabytes; the bound only has to tell that
+    # apart on a loaded machine (1 s failed once at 1.01 s with a test suite beside it).
+    assert elapsed < 20.0
 
     tracemalloc.start()
     try:
