@@ -187,15 +187,21 @@ def test_the_builtin_skills_import_mosaic_spec_through_the_face_and_their_own_he
 EXAMPLES = REPO / "examples"
 
 
+def _example_sources() -> list[Path]:
+    """The examples' own files: not what pip's in-tree builds leave under build/."""
+    return [p for p in sorted(EXAMPLES.rglob("*.py"))
+            if "build" not in p.relative_to(EXAMPLES).parts]
+
+
 def test_every_example_plugin_imports_mosaic_spec_through_the_face_alone():
     imported = {f"{path.relative_to(REPO)}: {name}"
-                for path in sorted(EXAMPLES.rglob("*.py"))
+                for path in _example_sources()
                 for name in _imported_by(path)
                 if name.split(".")[0] == "mosaic_spec" and name != "mosaic_spec.sdk"
                 and not name.startswith("mosaic_spec.sdk.")}
     assert not imported, "examples import mosaic_spec besides mosaic_spec.sdk:\n" + "\n".join(
         sorted(imported))
     # and only its public names
-    private = {f"{path.relative_to(REPO)}: {name}" for path in sorted(EXAMPLES.rglob("*.py"))
+    private = {f"{path.relative_to(REPO)}: {name}" for path in _example_sources()
                for name in _imported_by(path) if name.startswith("mosaic_spec.sdk._")}
     assert not private, sorted(private)
