@@ -6,7 +6,7 @@ VENV    ?= .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
 
-.PHONY: setup solve validate test lint clean
+.PHONY: setup solve validate test test-all lint clean
 
 # The example third-party libraries: a declaration on a built-in skill, and a skill
 # written on the face alone.
@@ -34,6 +34,10 @@ validate: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q
+
+# Everything, the long solves too (scenario (d) end to end, Ray inside one solve).
+test-all: $(STAMP)
+	$(BIN)/python -m pytest -q -m ''
 
 lint: $(STAMP)
 	$(BIN)/ruff check mosaic_spec tests

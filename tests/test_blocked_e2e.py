@@ -16,7 +16,7 @@ from mosaic_spec.cli import app
 
 from .conftest import TASKS
 
-pytestmark = pytest.mark.slow
+pytestmark = [pytest.mark.slow, pytest.mark.long]
 
 runner = CliRunner()
 

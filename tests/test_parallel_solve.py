@@ -35,29 +35,36 @@ def solve_with(settings: SolveSettings, ref: TaskRef = SCENARIO_A) -> PlanResult
     return result
 
 
-def test_two_workers_give_the_same_plan_twice():
-    first, second = solve_with(BUDGET), solve_with(BUDGET)
-    assert first.stats.evaluations == second.stats.evaluations <= 8
-    assert fingerprint(first) == fingerprint(second)
+@pytest.fixture(scope="module")
+def local_plan() -> PlanResult:
+    """One two-worker solve on local processes, which the other runs are compared with."""
+    return solve_with(BUDGET)
 
 
-def test_ray_actors_give_the_local_plan():
+def test_two_workers_give_the_same_plan_twice(local_plan: PlanResult):
+    again = solve_with(BUDGET)
+    assert local_plan.stats.evaluations == again.stats.evaluations <= 8
+    assert fingerprint(local_plan) == fingerprint(again)
+
+
+# Ray's executor inside one solve; the default run covers Ray through the sweep's tests.
+@pytest.mark.long
+def test_ray_actors_give_the_local_plan(local_plan: PlanResult):
     ray = pytest.importorskip("ray")
     ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
     try:
-        local = solve_with(BUDGET)
         remote = solve_with(SolveSettings(**{**BUDGET.__dict__, "executor": "ray"}))
     finally:
         ray.shutdown()
-    assert fingerprint(remote) == fingerprint(local)
+    assert fingerprint(remote) == fingerprint(local_plan)
 
 
 @pytest.mark.parametrize("workers", [1, 2])
 def test_the_time_limit_holds_with_calls_in_flight(workers):
-    settings = SolveSettings(time_limit_s=6.0, workers=workers)
+    settings = SolveSettings(time_limit_s=4.0, workers=workers)
     with make_executor(UNSOLVABLE, workers) as executor:
         t0 = time.perf_counter()
         result, _ = solve(UNSOLVABLE, settings, executor=executor)
         elapsed = time.perf_counter() - t0
     assert not result.solved and result.message == "time limit reached"
-    assert elapsed < 6.0 + 5.0, f"the solve took {elapsed:.1f} s against a 6 s limit"
+    assert elapsed < 4.0 + 5.0, f"the solve took {elapsed:.1f} s against a 4 s limit"

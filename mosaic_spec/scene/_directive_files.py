@@ -31,6 +31,7 @@ from typing import Any
 import yaml
 
 from mosaic_spec.errors import Issue, Location, SpecError
+from mosaic_spec.scene._directive_shape import check_directives, node_values
 from mosaic_spec.scene.meshes import cache_dir, model_with_drake_meshes, write_atomically
 from mosaic_spec.spec._drake_tags import TaggedMapping
 from mosaic_spec.spec._packages import PACKAGE_SCHEME, is_package_uri, resolve_in_model
@@ -53,11 +54,13 @@ class DirectiveSource:
         added_at: Where each model instance is added (its ``add_model: name:``), by its
             scoped name (``ns::crate`` inside ``add_directives`` with ``model_namespace: ns``).
         pose_at: Where each instance's ``default_free_body_pose`` is written, if it is.
+        frames_at: Where each frame is named (a weld's parent or child, a ``base_frame``).
     """
 
     text: str
     added_at: dict[str, Location] = field(default_factory=dict)
     pose_at: dict[str, Location] = field(default_factory=dict)
+    frames_at: dict[str, Location] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -167,13 +170,17 @@ def read_directives(loaded: LoadedTask) -> DirectiveSource:
         except SpecError as error:
             walker.issues.extend(error.issues)
     else:
+        shape = check_directives(list(named),
+                                 lambda path: loaded.locate(("scene", "directives", *path)))
+        walker.issues.extend(shape.issues)
+        walker.frames_at.update(shape.frames_at)
         directives = copy.deepcopy(list(named))
         walker.rewrite(_inline_refs(directives, loaded), walker.in_task, namespace="",
                        chain=())
         text = yaml.dump({"directives": directives}, Dumper=_Dumper)
     if walker.issues:
         raise SpecError(issues=walker.issues)
-    return DirectiveSource(text, walker.added_at, walker.pose_at)
+    return DirectiveSource(text, walker.added_at, walker.pose_at, walker.frames_at)
 
 
 class _Walker:
@@ -184,6 +191,7 @@ class _Walker:
         self.issues: list[Issue] = []
         self.added_at: dict[str, Location] = {}
         self.pose_at: dict[str, Location] = {}
+        self.frames_at: dict[str, Location] = {}
 
     # -- names ------------------------------------------------------------------------------
 
@@ -228,8 +236,7 @@ class _Walker:
         try:
             node = yaml.compose(path.read_text(encoding="utf-8"), Loader=yaml.SafeLoader)
         except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
-            raise SpecError.single("not_a_directives_file", f"{path} cannot be read as YAML: "
-                                   f"{' '.join(str(exc).split())}", Location(str(path))) from exc
+            raise _unreadable(path, exc) from exc
         listed = _entries(node).get("directives") if node is not None else None
         if not isinstance(listed, yaml.SequenceNode):
             raise SpecError.single(
@@ -237,6 +244,11 @@ class _Walker:
                 f"{path} is not a Drake model directives file: it needs a top-level "
                 "'directives:' list (add_model, add_weld, add_frame, add_directives, ...)",
                 Location(str(path), 1, 1))
+        values, locate = node_values(listed, str(path))
+        shape = check_directives(values, locate)
+        self.issues.extend(shape.issues)
+        for name, at in shape.frames_at.items():  # as written: Drake's errors quote them so
+            self.frames_at.setdefault(name, at)
         self.rewrite(_node_refs(path, listed), self._beside(path, root), namespace=namespace,
                      chain=(*chain, path))
         return str(yaml.serialize(node, Dumper=yaml.SafeDumper))
@@ -284,6 +296,18 @@ class _Walker:
                                     key_path=key_path)
 
         return model_with_drake_meshes(model, resolve, location=location)
+
+
+def _unreadable(path: Path, exc: Exception) -> SpecError:
+    """A directives file that is not YAML, located where the reader stopped."""
+    mark = getattr(exc, "problem_mark", None)
+    where = (Location(str(path), mark.line + 1, mark.column + 1) if mark is not None
+             else Location(str(path)))
+    problem = getattr(exc, "problem", None) or " ".join(str(exc).split())
+    context = getattr(exc, "context", None)
+    return SpecError.single("not_a_directives_file",
+                            f"{path.name} is not valid YAML: {problem}"
+                            + (f" ({context})" if context else ""), where)
 
 
 def _cached_copy(source: Path, rewritten: str) -> Path:

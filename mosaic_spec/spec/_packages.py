@@ -160,8 +160,8 @@ class PackageMap:
                 "distribution)",
                 location, tuple(key_path))
         return resolve_named(inner or ".", base_dir=folder, root=folder, allow_outside=False,
-                             what=f"{what} '{uri}'", location=location, key_path=key_path,
-                             must_exist=must_exist)
+                             what=f"{what} '{uri}': the file", location=location,
+                             key_path=key_path, must_exist=must_exist)
 
 
 def package_folders(packages: Mapping[str, PackageSpec], *, base_dir: Path, root: Path,

@@ -236,7 +236,7 @@ def test_ctrl_c_stops_a_sweep_cleanly_and_saves_no_half_done_trial(tmp_path: Pat
     # terminal's Ctrl-C does, and nothing else.
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             start_new_session=True)
-    time.sleep(12.0)
+    time.sleep(7.0)
     os.killpg(proc.pid, signal.SIGINT)
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, out + err

@@ -1,0 +1,256 @@
+"""The shape of Drake model directives, checked before Drake reads them.
+
+Drake's own reader refuses a misspelt key with a long trace of the C++ types it
+was visiting, placed in the text it was handed (a rewritten copy), not in the
+user's file. This module checks the same shape first and says what is wrong
+where the user wrote it, with the keys that would be valid. The valid keys are
+read from pydrake's own serialisable structs (their ``__fields__``), so the
+check follows the installed Drake rather than a copy of its schema.
+
+It also records where each frame is named (``parent``, ``child``,
+``base_frame``), so that a frame Drake cannot find is reported at the name.
+"""
+
+from __future__ import annotations
+
+import difflib
+import functools
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass, field
+from numbers import Real
+from typing import Any
+
+import yaml
+from pydrake.common import schema
+from pydrake.multibody import parsing
+
+from mosaic_spec.errors import Issue, Location
+from mosaic_spec.spec._drake_tags import TaggedMapping
+
+__all__ = ["DirectiveShape", "check_directives", "node_values"]
+
+Path = tuple[str | int, ...]
+Locate = Callable[[Path], "Location | None"]
+
+_REQUIRED: dict[str, tuple[str, ...]] = {
+    "add_model": ("name", "file"),
+    "add_model_instance": ("name",),
+    "add_frame": ("name", "X_PF"),
+    "add_weld": ("parent", "child"),
+    "add_collision_filter_group": ("name",),
+    "add_directives": ("file",),
+}
+"""The keys without which Drake cannot carry out a directive."""
+
+_TRANSFORM_KEYS = ("X_PF", "X_PC")
+_FRAME_KEYS = ("parent", "child", "base_frame")
+
+
+@functools.cache
+def _fields(struct: type) -> tuple[str, ...]:
+    return tuple(f.name for f in struct.__fields__)  # type: ignore[attr-defined]
+
+
+@functools.cache
+def _directive_kinds() -> dict[str, tuple[str, ...]]:
+    """Each directive's name and its keys, as the installed Drake declares them."""
+    structs = {"add_model": parsing.AddModel, "add_model_instance": parsing.AddModelInstance,
+               "add_frame": parsing.AddFrame, "add_weld": parsing.AddWeld,
+               "add_collision_filter_group": parsing.AddCollisionFilterGroup,
+               "add_directives": parsing.AddDirectives}
+    declared = _fields(parsing.ModelDirective)
+    return {kind: _fields(struct) for kind, struct in structs.items() if kind in declared}
+
+
+@functools.cache
+def _rotation_tags() -> dict[str, tuple[str, ...]]:
+    """``!Rpy`` and the other rotation variants, with their keys."""
+    return {f"!{name}": _fields(getattr(schema.Rotation, name))
+            for name in ("Identity", "Rpy", "AngleAxis", "Uniform")
+            if hasattr(schema.Rotation, name)}
+
+
+@dataclass
+class DirectiveShape:
+    """What the check found: the problems, and where each frame is named."""
+
+    issues: list[Issue] = field(default_factory=list)
+    frames_at: dict[str, Location] = field(default_factory=dict)
+
+
+def _valid(word: str, valid: tuple[str, ...] | list[str]) -> str:
+    close = difflib.get_close_matches(word, valid, n=1)
+    hint = f"did you mean '{close[0]}'? " if close else ""
+    return f"{hint}valid: {', '.join(valid)}"
+
+
+class _Checker:
+    def __init__(self, locate: Locate) -> None:
+        self.locate = locate
+        self.shape = DirectiveShape()
+
+    def problem(self, path: Path, message: str) -> None:
+        self.shape.issues.append(Issue("bad_directive", message, self.locate(path)))
+
+    def keys(self, body: Any, path: Path, what: str, valid: tuple[str, ...]) -> bool:
+        if not isinstance(body, dict):
+            self.problem(path, f"{what} must be a mapping with keys {', '.join(valid)}")
+            return False
+        for key in body:
+            if key not in valid:
+                self.problem((*path, key), f"unknown key '{key}' in {what}; {_valid(key, valid)}")
+        return True
+
+    def directive(self, item: Any, path: Path) -> None:
+        kinds = _directive_kinds()
+        if not isinstance(item, dict) or len(item) != 1:
+            self.problem(path, f"each directive is a mapping with one key: {', '.join(kinds)}")
+            return
+        [(kind, body)] = item.items()
+        if kind not in kinds:
+            self.problem((*path, kind), f"unknown directive '{kind}'; {_valid(kind, list(kinds))}")
+            return
+        where = (*path, kind)
+        if not self.keys(body, where, kind, kinds[kind]):
+            return
+        for key in _REQUIRED.get(kind, ()):
+            if key in kinds[kind] and key not in body:
+                self.problem(where, f"{kind} needs '{key}'")
+        for key in _TRANSFORM_KEYS:
+            if key in body:
+                self.transform(body[key], (*where, key), f"{kind}.{key}")
+        for name, pose in (body.get("default_free_body_pose") or {}).items():
+            self.transform(pose, (*where, "default_free_body_pose", name),
+                           f"default_free_body_pose of '{name}'")
+        self.joint_positions(body.get("default_joint_positions"),
+                             (*where, "default_joint_positions"))
+        self.frames(body, where)
+
+    def frames(self, body: dict[str, Any], path: Path) -> None:
+        for key in _FRAME_KEYS:
+            if isinstance(body.get(key), str):
+                self.shape.frames_at.setdefault(body[key], self.locate((*path, key)) or
+                                                Location(""))
+
+    def transform(self, value: Any, path: Path, what: str) -> None:
+        if not self.keys(value, path, what, _fields(schema.Transform)):
+            return
+        self.frames(value, path)
+        translation = value.get("translation")
+        if translation is not None and not _numbers(translation, 3):
+            self.problem((*path, "translation"),
+                         f"{what}.translation must be three numbers [x, y, z] in metres")
+        if "rotation" in value:
+            self.rotation(value["rotation"], (*path, "rotation"), f"{what}.rotation")
+
+    def rotation(self, value: Any, path: Path, what: str) -> None:
+        tags = _rotation_tags()
+        tag = value.tag if isinstance(value, TaggedMapping) else None
+        if tag is None:
+            self.problem(path, f"{what} needs Drake's tag for its kind, e.g. "
+                         "!Rpy {deg: [roll, pitch, yaw]} or !AngleAxis {angle_deg: a, axis: "
+                         f"[x, y, z]}}; tags: {', '.join(tags)}")
+            return
+        if tag not in tags:
+            self.problem(path, f"unknown rotation tag '{tag}' in {what}; {_valid(tag, list(tags))}")
+            return
+        if self.keys(value, path, f"{what} ({tag})", tags[tag]):
+            for key, size in (("deg", 3), ("axis", 3)):
+                if key in value and not _numbers(value[key], size):
+                    self.problem((*path, key), f"{what}.{key} must be {size} numbers")
+
+    def joint_positions(self, value: Any, path: Path) -> None:
+        if value is None:
+            return
+        if not isinstance(value, dict):
+            self.problem(path, "default_joint_positions maps joint names to lists of numbers")
+            return
+        for joint, positions in value.items():
+            if not _numbers(positions, None):
+                self.problem((*path, joint), f"default_joint_positions of '{joint}' must be a "
+                             "list of numbers (radians or metres)")
+
+
+def _numbers(value: Any, size: int | None) -> bool:
+    return (isinstance(value, list) and (size is None or len(value) == size)
+            and all(isinstance(v, Real) and not isinstance(v, bool) for v in value))
+
+
+def check_directives(items: Any, locate: Locate) -> DirectiveShape:
+    """Check a ``directives:`` list (plain Python values; tagged mappings as TaggedMapping).
+
+    Args:
+        items: The list.
+        locate: Where the value at a path below the list was written.
+    """
+    checker = _Checker(locate)
+    if not isinstance(items, list):
+        checker.problem((), "directives must be a list of Drake model directives")
+        return checker.shape
+    for i, item in enumerate(items):
+        checker.directive(item, (i,))
+    return checker.shape
+
+
+def node_values(node: yaml.Node, source: str) -> tuple[Any, Locate]:
+    """A composed YAML node as plain values (Drake's tags kept), and where each path is."""
+    where: dict[Path, Location] = {}
+    scalars = yaml.SafeLoader("")
+
+    def walk(item: yaml.Node, path: Path) -> Any:
+        where[path] = Location(source, item.start_mark.line + 1, item.start_mark.column + 1)
+        if isinstance(item, yaml.MappingNode):
+            pairs = {}
+            for key, value in item.value:
+                name = key.value if isinstance(key, yaml.ScalarNode) else str(key)
+                where[(*path, name)] = Location(source, key.start_mark.line + 1,
+                                                key.start_mark.column + 1)
+                pairs[name] = walk(value, (*path, name))
+                where[(*path, name)] = Location(source, key.start_mark.line + 1,
+                                                key.start_mark.column + 1)
+            local = item.tag.startswith("!") and not item.tag.startswith("!!")
+            return TaggedMapping(item.tag, pairs) if local else pairs
+        if isinstance(item, yaml.SequenceNode):
+            return [walk(v, (*path, i)) for i, v in enumerate(item.value)]
+        try:
+            return scalars.construct_object(item)
+        except yaml.YAMLError:
+            return item.value
+
+    value = walk(node, ())
+
+    def locate(path: Path) -> Location | None:
+        for end in range(len(path), -1, -1):
+            if path[:end] in where:
+                return where[path[:end]]
+        return None
+
+    return value, locate
+
+
+def _quoted(message: str) -> Iterator[str]:
+    yield from message.split("'")[1::2]
+
+
+def missing_frame(message: str, frames_at: dict[str, Location]) -> tuple[str, Location] | None:
+    """A Drake error about a frame the directives name, as (what is wrong, where it is named).
+
+    Drake's "no Frame named 'X'" lists the valid names of every model instance; the message
+    keeps those of the instance the name was scoped to (``model::X``), with a close match.
+    """
+    if "Frame named" not in message and "frame named" not in message:
+        return None
+    for quoted in _quoted(message):
+        named = [n for n in frames_at if n == quoted or n.endswith(f"::{quoted}")]
+        if not named:
+            continue
+        name = named[0]
+        model = name.rpartition("::")[0]
+        marker = f"valid names in model instance '{model}' are: "
+        start = message.find(marker) if model else -1
+        if start < 0:
+            return f"Drake finds no frame '{name}'", frames_at[name]
+        listed = message[start + len(marker):].split(";")[0].rstrip(")").split(", ")
+        valid = [v.strip() for v in listed if not v.strip().startswith("__")]  # Drake's own
+        return f"no frame '{quoted}' in model '{model}'; {_valid(quoted, valid)}", frames_at[name]
+    return None

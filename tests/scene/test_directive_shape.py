@@ -1,0 +1,87 @@
+"""Mistakes in Drake directives are reported where the user wrote them, with what is valid.
+
+Drake's own reader would refuse each of these with a trace of C++ types placed in a
+rewritten copy; the checks say which key or frame is wrong, in the user's file.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from mosaic_spec.scene._directive_shape import check_directives, missing_frame
+from mosaic_spec.spec._drake_tags import TaggedMapping
+from mosaic_spec.validation import validate_file
+
+from .test_directives import _task
+
+TABLE = "package://drake/examples/kuka_iiwa_arm/models/objects/folding_table.urdf"
+
+
+def _messages(directives: list) -> list[str]:
+    return [i.message for i in check_directives(directives, lambda path: None).issues]
+
+
+def test_keys_are_checked_against_the_installed_drakes_structs():
+    assert _messages([{"add_model": {"name": "t", "file": TABLE}},
+                      {"add_weld": {"parent": "world", "child": "t::table_top",
+                                    "X_PC": {"translation": [0, 0, 0.5],
+                                             "rotation": TaggedMapping("!Rpy", deg=[0, 0, 9])}}},
+                      {"add_frame": {"name": "f", "X_PF": {"base_frame": "world"}}}]) == []
+    [unknown] = _messages([{"add_modle": {"name": "t", "file": TABLE}}])
+    assert "did you mean 'add_model'?" in unknown and "add_directives" in unknown
+    assert _messages([{"add_weld": {"parent": "world"}}]) == ["add_weld needs 'child'"]
+    [untagged] = _messages([{"add_frame": {"name": "f", "X_PF": {
+        "base_frame": "world", "rotation": {"deg": [0, 0, 90]}}}}])
+    assert "!Rpy {deg: [roll, pitch, yaw]}" in untagged
+    [short] = _messages([{"add_frame": {"name": "f", "X_PF": {
+        "base_frame": "world", "translation": [0, 1]}}}])
+    assert "three numbers" in short
+    [joints] = _messages([{"add_model": {"name": "t", "file": TABLE,
+                                         "default_joint_positions": {"j": "up"}}}])
+    assert "list of numbers" in joints
+
+
+def test_a_missing_frame_keeps_the_valid_names_of_the_model_it_was_scoped_to():
+    drake = ("GetFrameByName(): There is no Frame named 'lnk' anywhere in the model (valid "
+             "names in model instance 'robot' are: base, tool; valid names in model instance "
+             "'table' are: __model__, link, top_center)")
+    from mosaic_spec.errors import Location
+    where = Location("scene.dmd.yaml", 7, 5)
+    message, at = missing_frame(drake, {"world": Location("x"), "table::lnk": where}) or ("", None)
+    assert at == where
+    assert message == ("no frame 'lnk' in model 'table'; did you mean 'link'? "
+                       "valid: link, top_center")
+    assert missing_frame("some other failure", {"table::lnk": where}) is None
+
+
+@pytest.mark.parametrize(("text", "where", "expected"), [
+    (f"directives:\n  - add_modle: {{name: t, file: {TABLE}}}\n", "2:5",
+     "unknown directive 'add_modle'; did you mean 'add_model'?"),
+    (f"directives:\n  - add_model: {{name: t, file: {TABLE}}}\n"
+     "  - add_weld:\n      parent: world\n      child: t::no_such_link\n", "5:7",
+     "no frame 'no_such_link' in model 't'; valid: table_surface_center, table_top"),
+    (f"directives:\n  - add_model: {{name: t, file: {TABLE}\n", "3:1",
+     "is not valid YAML: expected ',' or '}'"),
+    (f"directives:\n  - add_model: {{name: t, file: {TABLE}}}\n  - add_weld:\n      parent: world\n"
+     "      child: t::table_surface_center\n      X_PC:\n"
+     "        rotation: !Rpy {degs: [0, 0, 0]}\n", "7:25",
+     "unknown key 'degs' in add_weld.X_PC.rotation (!Rpy); did you mean 'deg'?"),
+])
+def test_a_directives_files_mistake_is_one_line_at_its_place_in_that_file(
+        tmp_path: Path, text: str, where: str, expected: str):
+    (tmp_path / "scene.dmd.yaml").write_text(text)
+    report = validate_file(_task(tmp_path, "scene.dmd.yaml"), allow_outside=False)
+    [issue] = report.issues
+    assert str(issue).startswith(f"{tmp_path / 'scene.dmd.yaml'}:{where}: "), str(issue)
+    assert expected in issue.message, issue.message
+    assert "visiting" not in issue.message  # none of Drake's C++ trace
+
+
+def test_a_mistake_in_inline_directives_is_placed_in_the_task(tmp_path: Path):
+    task = _task(tmp_path, f"[{{add_model: {{name: t, file: {TABLE}}}}}, "
+                           "{add_weld: {parnt: world, child: t::table_top}}]")
+    messages = [str(i) for i in validate_file(task, allow_outside=False).issues]
+    assert any(m.startswith(f"{task}:") and "unknown key 'parnt' in add_weld; did you mean "
+               "'parent'?" in m for m in messages), messages
