@@ -61,12 +61,14 @@ def test_ctrl_c_leaves_a_readable_partial_result(tmp_path: Path):
     assert data["graph"]["nodes"][0]["key"] == "start"
 
 
-def test_a_drake_wheel_table_from_a_directives_file_is_solved_and_verified(tmp_path: Path):
-    """Drake's own table and cube, named package://drake/... in a .dmd.yaml file, with the
-    shipped library. Not --quiet, and the output is no terminal (as in a CI log): the last
-    progress frame and the summary stay on lines of their own."""
+@pytest.mark.parametrize("name", ["drake_table_file.yaml", "drake_table.yaml"])
+def test_a_drake_wheel_table_is_solved_and_verified_in_a_fresh_process(tmp_path: Path,
+                                                                         name: str):
+    """Drake's own table and cube, named package://drake/..., in a .dmd.yaml file and inline,
+    with the shipped library. Not --quiet, and the output is no terminal (as in a CI log): the
+    last progress frame and the summary stay on lines of their own."""
     plan = tmp_path / "plan.json"
-    task = REPO / "tests" / "data" / "drake_table_file.yaml"
+    task = REPO / "tests" / "data" / name
     result = runner.invoke(app, ["solve", str(task), "--out", str(plan), "--time-limit", "120"])
     assert result.exit_code == 0, result.output
     data = json.loads(plan.read_text())
@@ -75,5 +77,6 @@ def test_a_drake_wheel_table_from_a_directives_file_is_solved_and_verified(tmp_p
     lines = result.output.splitlines()
     assert any(ln.startswith("best path") for ln in lines), result.output
     assert not [ln for ln in lines if "best path" in ln and " ok" in ln], result.output
-    verified = runner.invoke(app, ["verify", str(plan)])
-    assert verified.exit_code == 0, verified.output
+    verified = subprocess.run([sys.executable, "-m", "mosaic_spec.cli", "verify", str(plan)],
+                              capture_output=True, text=True, timeout=300)
+    assert verified.returncode == 0, verified.stdout + verified.stderr

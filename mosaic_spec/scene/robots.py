@@ -172,19 +172,23 @@ class RobotModel:
         return float(np.pi / 2 if square else np.pi)
 
     def coupled_positions(self, q_command: FloatArray) -> dict[str, float]:
-        """Positions of the joints the model couples to a jaw but the command leaves out.
+        """Positions of the joints the model couples to a commanded jaw joint.
+
+        A mimic joint the command leaves out (a Robotiq-style linkage) gets its position
+        from ``q = multiplier * q_driver + offset``, and so does a mimic joint the command
+        lists: a measured state keeps the Panda's two fingers a few micrometres apart, which
+        Drake's coupler constraint forbids, so an IK that holds the jaws where the state has
+        them would have no solution at all.
 
         Args:
             q_command: A command vector ``[arm..., gripper...]``.
 
         Returns:
-            ``joint -> position`` for every mimic joint not in ``gripper_joints`` (a
-            Robotiq-style linkage), from ``q = multiplier * q_driver + offset``.
+            ``joint -> position`` for every mimic joint whose driver is commanded.
         """
         index = {name: i for i, name in enumerate(self.joint_names)}
         return {name: m.multiplier * float(q_command[index[m.driver]]) + m.offset
-                for name, m in self.mimic.items()
-                if name not in index and m.driver in index}
+                for name, m in self.mimic.items() if m.driver in index}
 
     @property
     def joint_names(self) -> tuple[str, ...]:
