@@ -21,7 +21,8 @@ from pydantic import ValidationError
 
 from mosaic_spec.errors import Issue, Location, MosaicError, SpecError
 from mosaic_spec.spec.compile_conditions import compile_condition
-from mosaic_spec.spec.loader import LoadedTask, load_library, load_task
+from mosaic_spec.spec.loader import LoadedTask, SourceMap, load_library, load_task
+from mosaic_spec.spec.models import SkillLibrary
 from mosaic_spec.spec.skill_refs import skill_key_path
 from mosaic_spec.spec.task_geometry import TaskGeometry
 
@@ -254,14 +255,22 @@ def _spec_issues(loaded: LoadedTask, geometry: TaskGeometry, *, load_checkpoints
 
 def validate_file(path: Path, *, variables: Mapping[str, str] | None = None,
                   allow_outside: bool = False, scene_checks: bool = True) -> ValidationReport:
-    """Validate one task or skill-library file; never raises for a bad spec."""
+    """Validate one task, skill-library or Drake directives file; never raises for a bad spec.
+
+    A directives file (``*.dmd.yaml``) named on its own is checked for its shape only: the
+    files it names and the frames it welds are checked by the task that names it."""
+    if path.name.endswith(_DIRECTIVES_SUFFIX):
+        from mosaic_spec.scene._directive_files import directives_file_issues
+
+        return ValidationReport(path, "directives", directives_file_issues(path))
     kind = "library" if _is_library(path) else "task"
     report = ValidationReport(path, kind)
     t0 = time.perf_counter()
     try:
         if kind == "library":
-            load_library(path, allow_outside=allow_outside)
+            library, source_map = load_library(path, allow_outside=allow_outside)
             report.timings["load"] = time.perf_counter() - t0
+            report.issues = library_file_issues(library, source_map, path)
             return report
         loaded = load_task(path, variables=variables, allow_outside=allow_outside)
     except SpecError as exc:
@@ -274,6 +283,68 @@ def validate_file(path: Path, *, variables: Mapping[str, str] | None = None,
         issues = list(exc.issues) or [_issue_of(exc, path)]
         report.issues = _located(loaded, issues)
     return report
+
+
+def library_file_issues(library: SkillLibrary, source_map: SourceMap, path: Path
+                        ) -> list[Issue]:
+    """What can be checked of a skill library without a task: every skill's type is
+    registered and supports its roles, its params validate (keys, types, values), and the
+    checkpoints they name exist. Which object, fixture or region a param names is checked by
+    each task that uses the library, against its scene: a shared library is checked in CI
+    by ``mosaic validate`` over its folder as much as it can be on its own."""
+    from mosaic_spec.registry import SKILLS
+    from mosaic_spec.spec._validation import issues_from_validation
+    from mosaic_spec.spec._yaml import dotted
+
+    issues = []
+    for name, spec in library.skills.items():
+        base: tuple[str | int, ...] = ("skills", name)
+        try:
+            declared = SKILLS.declaration(spec.type)
+        except MosaicError:
+            issues.append(Issue("unknown_skill_type", SKILLS.unknown_message(spec.type),
+                                source_map.locate((*base, "type")), (*base, "type")))
+            continue
+        for i, role in enumerate(spec.roles):
+            if role not in declared.roles:
+                issues.append(Issue("unsupported_role",
+                                    f"skill '{name}' ({spec.type}) cannot be a {role}; it "
+                                    f"supports: {', '.join(declared.roles)}",
+                                    source_map.locate((*base, "roles", i)), (*base, "roles", i)))
+        where, inner = f"skills.{name}.params", (*base, "params")
+
+        def value_at(p: Any, inner: tuple[str | int, ...] = inner) -> Location | None:
+            return source_map.locate((*inner, *p))
+
+        def key_at(p: Any, inner: tuple[str | int, ...] = inner) -> Location | None:
+            return source_map.locate_key((*inner, *p))
+
+        try:
+            params = declared.params.model_validate(dict(spec.params))
+        except ValidationError as exc:
+            for issue in issues_from_validation(exc, declared.params, dict(spec.params),
+                                                locate_value=value_at, locate_key=key_at,
+                                                root_name=where):
+                message = issue.message
+                if issue.key_path and message.startswith(dotted(issue.key_path)):
+                    message = f"{where}.{message}"  # pydantic's paths start inside params
+                issues.append(Issue(issue.code, message, issue.location,
+                                    (*inner, *issue.key_path)))
+            continue
+        files = (declared.checkpoints(params) if declared.checkpoints is not None
+                 and spec.enabled else {})  # a disabled skill loads no checkpoint
+        for key, file in files.items():
+            # Relative to the file that wrote it (a library may extend another), else this one.
+            written = source_map.locate((*inner, key))
+            folder = Path(written.file).parent if written is not None and written.file else \
+                path.parent
+            found = folder.resolve() / file
+            if not found.is_file() and not file.startswith("pkg:"):
+                hint = f"; {declared.checkpoint_help}" if declared.checkpoint_help else ""
+                issues.append(Issue("checkpoint_not_found", f"{where}.{key}: checkpoint "
+                                    f"'{file}' not found (looked for {found}){hint}",
+                                    source_map.locate((*inner, key)), (*inner, key)))
+    return issues
 
 
 def _issue_of(error: MosaicError, path: Path) -> Issue:

@@ -39,7 +39,7 @@ from mosaic_spec.spec._paths import resolve_named
 from mosaic_spec.spec._yaml import KeyPath
 from mosaic_spec.spec.loader import LoadedTask
 
-__all__ = ["DirectiveSource", "read_directives"]
+__all__ = ["DirectiveSource", "directives_file_issues", "read_directives"]
 
 _FILE_KEYS = ("add_model", "add_directives")
 """The directives that name a file, each under ``file:``."""
@@ -54,13 +54,13 @@ class DirectiveSource:
         added_at: Where each model instance is added (its ``add_model: name:``), by its
             scoped name (``ns::crate`` inside ``add_directives`` with ``model_namespace: ns``).
         pose_at: Where each instance's ``default_free_body_pose`` is written, if it is.
-        frames_at: Where each frame is named (a weld's parent or child, a ``base_frame``).
+        names_at: Where each name is written (models, frames, bodies, joints, namespaces).
     """
 
     text: str
     added_at: dict[str, Location] = field(default_factory=dict)
     pose_at: dict[str, Location] = field(default_factory=dict)
-    frames_at: dict[str, Location] = field(default_factory=dict)
+    names_at: dict[str, Location] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -173,14 +173,14 @@ def read_directives(loaded: LoadedTask) -> DirectiveSource:
         shape = check_directives(list(named),
                                  lambda path: loaded.locate(("scene", "directives", *path)))
         walker.issues.extend(shape.issues)
-        walker.frames_at.update(shape.frames_at)
+        walker.names_at.update(shape.names_at)
         directives = copy.deepcopy(list(named))
         walker.rewrite(_inline_refs(directives, loaded), walker.in_task, namespace="",
                        chain=())
         text = yaml.dump({"directives": directives}, Dumper=_Dumper)
     if walker.issues:
         raise SpecError(issues=walker.issues)
-    return DirectiveSource(text, walker.added_at, walker.pose_at, walker.frames_at)
+    return DirectiveSource(text, walker.added_at, walker.pose_at, walker.names_at)
 
 
 class _Walker:
@@ -191,7 +191,7 @@ class _Walker:
         self.issues: list[Issue] = []
         self.added_at: dict[str, Location] = {}
         self.pose_at: dict[str, Location] = {}
-        self.frames_at: dict[str, Location] = {}
+        self.names_at: dict[str, Location] = {}
 
     # -- names ------------------------------------------------------------------------------
 
@@ -247,8 +247,8 @@ class _Walker:
         values, locate = node_values(listed, str(path))
         shape = check_directives(values, locate)
         self.issues.extend(shape.issues)
-        for name, at in shape.frames_at.items():  # as written: Drake's errors quote them so
-            self.frames_at.setdefault(name, at)
+        for name, at in shape.names_at.items():  # as written: Drake's errors quote them so
+            self.names_at.setdefault(name, at)
         self.rewrite(_node_refs(path, listed), self._beside(path, root), namespace=namespace,
                      chain=(*chain, path))
         return str(yaml.serialize(node, Dumper=yaml.SafeDumper))
@@ -296,6 +296,21 @@ class _Walker:
                                     key_path=key_path)
 
         return model_with_drake_meshes(model, resolve, location=location)
+
+
+def directives_file_issues(path: Path) -> list[Issue]:
+    """The shape of one ``.dmd.yaml`` file on its own (``mosaic validate scene.dmd.yaml``)."""
+    try:
+        node = yaml.compose(path.read_text(encoding="utf-8"), Loader=yaml.SafeLoader)
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
+        return list(_unreadable(path, exc).issues)
+    listed = _entries(node).get("directives") if node is not None else None
+    if not isinstance(listed, yaml.SequenceNode):
+        return [Issue("not_a_directives_file", f"{path.name} is not a Drake model directives "
+                      "file: it needs a top-level 'directives:' list (add_model, add_weld, "
+                      "add_frame, add_directives, ...)", Location(str(path), 1, 1))]
+    values, locate = node_values(listed, str(path))
+    return check_directives(values, locate).issues
 
 
 def _unreadable(path: Path, exc: Exception) -> SpecError:

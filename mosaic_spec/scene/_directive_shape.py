@@ -7,8 +7,8 @@ where the user wrote it, with the keys that would be valid. The valid keys are
 read from pydrake's own serialisable structs (their ``__fields__``), so the
 check follows the installed Drake rather than a copy of its schema.
 
-It also records where each frame is named (``parent``, ``child``,
-``base_frame``), so that a frame Drake cannot find is reported at the name.
+It also records where each name is written (models, frames, bodies, joints,
+namespaces), so that a name Drake cannot find is reported where it is written.
 """
 
 from __future__ import annotations
@@ -43,7 +43,10 @@ _REQUIRED: dict[str, tuple[str, ...]] = {
 """The keys without which Drake cannot carry out a directive."""
 
 _TRANSFORM_KEYS = ("X_PF", "X_PC")
-_FRAME_KEYS = ("parent", "child", "base_frame")
+_NAME_KEYS = ("name", "parent", "child", "base_frame", "model_namespace", "file")
+"""The keys whose values are names (strings) that Drake looks up or defines."""
+_NAMED_MAPS = ("default_free_body_pose", "default_joint_positions")
+"""The mappings whose keys are names of a model's bodies or joints."""
 
 
 @functools.cache
@@ -72,10 +75,11 @@ def _rotation_tags() -> dict[str, tuple[str, ...]]:
 
 @dataclass
 class DirectiveShape:
-    """What the check found: the problems, and where each frame is named."""
+    """What the check found: the problems, and where each name is written (the first
+    place, for a name written twice)."""
 
     issues: list[Issue] = field(default_factory=list)
-    frames_at: dict[str, Location] = field(default_factory=dict)
+    names_at: dict[str, Location] = field(default_factory=dict)
 
 
 def _valid(word: str, valid: tuple[str, ...] | list[str]) -> str:
@@ -88,6 +92,8 @@ class _Checker:
     def __init__(self, locate: Locate) -> None:
         self.locate = locate
         self.shape = DirectiveShape()
+        self.added: dict[str, Path] = {}   # model instances by name
+        self.welded: dict[str, Path] = {}  # weld children by name
 
     def problem(self, path: Path, message: str) -> None:
         self.shape.issues.append(Issue("bad_directive", message, self.locate(path)))
@@ -114,8 +120,13 @@ class _Checker:
         if not self.keys(body, where, kind, kinds[kind]):
             return
         for key in _REQUIRED.get(kind, ()):
-            if key in kinds[kind] and key not in body:
+            misspelt = difflib.get_close_matches(key, [k for k in body if k not in kinds[kind]],
+                                                 n=1)
+            if key in kinds[kind] and key not in body and not misspelt:
                 self.problem(where, f"{kind} needs '{key}'")
+        if not self.names(body, where, kind):
+            return
+        self.once(kind, body, where)
         for key in _TRANSFORM_KEYS:
             if key in body:
                 self.transform(body[key], (*where, key), f"{kind}.{key}")
@@ -124,18 +135,51 @@ class _Checker:
                            f"default_free_body_pose of '{name}'")
         self.joint_positions(body.get("default_joint_positions"),
                              (*where, "default_joint_positions"))
-        self.frames(body, where)
+        model = body.get("name") if isinstance(body.get("name"), str) else ""
+        for key in _NAMED_MAPS:
+            for name in body.get(key) or {}:  # a body or joint of this model: scoped to it
+                self.written(f"{model}::{name}" if model else str(name), (*where, key, name))
 
-    def frames(self, body: dict[str, Any], path: Path) -> None:
-        for key in _FRAME_KEYS:
-            if isinstance(body.get(key), str):
-                self.shape.frames_at.setdefault(body[key], self.locate((*path, key)) or
-                                                Location(""))
+    def written(self, name: str, path: Path) -> None:
+        self.shape.names_at.setdefault(name, self.locate(path) or Location(""))
+
+    def names(self, body: dict[str, Any], path: Path, what: str) -> bool:
+        """Record the names a directive writes; False (with a problem) for one that is no
+        string, which Drake could not read."""
+        ok = True
+        for key in _NAME_KEYS:
+            if key not in body:
+                continue
+            if not isinstance(body[key], str):
+                self.problem((*path, key), f"{what}.{key} must be a string (a name or a file), "
+                             f"not {type(body[key]).__name__}")
+                ok = False
+            elif key != "file":
+                self.written(body[key], (*path, key))
+        return ok
+
+    def once(self, kind: str, body: dict[str, Any], path: Path) -> None:
+        """A model added twice, or a body welded twice, in one file: said at the second."""
+        seen, key, what, rule = (
+            (self.added, "name", "a model instance named", "each needs a name of its own")
+            if kind in ("add_model", "add_model_instance") else
+            (self.welded, "child", "a weld of", "a body has one weld to its parent")
+            if kind == "add_weld" else ({}, "", "", ""))
+        name = body.get(key)
+        if not isinstance(name, str):
+            return
+        if name in seen:
+            first = self.locate(seen[name])
+            at = f" (line {first.line})" if first is not None and first.line else ""
+            self.problem((*path, key), f"{what} '{name}' is already in this file{at}: {rule}")
+        else:
+            seen[name] = (*path, key)
 
     def transform(self, value: Any, path: Path, what: str) -> None:
         if not self.keys(value, path, what, _fields(schema.Transform)):
             return
-        self.frames(value, path)
+        if "base_frame" in value and isinstance(value["base_frame"], str):
+            self.written(value["base_frame"], (*path, "base_frame"))
         translation = value.get("translation")
         if translation is not None and not _numbers(translation, 3):
             self.problem((*path, "translation"),
@@ -232,25 +276,46 @@ def _quoted(message: str) -> Iterator[str]:
     yield from message.split("'")[1::2]
 
 
-def missing_frame(message: str, frames_at: dict[str, Location]) -> tuple[str, Location] | None:
-    """A Drake error about a frame the directives name, as (what is wrong, where it is named).
+_STATIC_WELD = "sdformat_model_static_world_welds_to_"
 
-    Drake's "no Frame named 'X'" lists the valid names of every model instance; the message
-    keeps those of the instance the name was scoped to (``model::X``), with a close match.
+
+def explain_drake_error(message: str, names_at: dict[str, Location]
+                        ) -> tuple[str, Location] | None:
+    """A Drake error about a name the directives write, as (what is wrong, where it is).
+
+    Drake quotes the name it could not find (or found twice); the first quoted name that
+    the directives write, alone or as ``model::name``, places the message. Drake's lists
+    of valid names cover every model instance: the one the name was scoped to is kept.
     """
-    if "Frame named" not in message and "frame named" not in message:
-        return None
-    for quoted in _quoted(message):
-        named = [n for n in frames_at if n == quoted or n.endswith(f"::{quoted}")]
+    for quoted in _quoted(message.partition(" (valid names")[0]):
+        static = quoted.startswith(_STATIC_WELD)
+        wanted = quoted.removeprefix(_STATIC_WELD)
+        named = [n for n in names_at if n == wanted or n.endswith(f"::{wanted}")
+                 or n.startswith(f"{wanted}::")]
         if not named:
             continue
         name = named[0]
-        model = name.rpartition("::")[0]
-        marker = f"valid names in model instance '{model}' are: "
-        start = message.find(marker) if model else -1
-        if start < 0:
-            return f"Drake finds no frame '{name}'", frames_at[name]
-        listed = message[start + len(marker):].split(";")[0].rstrip(")").split(", ")
-        valid = [v.strip() for v in listed if not v.strip().startswith("__")]  # Drake's own
-        return f"no frame '{quoted}' in model '{model}'; {_valid(quoted, valid)}", frames_at[name]
+        if static:
+            return (f"'{name}' is <static> in its model file, so Drake welds it to the world "
+                    "where the file puts it; remove this add_weld (or use a model that is not "
+                    "static)", names_at[name])
+        return _short(message, quoted, name), names_at[name]
     return None
+
+
+def _short(message: str, quoted: str, name: str) -> str:
+    """Drake's message without its C++ function name, its lists of valid names cut to the
+    model instance ``name`` is scoped to, with a close match."""
+    text = message.split(": ", 1)[1] if message.split(": ", 1)[0].endswith("()") else message
+    head = text.partition(" (valid names")[0]
+    model = name.rpartition("::")[0] if "::" in name else ""
+    marker = f"valid names in model instance '{model}' are: "
+    start = message.find(marker) if model else -1
+    if "Namespace" in head and "does not exist" in head:
+        return (f"{head.rstrip('.')}: add '- add_model_instance: {{name: {quoted}}}' before the "
+                "add_directives that uses it")
+    if start < 0:
+        return head.rstrip(".")
+    listed = message[start + len(marker):].split(";")[0].rstrip(")").split(", ")
+    valid = [v.strip() for v in listed if not v.strip().startswith("__")]  # Drake's own
+    return f"no '{quoted}' in model '{model}'; {_valid(quoted, valid)}"

@@ -95,8 +95,11 @@ def directive_bodies(plant: MultibodyPlant, before: set[ModelInstanceIndex],
     """The free and the welded bodies of the instances the directives added (before Finalize).
 
     Raises:
-        SceneError: ``name_clash`` when such a name is already an object or a fixture.
+        SceneError: ``name_clash`` when such a name is already an object or a fixture;
+            ``moving_joint`` when a directive model has a joint that is neither a weld nor
+            a free body's.
     """
+    _refuse_moving_joints(plant, before, loaded, source)
     children = {plant.get_joint(j).child_body().index()
                 for i in range(plant.num_model_instances())
                 for j in plant.GetJointIndices(ModelInstanceIndex(i))}
@@ -124,6 +127,33 @@ def directive_bodies(plant: MultibodyPlant, before: set[ModelInstanceIndex],
                              location=source.added_at.get(name.partition("::")[0])
                              or loaded.locate(("scene", "directives")))
     return found
+
+
+_RIGID_OR_FREE = ("weld", "quaternion_floating", "rpy_floating")
+
+
+def _refuse_moving_joints(plant: MultibodyPlant, before: set[ModelInstanceIndex],
+                          loaded: LoadedTask, source: DirectiveSource) -> None:
+    """A scene's directive bodies are fixtures (welded) or objects (free): a model with a
+    prismatic or revolute joint of its own (a desk whose top slides) is neither, and neither
+    the planners' world states nor the robot's command have a place for its position."""
+    for i in range(plant.num_model_instances()):
+        instance = ModelInstanceIndex(i)
+        if instance in before:
+            continue
+        for j in plant.GetJointIndices(instance):
+            joint = plant.get_joint(j)
+            if joint.type_name() in _RIGID_OR_FREE:
+                continue
+            model = plant.GetModelInstanceName(instance)
+            raise SceneError(
+                f"scene.directives: model '{model}' has a {joint.type_name()} joint "
+                f"'{joint.name()}' (between '{joint.parent_body().name()}' and "
+                f"'{joint.child_body().name()}'); a directive body must be welded (a fixture) "
+                "or free (an object), so use a model without moving joints (a copy of this "
+                "one with the joint made fixed)",
+                code="moving_joint",
+                location=source.added_at.get(model) or loaded.locate(("scene", "directives")))
 
 
 def lift_directive_bodies(plant: MultibodyPlant, scene_graph: SceneGraph,

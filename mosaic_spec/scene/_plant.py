@@ -27,7 +27,7 @@ from mosaic_spec.errors import SceneError
 from mosaic_spec.geometry import FloatArray
 from mosaic_spec.scene._bodies import proximity, register_body, spatial_inertia, support_spheres
 from mosaic_spec.scene._directive_files import read_directives
-from mosaic_spec.scene._directive_shape import missing_frame
+from mosaic_spec.scene._directive_shape import explain_drake_error
 from mosaic_spec.scene._directives import (
     DirectiveBodies,
     DirectiveFixture,
@@ -205,9 +205,10 @@ def _add_directives(plant: MultibodyPlant, parser: Parser,
         with quiet_drake():
             ProcessModelDirectives(directives, plant, parser)
     except (RuntimeError, ValueError) as exc:
-        frame = missing_frame(str(exc), source.frames_at)
-        if frame is not None:
-            raise SceneError(frame[0], code="directives_rejected", location=frame[1]) from exc
+        explained = explain_drake_error(str(exc), source.names_at)
+        if explained is not None:
+            raise SceneError(explained[0], code="directives_rejected",
+                             location=explained[1]) from exc
         raise SceneError(f"scene.directives: Drake rejected the model directives: {exc}",
                          code="directives_rejected",
                          location=loaded.locate(("scene", "directives"))) from exc

@@ -27,7 +27,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Generic, TypeVar, get_args
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, ValidationInfo, field_validator
 
 from mosaic_spec.reasons import Reason
 from mosaic_spec.results import Role, Target, Theta, ThetaSpace, split_skill_name
@@ -48,6 +48,18 @@ class SkillParams(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True, use_attribute_docstrings=True)
 
+    @field_validator("*", mode="before")
+    @classmethod
+    def _no_truth_values_for_numbers(cls, value: Any, info: ValidationInfo) -> Any:
+        """YAML reads ``yes``, ``on`` and ``true`` as booleans, and pydantic would take one
+        for the number 1: a param that is not a flag refuses them."""
+        flags = [value] if isinstance(value, bool) else (
+            [v for v in value if isinstance(v, bool)] if isinstance(value, list | tuple) else [])
+        name = info.field_name
+        if flags and name is not None and not _admits_bool(cls.model_fields[name].annotation):
+            raise ValueError(f"expected a number, not the truth value {str(flags[0]).lower()}")
+        return value
+
     def object_fits(self, geometry: TaskGeometry, obj: str) -> str | None:
         """The skill's fit test: why it cannot act on ``obj`` (too wide, not flat, not
         ``movable``), or None when it can. When the library leaves ``object`` out and the
@@ -60,6 +72,13 @@ class SkillParams(BaseModel):
             obj: An object of the scene.
         """
         return None
+
+
+def _admits_bool(annotation: Any) -> bool:
+    """Whether a type annotation (through unions, lists and Annotated) takes a bool."""
+    if annotation is bool:
+        return True
+    return any(_admits_bool(arg) for arg in get_args(annotation))
 
 
 ParamsT = TypeVar("ParamsT", bound=SkillParams)

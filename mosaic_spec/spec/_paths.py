@@ -60,20 +60,51 @@ def find_root(path: Path) -> Path:
     return directory
 
 
-def _siblings_hint(target: Path, relative: str) -> str:
-    """A did-you-mean over the names next to a missing file, or what is there instead."""
+_KINDS = (".dmd.yaml", ".yaml.j2", ".yaml", ".sdf", ".urdf", ".xml", ".obj", ".stl", ".dae")
+"""Name endings that say what a file is: a suggestion keeps the ending of the missing name."""
+
+
+def _kind(name: str) -> str:
+    name = name[:-4] + ".yaml" if name.endswith(".yml") else name  # one kind, two spellings
+    return next((k for k in _KINDS if name.endswith(k)), PurePosixPath(name).suffix)
+
+
+def _looks_like(path: Path, what: str) -> bool:
+    """Whether a YAML file next to a missing library (or task) is one: a library has no
+    ``goal:`` at its top level, a task has one. Other kinds are not read."""
+    wants_library, wants_task = "library" in what, what == "task"
+    if not (wants_library or wants_task) or _kind(path.name) != ".yaml":
+        return True
+    try:
+        head = path.read_text(encoding="utf-8", errors="replace")[:4096]
+    except OSError:
+        return False
+    has_goal = any(line.startswith("goal:") for line in head.splitlines())
+    return has_goal if wants_task else not has_goal
+
+
+def _siblings_hint(target: Path, relative: str, what: str = "") -> str:
+    """A did-you-mean over the names of the same kind next to a missing file, or what is
+    there instead."""
     directory = target.parent
     if not directory.is_dir():
         return f"; the directory {directory} does not exist"
     names = sorted(p.name for p in directory.iterdir() if not p.name.startswith("."))
-    close = difflib.get_close_matches(target.name, names, n=1, cutoff=0.6)
+    kind = _kind(target.name)
+    alike = [n for n in names if _kind(n) == kind][:200]
+    alike = [n for n in alike if _looks_like(directory / n, what)]
+    # A name of the same kind first; then any (the typo may be in the ending itself).
+    close = (difflib.get_close_matches(target.name, alike, n=1, cutoff=0.6)
+             or difflib.get_close_matches(target.name, [n for n in names if _kind(n) != kind],
+                                          n=1, cutoff=0.6))
     if close:
         suggestion = str(PurePosixPath(relative).with_name(close[0]))
         return f"; did you mean '{suggestion}'?"
     if not names:
         return f"; {directory} is empty"
-    listed = ", ".join(names[:_MAX_LISTED]) + (", ..." if len(names) > _MAX_LISTED else "")
-    return f"; files there: {listed}"
+    shown = alike or names
+    listed = ", ".join(shown[:_MAX_LISTED]) + (", ..." if len(shown) > _MAX_LISTED else "")
+    return f"; {'files of that kind' if alike else 'files'} there: {listed}"
 
 
 def resolve_named(
@@ -154,7 +185,7 @@ def resolve_named(
         else:
             problem = (
                 f"{what} '{relative}' not found (looked for {target})"
-                f"{_siblings_hint(target, relative)}"
+                f"{_siblings_hint(target, relative, what)}"
             )
         raise SpecError.single("file_not_found", problem, location, key_path)
     return target

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from mosaic_spec.scene._directive_shape import check_directives, missing_frame
+from mosaic_spec.scene._directive_shape import check_directives, explain_drake_error
 from mosaic_spec.spec._drake_tags import TaggedMapping
 from mosaic_spec.validation import validate_file
 
@@ -43,17 +43,17 @@ def test_keys_are_checked_against_the_installed_drakes_structs():
     assert "list of numbers" in joints
 
 
-def test_a_missing_frame_keeps_the_valid_names_of_the_model_it_was_scoped_to():
+def test_a_explain_drake_error_keeps_the_valid_names_of_the_model_it_was_scoped_to():
     drake = ("GetFrameByName(): There is no Frame named 'lnk' anywhere in the model (valid "
              "names in model instance 'robot' are: base, tool; valid names in model instance "
              "'table' are: __model__, link, top_center)")
     from mosaic_spec.errors import Location
     where = Location("scene.dmd.yaml", 7, 5)
-    message, at = missing_frame(drake, {"world": Location("x"), "table::lnk": where}) or ("", None)
+    names = {"world": Location("x"), "table::lnk": where}
+    message, at = explain_drake_error(drake, names) or ("", None)
     assert at == where
-    assert message == ("no frame 'lnk' in model 'table'; did you mean 'link'? "
-                       "valid: link, top_center")
-    assert missing_frame("some other failure", {"table::lnk": where}) is None
+    assert message == "no 'lnk' in model 'table'; did you mean 'link'? valid: link, top_center"
+    assert explain_drake_error("some other failure", {"table::lnk": where}) is None
 
 
 @pytest.mark.parametrize(("text", "where", "expected"), [
@@ -61,7 +61,7 @@ def test_a_missing_frame_keeps_the_valid_names_of_the_model_it_was_scoped_to():
      "unknown directive 'add_modle'; did you mean 'add_model'?"),
     (f"directives:\n  - add_model: {{name: t, file: {TABLE}}}\n"
      "  - add_weld:\n      parent: world\n      child: t::no_such_link\n", "5:7",
-     "no frame 'no_such_link' in model 't'; valid: table_surface_center, table_top"),
+     "no 'no_such_link' in model 't'; valid: table_surface_center, table_top"),
     (f"directives:\n  - add_model: {{name: t, file: {TABLE}\n", "3:1",
      "is not valid YAML: expected ',' or '}'"),
     (f"directives:\n  - add_model: {{name: t, file: {TABLE}}}\n  - add_weld:\n      parent: world\n"
@@ -85,3 +85,13 @@ def test_a_mistake_in_inline_directives_is_placed_in_the_task(tmp_path: Path):
     messages = [str(i) for i in validate_file(task, allow_outside=False).issues]
     assert any(m.startswith(f"{task}:") and "unknown key 'parnt' in add_weld; did you mean "
                "'parent'?" in m for m in messages), messages
+
+
+def test_a_directives_file_named_on_its_own_is_checked_as_one(tmp_path: Path):
+    good, bad = tmp_path / "good.dmd.yaml", tmp_path / "bad.dmd.yaml"
+    good.write_text(f"directives:\n  - add_model: {{name: t, file: {TABLE}}}\n")
+    bad.write_text(f"directives:\n  - add_model: {{name: t, fiel: {TABLE}}}\n")
+    assert validate_file(good).ok and validate_file(good).kind == "directives"
+    [issue] = validate_file(bad).issues
+    assert str(issue).startswith(f"{bad}:2:26: unknown key 'fiel' in add_model; did you mean "
+                                 "'file'?"), str(issue)
