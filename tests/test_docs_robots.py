@@ -76,3 +76,12 @@ def test_the_docs_typo_example_is_what_validate_prints(task: Path) -> None:
     assert result.exit_code == 1 and "Traceback" not in result.output
     line = result.output.splitlines()[0].replace(str(task), "tasks/my_panda_task.yaml")
     assert line.startswith(shown.removesuffix("..."))
+
+
+def test_the_docs_directive_example_is_what_validate_prints() -> None:
+    shown = re.search(r"\$ mosaic validate (tests/scene/broken/\S+)\n(.*?)\n", DOC)
+    assert shown is not None
+    path = REPO / shown.group(1)
+    result = runner.invoke(app, ["validate", str(path)])
+    assert result.exit_code == 1
+    assert result.output.splitlines()[0].replace(str(path), shown.group(1)) == shown.group(2)
