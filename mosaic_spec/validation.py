@@ -280,8 +280,10 @@ def validate_file(path: Path, *, variables: Mapping[str, str] | None = None,
     try:
         report.issues = validate_task(loaded, scene_checks=scene_checks, timings=report.timings)
     except MosaicError as exc:
-        issues = list(exc.issues) or [_issue_of(exc, path)]
-        report.issues = _located(loaded, issues)
+        issues = _located(loaded, list(exc.issues) or [_issue_of(exc, path)])
+        # What needs no scene (the library's keys and values, the planner) is still said in
+        # the same run, so that fixing the scene does not reveal a second round of typos.
+        report.issues = issues + [i for i in _spec_only_issues(loaded) if i not in issues]
     return report
 
 

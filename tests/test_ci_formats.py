@@ -45,7 +45,9 @@ def cli(*args: str, env: dict[str, str] | None = None) -> subprocess.CompletedPr
 
 
 def test_json_parses_even_when_colour_is_forced():
-    result = cli("validate", "--format", "json", "tasks/", env={"FORCE_COLOR": "1"})
+    # One task is enough to see colour codes; tasks/ would compile every shipped scene.
+    result = cli("validate", "--format", "json", "tasks/plate_transport.yaml",
+                 env={"FORCE_COLOR": "1"})
     assert "\x1b[" not in result.stdout
     report = json.loads(result.stdout)
     assert report["ok"], result.stdout
