@@ -250,7 +250,30 @@ def _spec_issues(loaded: LoadedTask, geometry: TaskGeometry, *, load_checkpoints
     issues = validate_skills(loaded) + validate_skill_params(loaded, geometry)
     issues += validate_planner(loaded)
     issues += validate_plugins_and_checkpoints(loaded, load=load_checkpoints)
+    if load_checkpoints:  # the full check imports what a solve imports
+        issues += validate_skill_classes(loaded)
     return _located(loaded, issues)
+
+
+def validate_skill_classes(loaded: LoadedTask) -> list[Issue]:
+    """Each skill type's implementation imports and agrees with its declaration, as when a
+    solve builds it: a plug-in whose class is misnamed or plays another role would pass
+    ``validate`` and stop the solve at once."""
+    from mosaic_spec.registry import SKILLS
+    from mosaic_spec.sdk._base import check_skill_class
+
+    issues = []
+    for name, spec in loaded.task.library().skills.items():
+        try:
+            declared = SKILLS.declaration(spec.type)
+        except MosaicError:
+            continue  # reported as unknown_skill_type
+        try:
+            check_skill_class(spec.type, SKILLS.get(spec.type), declared)
+        except MosaicError as exc:
+            issues.append(Issue(exc.code, exc.message, key_path=(*skill_key_path(name),
+                                                                 "type")))
+    return issues
 
 
 def validate_file(path: Path, *, variables: Mapping[str, str] | None = None,

@@ -125,9 +125,8 @@ def own_scene(tmp_path: Path, *, yaw_deg: float = 0.0, extra: str = "",
     """A slide skill on a scene of our own: a book, not the example's tray, on a table
     (the library is the shipped one, only so that the task loads; the skill is built
     here from the example's source)."""
-    from mosaic_spec.sdk import SkillContext
+    from mosaic_spec.sdk import SkillContext, load_task
     from mosaic_spec.spec.compile_conditions import compile_condition
-    from mosaic_spec.spec.loader import load_task
 
     sys.path.insert(0, str(EXAMPLE))
     try:

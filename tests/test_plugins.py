@@ -191,3 +191,36 @@ def test_a_class_that_disagrees_with_its_declaration_is_refused_when_built():
         check_skill_class("other", WrittenForOther, mismatched)
     check_skill_class("fine", WrittenForOther,
                       SkillDeclaration("x:WrittenForOther", OtherParams, ("generator",)))
+
+
+def test_the_full_validate_imports_each_skill_class_as_a_solve_would(tmp_path):
+    # Declared as a generator, written as a connector: `--no-scene` cannot know (it reads
+    # declarations only); the full check imports the class, as the first solve would.
+    site = install_fake(tmp_path, "wrong-role", {"nudge": "wrong_role.declare:NUDGE"}, {
+        "declare": """\
+            from mosaic_spec.sdk import SkillDeclaration, SkillParams
+
+            NUDGE = SkillDeclaration("wrong_role.impl:Nudge", SkillParams, ("generator",),
+                                     "Nudge a plate.")
+            """,
+        "impl": """\
+            from mosaic_spec.sdk import Connector, SkillParams
+
+            class Nudge(Connector[SkillParams]):
+                def connect(self, start, target, theta, rng):
+                    raise NotImplementedError
+            """})
+    root = tmp_path / "lib"
+    root.mkdir()
+    (root / ".mosaic-root").write_text("")
+    task = TASK.read_text().replace("skills: pkg:mosaic-spec/data/skills/tabletop.yaml", """\
+skills:
+  library: nudges
+  skills:
+    nudge: {type: nudge, roles: [generator]}""")
+    (root / "task.yaml").write_text(task)
+    assert mosaic(site, "validate", "--no-scene", "task.yaml", cwd=root).returncode == 0
+    checked = mosaic(site, "validate", "task.yaml", cwd=root)
+    assert checked.returncode == 1, checked.stderr
+    assert "task.yaml:51:" in checked.stderr
+    assert "is declared as a generator but does not subclass Generator" in checked.stderr

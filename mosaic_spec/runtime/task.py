@@ -14,13 +14,13 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from mosaic_spec.errors import Issue, MosaicError, PluginError, SpecError
+from mosaic_spec.sdk._base import check_skill_class
 from mosaic_spec.spec.compile_conditions import CompiledCondition, compile_condition
 from mosaic_spec.spec.loader import LoadedTask, load_task
 from mosaic_spec.spec.skill_refs import skill_key_path
 from mosaic_spec.state import WorldState
 
 if TYPE_CHECKING:
-    from mosaic_spec.registry import SkillDeclaration
     from mosaic_spec.results import Role
     from mosaic_spec.scene.compiler import CompiledScene
     from mosaic_spec.sdk import Skill, SkillContext
@@ -145,33 +145,6 @@ def _instances(name: str, cls: type[Skill], context: SkillContext, params: Any,
     return {bound_skill_name(name, obj): cls(bound_skill_name(name, obj), context,
                                              params.model_copy(update={field: obj}), roles)
             for obj in objects}
-
-
-def check_skill_class(type_name: str, cls: type[Skill], declared: SkillDeclaration) -> None:
-    """A skill class agrees with its declaration: it is a Skill, it plays every declared
-    role (it subclasses Generator and/or Connector) and, if it names a params model in
-    its generic, that model is the declared one.
-
-    Raises:
-        PluginError: Naming what disagrees.
-    """
-    from mosaic_spec.sdk import Skill as SkillBase
-    from mosaic_spec.sdk._base import params_type_of, roles_of
-
-    where = f"skill type '{type_name}' ({declared.implementation})"
-    if not (isinstance(cls, type) and issubclass(cls, SkillBase)):
-        raise PluginError(f"{where} is {cls!r}, not a Generator or Connector subclass",
-                          code="bad_plugin")
-    missing = [r for r in declared.roles if r not in roles_of(cls)]
-    if missing:
-        raise PluginError(f"{where} is declared as a {' and '.join(missing)} but does not "
-                          f"subclass {' or '.join(r.capitalize() for r in missing)}",
-                          code="bad_plugin")
-    written_for = params_type_of(cls)
-    if written_for is not None and not issubclass(declared.params, written_for):
-        raise PluginError(f"{where} is written for params {written_for.__name__}, but its "
-                          f"declaration names {declared.params.__name__}; use one model",
-                          code="bad_plugin")
 
 
 @lru_cache(maxsize=4)

@@ -36,7 +36,12 @@ What it holds:
   arm-and-gripper command, or a :class:`Failure` with a typed reason; :func:`concatenate`
   joins the commands of successive rollouts into the one a result carries;
 * pose helpers that need Drake (``RigidTransform``, ``RotationMatrix``,
-  ``pose_to_rigid_transform``, ``rigid_transform_to_pose``), imported on first use.
+  ``pose_to_rigid_transform``, ``rigid_transform_to_pose``), imported on first use;
+* the types the services answer with, for annotations: :class:`TaskGeometry` (with
+  :class:`TopFace` and :class:`AxisAlignedBox`), and, imported on first use,
+  :class:`Rollout`, :class:`IkResult` and :class:`MotionResult`;
+* for tests and demonstrations, :func:`load_task` (a task file, as ``mosaic`` reads it:
+  ``SkillContext.for_task(load_task(path))``), and pydantic's ``Field`` for params.
 
 Importing this module imports neither pydrake nor torch.
 """
@@ -44,6 +49,8 @@ Importing this module imports neither pydrake nor torch.
 from __future__ import annotations
 
 from typing import TYPE_CHECKING
+
+from pydantic import Field
 
 from mosaic_spec._lazy import lazy_getattr
 from mosaic_spec.reasons import Reason
@@ -73,23 +80,27 @@ from mosaic_spec.sdk._motions import (
 from mosaic_spec.sdk._services import SkillContext
 from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.spec.free_space import Footprint
+from mosaic_spec.spec.loader import load_task
 from mosaic_spec.spec.skill_refs import SceneRef
+from mosaic_spec.spec.task_geometry import AxisAlignedBox, TaskGeometry, TopFace
 from mosaic_spec.state import WorldState, state_distance
 from mosaic_spec.trajectory import JointTrajectory, concatenate
 
 if TYPE_CHECKING:
     from pydrake.math import RigidTransform, RotationMatrix
 
+    from mosaic_spec.motion.planner import IkResult, MotionResult
     from mosaic_spec.scene.compiler import (
         HeldObject,
         pose_to_rigid_transform,
         rigid_transform_to_pose,
     )
     from mosaic_spec.scene.robots import RobotModel
-    from mosaic_spec.sim.rollout import ContactRules
+    from mosaic_spec.sim.rollout import ContactRules, Rollout
 
 __all__ = [
     "Attach",
+    "AxisAlignedBox",
     "CommandBuilder",
     "CompiledCondition",
     "Composed",
@@ -97,17 +108,21 @@ __all__ = [
     "ContactRules",
     "Detach",
     "Failure",
+    "Field",
     "Footprint",
     "Free",
     "Generator",
     "Grip",
     "HeldObject",
     "Hold",
+    "IkResult",
     "JointTrajectory",
+    "MotionResult",
     "Reason",
     "RigidTransform",
     "RobotModel",
     "Role",
+    "Rollout",
     "RotationMatrix",
     "SceneRef",
     "Skill",
@@ -118,13 +133,16 @@ __all__ = [
     "Step",
     "Straight",
     "Target",
+    "TaskGeometry",
     "Theta",
     "ThetaRange",
     "ThetaSpace",
+    "TopFace",
     "WorldState",
     "builtin_skill",
     "compose",
     "concatenate",
+    "load_task",
     "pose_to_rigid_transform",
     "rigid_transform_to_pose",
     "state_distance",
@@ -151,4 +169,7 @@ __getattr__ = lazy_getattr(__name__, {
     "rigid_transform_to_pose": "mosaic_spec.scene.compiler",
     "RobotModel": "mosaic_spec.scene.robots",
     "ContactRules": "mosaic_spec.sim.rollout",
+    "Rollout": "mosaic_spec.sim.rollout",
+    "IkResult": "mosaic_spec.motion.planner",
+    "MotionResult": "mosaic_spec.motion.planner",
 })

@@ -29,12 +29,14 @@ from typing import TYPE_CHECKING, Any, Generic, TypeVar, get_args
 import numpy as np
 from pydantic import BaseModel, ConfigDict, ValidationInfo, field_validator
 
+from mosaic_spec.errors import PluginError
 from mosaic_spec.reasons import Reason
 from mosaic_spec.results import Role, Target, Theta, ThetaSpace, split_skill_name
 from mosaic_spec.spec.skill_refs import resolve_params, skill_key_path
 from mosaic_spec.state import WorldState
 
 if TYPE_CHECKING:
+    from mosaic_spec.registry import SkillDeclaration
     from mosaic_spec.results import SkillResult
     from mosaic_spec.sdk._services import SkillContext
     from mosaic_spec.spec.task_geometry import TaskGeometry
@@ -214,3 +216,27 @@ def params_type_of(cls: type[Skill[Any]]) -> type[SkillParams] | None:
                 if isinstance(arg, type) and issubclass(arg, SkillParams):
                     return arg
     return None
+
+
+def check_skill_class(type_name: str, cls: type[Any], declared: SkillDeclaration) -> None:
+    """A skill class agrees with its declaration: it is a Skill, it plays every declared
+    role (it subclasses Generator and/or Connector) and, if it names a params model in
+    its generic, that model is the declared one.
+
+    Raises:
+        PluginError: Naming what disagrees.
+    """
+    where = f"skill type '{type_name}' ({declared.implementation})"
+    if not (isinstance(cls, type) and issubclass(cls, Skill)):
+        raise PluginError(f"{where} is {cls!r}, not a Generator or Connector subclass",
+                          code="bad_plugin")
+    missing = [r for r in declared.roles if r not in roles_of(cls)]
+    if missing:
+        raise PluginError(f"{where} is declared as a {' and '.join(missing)} but does not "
+                          f"subclass {' or '.join(r.capitalize() for r in missing)}",
+                          code="bad_plugin")
+    written_for = params_type_of(cls)
+    if written_for is not None and not issubclass(declared.params, written_for):
+        raise PluginError(f"{where} is written for params {written_for.__name__}, but its "
+                          f"declaration names {declared.params.__name__}; use one model",
+                          code="bad_plugin")

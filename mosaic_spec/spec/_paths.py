@@ -57,7 +57,16 @@ def find_root(path: Path) -> Path:
     for candidate in (directory, *directory.parents):
         if any((candidate / marker).exists() for marker in ROOT_MARKERS):
             return candidate
+        if _installed_package(candidate):
+            return candidate
     return directory
+
+
+def _installed_package(directory: Path) -> bool:
+    """Whether a folder is an installed package (an ``__init__.py`` in a folder that holds
+    ``*.dist-info``, as site-packages does): an installed library is its own root, as its
+    source tree's pyproject.toml made it, so its tasks may name ``../skills/...``."""
+    return (directory / "__init__.py").is_file() and any(directory.parent.glob("*.dist-info"))
 
 
 _KINDS = (".dmd.yaml", ".yaml.j2", ".yaml", ".sdf", ".urdf", ".xml", ".obj", ".stl", ".dae")

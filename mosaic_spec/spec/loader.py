@@ -151,7 +151,9 @@ def find_root(path: Path) -> Path:
 
     Returns:
         The nearest enclosing directory, starting at the file's own, that holds
-        ``pyproject.toml``, ``.git`` or a ``.mosaic-root`` file; else the file's own directory.
+        ``pyproject.toml``, ``.git`` or a ``.mosaic-root`` file, or that is an installed
+        package (an ``__init__.py`` beside the ``*.dist-info`` folders of site-packages);
+        else the file's own directory.
     """
     return _paths.find_root(Path(path))
 

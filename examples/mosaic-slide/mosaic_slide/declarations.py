@@ -10,9 +10,7 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from pydantic import Field
-
-from mosaic_spec.sdk import SceneRef, SkillDeclaration, SkillParams, ThetaRange, ThetaSpace
+from mosaic_spec.sdk import Field, SceneRef, SkillDeclaration, SkillParams, ThetaRange, ThetaSpace
 
 __all__ = ["SLIDE", "SlideParams", "slide_theta_space"]
 
