@@ -144,3 +144,12 @@ def _installed_example_task() -> Path:
     from mosaic_spec.spec._paths import resolve_pkg_reference
 
     return resolve_pkg_reference("pkg:mosaic-tabletop-extras/tasks/side_pick.yaml")
+
+
+def test_the_command_line_takes_a_task_by_its_pkg_name():
+    named = "pkg:mosaic-spec/data/skills/tabletop.yaml"
+    checked = runner.invoke(app, ["validate", named])
+    assert checked.exit_code == 0, checked.output
+    assert "tabletop.yaml (library)" in checked.output
+    wrong = runner.invoke(app, ["validate", "pkg:mosaic-spek/data/skills/tabletop.yaml"])
+    assert wrong.exit_code == 2 and "did you mean 'pkg:mosaic-spec/...'?" in wrong.output

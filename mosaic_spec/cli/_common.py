@@ -25,6 +25,8 @@ __all__ = [
     "err",
     "fail",
     "github_annotation",
+    "installed_file",
+    "installed_files",
     "load",
     "out",
     "print_json",
@@ -108,6 +110,26 @@ def fail(error: MosaicError, code: int = 1) -> typer.Exit:
     for line in str(error).splitlines():
         say(line, error=True)
     return typer.Exit(code)
+
+
+def installed_file(path: Path) -> Path:
+    """A task named as a file of an installed distribution (``pkg:mosaic-slide/tasks/x.yaml``,
+    as a task names a library) is that file; any other path is itself. A Typer callback of
+    the task arguments, so that the name a library's docs give works on the command line."""
+    text = str(path)
+    if not text.startswith("pkg:"):
+        return path
+    from mosaic_spec.spec._paths import resolve_pkg_reference
+
+    try:
+        return resolve_pkg_reference(text, what="task")
+    except MosaicError as exc:
+        raise fail(exc, 2) from None
+
+
+def installed_files(paths: list[Path]) -> list[Path]:
+    """:func:`installed_file` of each argument."""
+    return [installed_file(p) for p in paths]
 
 
 def variables(items: list[str] | None, params: Path | None = None) -> dict[str, str]:

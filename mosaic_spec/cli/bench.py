@@ -8,7 +8,15 @@ from typing import Annotated, Any
 
 import typer
 
-from mosaic_spec.cli._common import AllowOutside, SetOption, err, fail, say, variables
+from mosaic_spec.cli._common import (
+    AllowOutside,
+    SetOption,
+    err,
+    fail,
+    installed_files,
+    say,
+    variables,
+)
 from mosaic_spec.errors import MosaicError
 
 __all__ = ["ExecutorKind", "bench"]
@@ -22,7 +30,8 @@ class ExecutorKind(StrEnum):
 
 
 def bench(
-    tasks: Annotated[list[Path], typer.Argument(help="Task files to benchmark.")],
+    tasks: Annotated[list[Path], typer.Argument(help="Task files to benchmark.",
+                                                      callback=installed_files)],
     planners: Annotated[str, typer.Option(
         "--planners", help="Comma-separated planner algorithms.")] = (
         "mosaic,roadmap,incremental_roadmap,options,cem"),

@@ -15,6 +15,7 @@ from mosaic_spec.cli._common import (
     err,
     fail,
     github_annotation,
+    installed_file,
     load,
     out,
     print_json,
@@ -95,7 +96,8 @@ def _median_p90(figures: dict[str, Any]) -> str:
 
 @app.command("bench")
 def skills_bench(
-    task: Annotated[Path, typer.Argument(help="A task file whose library is benchmarked.")],
+    task: Annotated[Path, typer.Argument(
+        help="A task file whose library is benchmarked.", callback=installed_file)],
     samples: Annotated[int, typer.Option("--samples", help="Calls per skill and role.",
                                          min=1)] = 10,
     seed: Annotated[int, typer.Option(help="Seed of every random choice.")] = 0,

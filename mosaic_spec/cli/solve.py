@@ -9,7 +9,16 @@ from typing import Annotated, Any
 
 import typer
 
-from mosaic_spec.cli._common import AllowOutside, SetOption, err, fail, load, say, variables
+from mosaic_spec.cli._common import (
+    AllowOutside,
+    SetOption,
+    err,
+    fail,
+    installed_file,
+    load,
+    say,
+    variables,
+)
 from mosaic_spec.errors import MosaicError
 
 __all__ = ["explain", "replay", "solve", "verify"]
@@ -30,7 +39,8 @@ def _progress_table(snapshot: Any, time_limit: float) -> Any:
 
 
 def solve(
-    task: Annotated[Path, typer.Argument(help="A task file.")],
+    task: Annotated[Path, typer.Argument(help="A task file (or pkg:NAME/path).",
+                                         callback=installed_file)],
     seed: Annotated[int | None, typer.Option(help="Planner seed (default: the task's).")] = None,
     time_limit: Annotated[
         float | None, typer.Option("--time-limit", help="Wall-time limit, seconds.")] = None,

@@ -17,6 +17,8 @@ from mosaic_spec.cli._common import (
     SetOption,
     fail,
     github_annotation,
+    installed_file,
+    installed_files,
     load,
     print_json,
     say,
@@ -28,7 +30,9 @@ __all__ = ["render", "render_reports", "schema", "show", "template", "validate"]
 
 
 def validate(
-    paths: Annotated[list[Path], typer.Argument(help="Task or library files, or folders.")],
+    paths: Annotated[list[Path], typer.Argument(
+        help="Task or library files, or folders (pkg:NAME/path: a file of an installed "
+        "distribution).", callback=installed_files)],
     set_: SetOption = None,
     params: ParamsOption = None,
     allow_outside: AllowOutside = False,
@@ -147,8 +151,13 @@ def schema(
         say(f"wrote {reference}")
 
 
+def _maybe_installed(path: Path | None) -> Path | None:
+    return None if path is None else installed_file(path)
+
+
 def show(
-    task: Annotated[Path | None, typer.Argument(help="A task file.")] = None,
+    task: Annotated[Path | None, typer.Argument(help="A task file (or pkg:NAME/path).",
+                                                callback=_maybe_installed)] = None,
     set_: SetOption = None,
     allow_outside: AllowOutside = False,
     timing: Annotated[
@@ -190,7 +199,7 @@ def show(
 
 
 def render(
-    task: Annotated[Path, typer.Argument(help="A task file.")],
+    task: Annotated[Path, typer.Argument(help="A task file.", callback=installed_file)],
     output: Annotated[Path, typer.Option("-o", "--output", help="HTML file to write.")] = Path(
         "scene.html"),
     set_: SetOption = None,

@@ -18,7 +18,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-IGNORED = {"task", "wall_time_s", "time_split_s", "solve_time_s", "sim_time_s"}
+IGNORED = {"task", "wall_time_s", "time_split_s", "solve_time_s", "sim_time_s", "wall_s"}
 
 
 def _strip(value: Any) -> Any:
