@@ -328,7 +328,7 @@ class Registry(Generic[T, D]):
         """The message for an unknown name: did-you-mean, the valid names, broken plug-ins."""
         self._load()
         close = difflib.get_close_matches(name, list(self._entries), n=1)
-        hint = f"; did you mean '{close[0]}'?" if close else ""
+        hint = f" (did you mean '{close[0]}'?)" if close else ""
         message = (f"unknown {self.kind} type '{name}'{hint}; registered {self.kind} types: "
                    f"{', '.join(sorted(self._entries)) or '(none)'} (a type of a plug-in is "
                    "there once its package is installed)")

@@ -11,15 +11,17 @@ accepts.
 
 from __future__ import annotations
 
+import dataclasses
 import time
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from pydantic import ValidationError
+from pydantic import BaseModel, ValidationError
 
 from mosaic_spec.errors import Issue, Location, MosaicError, SpecError
+from mosaic_spec.spec._paths import find_root, resolve_named
 from mosaic_spec.spec.compile_conditions import compile_condition
 from mosaic_spec.spec.loader import LoadedTask, SourceMap, load_library, load_task
 from mosaic_spec.spec.models import SkillLibrary
@@ -104,13 +106,19 @@ def _located(loaded: LoadedTask, issues: Iterable[Issue]) -> list[Issue]:
 
 def validate_skills(loaded: LoadedTask) -> list[Issue]:
     """Every skill resolves to a registered type that supports its roles and params."""
+    return _skill_type_issues(loaded.task.library(), lambda name: skill_key_path(name))
+
+
+def _skill_type_issues(library: SkillLibrary,
+                       base_of: Callable[[str], tuple[str | int, ...]]) -> list[Issue]:
+    """Each skill's type is registered (the declaration, not the class: no Drake for
+    ``--no-scene``) and supports its roles; key paths from ``base_of(skill)``, unlocated."""
     from mosaic_spec.registry import SKILLS
 
     issues = []
-    library = loaded.task.library()
     for name, spec in library.skills.items():
-        base = skill_key_path(name)
-        try:  # the declaration, not the class: no Drake for --no-scene
+        base = base_of(name)
+        try:
             declared = SKILLS.declaration(spec.type)
         except MosaicError:
             issues.append(Issue("unknown_skill_type", SKILLS.unknown_message(spec.type),
@@ -264,6 +272,8 @@ def validate_skill_classes(loaded: LoadedTask) -> list[Issue]:
 
     issues = []
     for name, spec in loaded.task.library().skills.items():
+        if not spec.enabled:
+            continue  # never built
         try:
             declared = SKILLS.declaration(spec.type)
         except MosaicError:
@@ -293,7 +303,8 @@ def validate_file(path: Path, *, variables: Mapping[str, str] | None = None,
         if kind == "library":
             library, source_map = load_library(path, allow_outside=allow_outside)
             report.timings["load"] = time.perf_counter() - t0
-            report.issues = library_file_issues(library, source_map, path)
+            report.issues = library_file_issues(library, source_map, path,
+                                                allow_outside=allow_outside)
             return report
         loaded = load_task(path, variables=variables, allow_outside=allow_outside)
     except SpecError as exc:
@@ -310,66 +321,64 @@ def validate_file(path: Path, *, variables: Mapping[str, str] | None = None,
     return report
 
 
-def library_file_issues(library: SkillLibrary, source_map: SourceMap, path: Path
-                        ) -> list[Issue]:
+def library_file_issues(library: SkillLibrary, source_map: SourceMap, path: Path, *,
+                        allow_outside: bool = False) -> list[Issue]:
     """What can be checked of a skill library without a task: every skill's type is
     registered and supports its roles, its params validate (keys, types, values), and the
     checkpoints they name exist. Which object, fixture or region a param names is checked by
     each task that uses the library, against its scene: a shared library is checked in CI
     by ``mosaic validate`` over its folder as much as it can be on its own."""
     from mosaic_spec.registry import SKILLS
-    from mosaic_spec.spec._validation import issues_from_validation
-    from mosaic_spec.spec._yaml import dotted
 
-    issues = []
+    issues = [Issue(i.code, i.message, source_map.locate(i.key_path), i.key_path)
+              for i in _skill_type_issues(library, lambda name: ("skills", name))]
     for name, spec in library.skills.items():
-        base: tuple[str | int, ...] = ("skills", name)
         try:
             declared = SKILLS.declaration(spec.type)
         except MosaicError:
-            issues.append(Issue("unknown_skill_type", SKILLS.unknown_message(spec.type),
-                                source_map.locate((*base, "type")), (*base, "type")))
-            continue
-        for i, role in enumerate(spec.roles):
-            if role not in declared.roles:
-                issues.append(Issue("unsupported_role",
-                                    f"skill '{name}' ({spec.type}) cannot be a {role}; it "
-                                    f"supports: {', '.join(declared.roles)}",
-                                    source_map.locate((*base, "roles", i)), (*base, "roles", i)))
-        where, inner = f"skills.{name}.params", (*base, "params")
-
-        def value_at(p: Any, inner: tuple[str | int, ...] = inner) -> Location | None:
-            return source_map.locate((*inner, *p))
-
-        def key_at(p: Any, inner: tuple[str | int, ...] = inner) -> Location | None:
-            return source_map.locate_key((*inner, *p))
-
-        try:
-            params = declared.params.model_validate(dict(spec.params))
-        except ValidationError as exc:
-            for issue in issues_from_validation(exc, declared.params, dict(spec.params),
-                                                locate_value=value_at, locate_key=key_at,
-                                                root_name=where):
-                message = issue.message
-                if issue.key_path and message.startswith(dotted(issue.key_path)):
-                    message = f"{where}.{message}"  # pydantic's paths start inside params
-                issues.append(Issue(issue.code, message, issue.location,
-                                    (*inner, *issue.key_path)))
-            continue
-        files = (declared.checkpoints(params) if declared.checkpoints is not None
-                 and spec.enabled else {})  # a disabled skill loads no checkpoint
-        for key, file in files.items():
+            continue  # said above
+        inner: tuple[str | int, ...] = ("skills", name, "params")
+        params, found = _library_params(declared.params, spec.params, inner, source_map)
+        issues += found
+        if params is None or declared.checkpoints is None or not spec.enabled:
+            continue  # a disabled skill loads no checkpoint
+        for key, file in declared.checkpoints(params).items():
             # Relative to the file that wrote it (a library may extend another), else this one.
             written = source_map.locate((*inner, key))
             folder = Path(written.file).parent if written is not None and written.file else \
                 path.parent
-            found = folder.resolve() / file
-            if not found.is_file() and not file.startswith("pkg:"):
+            try:
+                resolve_named(file, base_dir=folder, root=find_root(path),
+                              allow_outside=allow_outside, what="checkpoint",
+                              location=written, key_path=(*inner, key))
+            except SpecError as error:
                 hint = f"; {declared.checkpoint_help}" if declared.checkpoint_help else ""
-                issues.append(Issue("checkpoint_not_found", f"{where}.{key}: checkpoint "
-                                    f"'{file}' not found (looked for {found}){hint}",
-                                    source_map.locate((*inner, key)), (*inner, key)))
+                issues += [dataclasses.replace(i, message=i.message + hint)
+                           for i in error.issues]
     return issues
+
+
+def _library_params(model: type[BaseModel], raw: Mapping[str, Any],
+                    inner: tuple[str | int, ...], source_map: SourceMap
+                    ) -> tuple[BaseModel | None, list[Issue]]:
+    """One skill's params validated against its model: the params, or the located issues."""
+    from mosaic_spec.spec._validation import issues_from_validation
+    from mosaic_spec.spec._yaml import dotted
+
+    where = ".".join(str(k) for k in inner)
+    try:
+        return model.model_validate(dict(raw)), []
+    except ValidationError as exc:
+        found = issues_from_validation(
+            exc, model, dict(raw), locate_value=lambda p: source_map.locate((*inner, *p)),
+            locate_key=lambda p: source_map.locate_key((*inner, *p)), root_name=where)
+    issues = []
+    for issue in found:
+        message = issue.message
+        if issue.key_path and message.startswith(dotted(issue.key_path)):
+            message = f"{where}.{message}"  # pydantic's paths start inside params
+        issues.append(Issue(issue.code, message, issue.location, (*inner, *issue.key_path)))
+    return None, issues
 
 
 def _issue_of(error: MosaicError, path: Path) -> Issue:

@@ -149,7 +149,7 @@ def test_the_registry_retries_a_builtin_that_failed_to_import(tmp_path, monkeypa
         registry.add("lever", object(), "a test")
         with pytest.raises(PluginError, match="registered twice: by a test and by another"):
             registry.add("lever", object(), "another")
-        with pytest.raises(PluginError, match="unknown gadget type 'levr'; did you mean 'lever'"):
+        with pytest.raises(PluginError, match="unknown gadget type 'levr' \\(did you mean 'lever'"):
             registry.get("levr")
     finally:
         sys.modules.pop("late_gadgets", None)

@@ -49,3 +49,26 @@ def test_a_misspelt_scene_name_is_refused_in_one_located_line(tmp_path: Path, co
                     rf"'{meant}'\?", lines[0]), lines[0]
     assert elapsed < 60, f"{command} took {elapsed:.0f} s to refuse the task"
     assert not (tmp_path / "p.json").exists() and not (tmp_path / "bench" / "raw.jsonl").exists()
+
+
+def test_a_library_checked_on_its_own_says_what_needs_no_task(tmp_path: Path):
+    from mosaic_spec.validation import validate_file
+
+    (tmp_path / ".mosaic-root").write_text("")
+    (tmp_path / "push_policy.pt").write_text("")
+    library = tmp_path / "lib.yaml"
+    library.write_text("""\
+library: mine
+skills:
+  pick: {type: edge_pik, roles: [generator]}
+  push: {type: push, roles: [connector], params: {checkpoint: push_polcy.pt}}
+  ticks: {type: push, roles: [connector], params: {max_ticks: 5.5}}
+  far: {type: push, roles: [connector], params: {checkpoint: ../../outside.pt}}
+  off: {type: push, roles: [connector], enabled: false, params: {checkpoint: none.pt}}
+""")
+    report = validate_file(library)
+    assert report.kind == "library"
+    found = {(i.location.line if i.location else 0, i.code) for i in report.issues}
+    assert found == {(3, "unknown_skill_type"), (4, "file_not_found"), (5, "wrong_type"),
+                     (6, "path_outside_root")}, [str(i) for i in report.issues]
+    assert any("did you mean 'push_policy.pt'?" in i.message for i in report.issues)

@@ -122,7 +122,7 @@ def installed_file(path: Path) -> Path:
     from mosaic_spec.spec._paths import resolve_pkg_reference
 
     try:
-        return resolve_pkg_reference(text, what="task")
+        return resolve_pkg_reference(text, what="task or library", must_exist=False)
     except MosaicError as exc:
         raise fail(exc, 2) from None
 

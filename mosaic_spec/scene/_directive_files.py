@@ -36,7 +36,7 @@ from mosaic_spec.scene.meshes import cache_dir, model_with_drake_meshes, write_a
 from mosaic_spec.spec._drake_tags import TaggedMapping
 from mosaic_spec.spec._packages import PACKAGE_SCHEME, is_package_uri, resolve_in_model
 from mosaic_spec.spec._paths import resolve_named
-from mosaic_spec.spec._yaml import KeyPath
+from mosaic_spec.spec._yaml import KeyPath, resolve_plain
 from mosaic_spec.spec.loader import LoadedTask
 
 __all__ = ["DirectiveSource", "directives_file_issues", "read_directives"]
@@ -135,8 +135,9 @@ def _node_refs(path: Path, listed: yaml.SequenceNode) -> list[_FileRef]:
         for kind, body in _entries(directive).items():
             fields = _entries(body) if kind in _FILE_KEYS else {}
             file = fields.get("file")
-            if not isinstance(file, yaml.ScalarNode):
-                continue
+            if not isinstance(file, yaml.ScalarNode) or (
+                    file.style is None and not isinstance(resolve_plain(file.value), str)):
+                continue  # no file name: the shape check says so
             name, scope, pose = fields.get("name"), fields.get("model_namespace"), fields.get(
                 "default_free_body_pose")
             refs.append(_FileRef(
@@ -246,7 +247,8 @@ class _Walker:
                 Location(str(path), 1, 1))
         values, locate = node_values(listed, str(path))
         shape = check_directives(values, locate)
-        self.issues.extend(shape.issues)
+        # A file included twice (in two namespaces) says each of its problems once.
+        self.issues.extend(i for i in shape.issues if i not in self.issues)
         for name, at in shape.names_at.items():  # as written: Drake's errors quote them so
             self.names_at.setdefault(name, at)
         self.rewrite(_node_refs(path, listed), self._beside(path, root), namespace=namespace,

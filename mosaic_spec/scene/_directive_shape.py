@@ -15,7 +15,8 @@ from __future__ import annotations
 
 import difflib
 import functools
-from collections.abc import Callable, Iterator
+import re
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from numbers import Real
 from typing import Any
@@ -26,6 +27,7 @@ from pydrake.multibody import parsing
 
 from mosaic_spec.errors import Issue, Location
 from mosaic_spec.spec._drake_tags import TaggedMapping
+from mosaic_spec.spec._yaml import resolve_plain
 
 __all__ = ["DirectiveShape", "check_directives", "node_values"]
 
@@ -55,14 +57,15 @@ def _fields(struct: type) -> tuple[str, ...]:
 
 
 @functools.cache
-def _directive_kinds() -> dict[str, tuple[str, ...]]:
-    """Each directive's name and its keys, as the installed Drake declares them."""
+def _directive_kinds() -> dict[str, tuple[str, ...] | None]:
+    """Each directive the installed Drake declares, with its keys (None for one this module
+    does not know the struct of: its keys are left to Drake)."""
     structs = {"add_model": parsing.AddModel, "add_model_instance": parsing.AddModelInstance,
                "add_frame": parsing.AddFrame, "add_weld": parsing.AddWeld,
                "add_collision_filter_group": parsing.AddCollisionFilterGroup,
                "add_directives": parsing.AddDirectives}
-    declared = _fields(parsing.ModelDirective)
-    return {kind: _fields(struct) for kind, struct in structs.items() if kind in declared}
+    return {kind: _fields(structs[kind]) if kind in structs else None
+            for kind in _fields(parsing.ModelDirective)}
 
 
 @functools.cache
@@ -116,13 +119,14 @@ class _Checker:
         if kind not in kinds:
             self.problem((*path, kind), f"unknown directive '{kind}'; {_valid(kind, list(kinds))}")
             return
-        where = (*path, kind)
-        if not self.keys(body, where, kind, kinds[kind]):
+        where, valid = (*path, kind), kinds[kind]
+        if valid is None:
+            return
+        if not self.keys(body, where, kind, valid):
             return
         for key in _REQUIRED.get(kind, ()):
-            misspelt = difflib.get_close_matches(key, [k for k in body if k not in kinds[kind]],
-                                                 n=1)
-            if key in kinds[kind] and key not in body and not misspelt:
+            misspelt = difflib.get_close_matches(key, [k for k in body if k not in valid], n=1)
+            if key in valid and key not in body and not misspelt:
                 self.problem(where, f"{kind} needs '{key}'")
         if not self.names(body, where, kind):
             return
@@ -130,11 +134,17 @@ class _Checker:
         for key in _TRANSFORM_KEYS:
             if key in body:
                 self.transform(body[key], (*where, key), f"{kind}.{key}")
-        for name, pose in (body.get("default_free_body_pose") or {}).items():
+        poses = body.get("default_free_body_pose")
+        if poses is not None and not isinstance(poses, dict):
+            self.problem((*where, "default_free_body_pose"), "default_free_body_pose maps "
+                         "body names to poses ({base_link: {translation: [x, y, z]}})")
+            return
+        for name, pose in (poses or {}).items():
             self.transform(pose, (*where, "default_free_body_pose", name),
                            f"default_free_body_pose of '{name}'")
-        self.joint_positions(body.get("default_joint_positions"),
-                             (*where, "default_joint_positions"))
+        if not self.joint_positions(body.get("default_joint_positions"),
+                                    (*where, "default_joint_positions")):
+            return
         model = body.get("name") if isinstance(body.get("name"), str) else ""
         for key in _NAMED_MAPS:
             for name in body.get(key) or {}:  # a body or joint of this model: scoped to it
@@ -203,16 +213,18 @@ class _Checker:
                 if key in value and not _numbers(value[key], size):
                     self.problem((*path, key), f"{what}.{key} must be {size} numbers")
 
-    def joint_positions(self, value: Any, path: Path) -> None:
+    def joint_positions(self, value: Any, path: Path) -> bool:
+        """Whether ``default_joint_positions`` is a mapping (its lists checked)."""
         if value is None:
-            return
+            return True
         if not isinstance(value, dict):
             self.problem(path, "default_joint_positions maps joint names to lists of numbers")
-            return
+            return False
         for joint, positions in value.items():
             if not _numbers(positions, None):
                 self.problem((*path, joint), f"default_joint_positions of '{joint}' must be a "
                              "list of numbers (radians or metres)")
+        return True
 
 
 def _numbers(value: Any, size: int | None) -> bool:
@@ -239,34 +251,38 @@ def check_directives(items: Any, locate: Locate) -> DirectiveShape:
 def node_values(node: yaml.Node, source: str) -> tuple[Any, Locate]:
     """A composed YAML node as plain values (Drake's tags kept), and where each path is."""
     where: dict[Path, Location] = {}
-    scalars = yaml.SafeLoader("")
+
+    def at(item: yaml.Node) -> Location:
+        return Location(source, item.start_mark.line + 1, item.start_mark.column + 1)
 
     def walk(item: yaml.Node, path: Path) -> Any:
-        where[path] = Location(source, item.start_mark.line + 1, item.start_mark.column + 1)
+        where[path] = at(item)
         if isinstance(item, yaml.MappingNode):
             pairs = {}
             for key, value in item.value:
-                name = key.value if isinstance(key, yaml.ScalarNode) else str(key)
-                where[(*path, name)] = Location(source, key.start_mark.line + 1,
-                                                key.start_mark.column + 1)
+                # A key that is no scalar is named by its place: Drake takes string keys only.
+                name = key.value if isinstance(key, yaml.ScalarNode) else \
+                    f"<a {key.id} at line {key.start_mark.line + 1}>"
                 pairs[name] = walk(value, (*path, name))
-                where[(*path, name)] = Location(source, key.start_mark.line + 1,
-                                                key.start_mark.column + 1)
+                where[(*path, name)] = at(key)  # a message about a key points at the key
             local = item.tag.startswith("!") and not item.tag.startswith("!!")
             return TaggedMapping(item.tag, pairs) if local else pairs
         if isinstance(item, yaml.SequenceNode):
             return [walk(v, (*path, i)) for i, v in enumerate(item.value)]
-        try:
-            return scalars.construct_object(item)
-        except yaml.YAMLError:
-            return item.value
+        # Scalars as Drake reads them, YAML 1.2 (1e-3 is a number, yes is a string), as the
+        # task reader does; a quoted scalar is a string.
+        assert isinstance(item, yaml.ScalarNode)
+        return resolve_plain(item.value) if item.style is None else item.value
 
     value = walk(node, ())
 
     def locate(path: Path) -> Location | None:
         for end in range(len(path), -1, -1):
-            if path[:end] in where:
-                return where[path[:end]]
+            try:
+                if path[:end] in where:
+                    return where[path[:end]]
+            except TypeError:  # a path through a key that is no string
+                continue
         return None
 
     return value, locate
@@ -279,22 +295,31 @@ def _quoted(message: str) -> Iterator[str]:
 _STATIC_WELD = "sdformat_model_static_world_welds_to_"
 
 
-def explain_drake_error(message: str, names_at: dict[str, Location]
-                        ) -> tuple[str, Location] | None:
+def explain_drake_error(message: str, names_at: dict[str, Location],
+                        instances: Sequence[str] = ()) -> tuple[str, Location] | None:
     """A Drake error about a name the directives write, as (what is wrong, where it is).
 
-    Drake quotes the name it could not find (or found twice); the first quoted name that
-    the directives write, alone or as ``model::name``, places the message. Drake's lists
-    of valid names cover every model instance: the one the name was scoped to is kept.
+    Drake quotes the name it could not find (or found twice). Of the places the directives
+    write it, alone or as ``model::name``, the one in the model the message names is taken
+    (Drake names it, or its index in ``instances``), else the last: Drake stops at the
+    first failing directive, after the ones that named it well. Drake's lists of valid
+    names cover every model instance; the one the name was scoped to is kept.
     """
-    for quoted in _quoted(message.partition(" (valid names")[0]):
+    head = message.partition(" (valid names")[0]
+    in_model = re.search(r"model instance (?:named )?'([^']+)'", head)
+    index = re.search(r"model instance (\d+)\)", head)
+    model = in_model.group(1) if in_model else (
+        instances[int(index.group(1))] if index and int(index.group(1)) < len(instances)
+        else None)
+    for quoted in _quoted(head):
         static = quoted.startswith(_STATIC_WELD)
         wanted = quoted.removeprefix(_STATIC_WELD)
         named = [n for n in names_at if n == wanted or n.endswith(f"::{wanted}")
                  or n.startswith(f"{wanted}::")]
         if not named:
             continue
-        name = named[0]
+        scoped = [n for n in named if model is not None and n.startswith(f"{model}::")]
+        name = (scoped or named)[-1]
         if static:
             return (f"'{name}' is <static> in its model file, so Drake welds it to the world "
                     "where the file puts it; remove this add_weld (or use a model that is not "
@@ -303,19 +328,29 @@ def explain_drake_error(message: str, names_at: dict[str, Location]
     return None
 
 
+def _listed(message: str, model: str) -> list[str]:
+    """The names Drake lists as valid in one model instance (none of Drake's own)."""
+    marker = f"valid names in model instance '{model}' are: "
+    start = message.find(marker)
+    if start < 0:
+        return []
+    listed = message[start + len(marker):].split(";")[0].rstrip(")").split(", ")
+    return [v.strip() for v in listed if v.strip() and not v.strip().startswith("__")]
+
+
 def _short(message: str, quoted: str, name: str) -> str:
     """Drake's message without its C++ function name, its lists of valid names cut to the
-    model instance ``name`` is scoped to, with a close match."""
+    model instance ``name`` is scoped to (the world's for an unscoped name), with a close
+    match."""
     text = message.split(": ", 1)[1] if message.split(": ", 1)[0].endswith("()") else message
     head = text.partition(" (valid names")[0]
-    model = name.rpartition("::")[0] if "::" in name else ""
-    marker = f"valid names in model instance '{model}' are: "
-    start = message.find(marker) if model else -1
     if "Namespace" in head and "does not exist" in head:
         return (f"{head.rstrip('.')}: add '- add_model_instance: {{name: {quoted}}}' before the "
                 "add_directives that uses it")
-    if start < 0:
+    model = name.rpartition("::")[0] if "::" in name else ""
+    valid = (_listed(message, model) if model else
+             _listed(message, "WorldModelInstance") + _listed(message, "DefaultModelInstance"))
+    if not valid:
         return head.rstrip(".")
-    listed = message[start + len(marker):].split(";")[0].rstrip(")").split(", ")
-    valid = [v.strip() for v in listed if not v.strip().startswith("__")]  # Drake's own
-    return f"no '{quoted}' in model '{model}'; {_valid(quoted, valid)}"
+    where = f" in model '{model}'" if model else ""
+    return f"no '{quoted}'{where}; {_valid(quoted, valid)}"

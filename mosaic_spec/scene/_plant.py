@@ -205,7 +205,9 @@ def _add_directives(plant: MultibodyPlant, parser: Parser,
         with quiet_drake():
             ProcessModelDirectives(directives, plant, parser)
     except (RuntimeError, ValueError) as exc:
-        explained = explain_drake_error(str(exc), source.names_at)
+        instances = [plant.GetModelInstanceName(ModelInstanceIndex(i))
+                     for i in range(plant.num_model_instances())]
+        explained = explain_drake_error(str(exc), source.names_at, instances)
         if explained is not None:
             raise SceneError(explained[0], code="directives_rejected",
                              location=explained[1]) from exc

@@ -53,12 +53,12 @@ class SkillParams(BaseModel):
     @field_validator("*", mode="before")
     @classmethod
     def _no_truth_values_for_numbers(cls, value: Any, info: ValidationInfo) -> Any:
-        """YAML reads ``yes``, ``on`` and ``true`` as booleans, and pydantic would take one
-        for the number 1: a param that is not a flag refuses them."""
+        """pydantic takes ``true`` for the number 1: a numeric param refuses a truth value
+        (``min_overhang_m: true`` is a slip, not a metre)."""
         flags = [value] if isinstance(value, bool) else (
             [v for v in value if isinstance(v, bool)] if isinstance(value, list | tuple) else [])
         name = info.field_name
-        if flags and name is not None and not _admits_bool(cls.model_fields[name].annotation):
+        if flags and name is not None and _numeric_only(cls.model_fields[name].annotation):
             raise ValueError(f"expected a number, not the truth value {str(flags[0]).lower()}")
         return value
 
@@ -76,11 +76,19 @@ class SkillParams(BaseModel):
         return None
 
 
-def _admits_bool(annotation: Any) -> bool:
-    """Whether a type annotation (through unions, lists and Annotated) takes a bool."""
-    if annotation is bool:
-        return True
-    return any(_admits_bool(arg) for arg in get_args(annotation))
+def _leaf_types(annotation: Any) -> set[Any]:
+    """The types a type annotation ends in, through unions, lists, tuples and Annotated."""
+    args = get_args(annotation)
+    if not args:
+        return {annotation}
+    return set().union(*(_leaf_types(arg) for arg in args))
+
+
+def _numeric_only(annotation: Any) -> bool:
+    """Whether a param's values are numbers (int or float) and never a flag, a name or
+    anything at all."""
+    leaves = _leaf_types(annotation)
+    return bool(leaves & {int, float}) and not leaves & {bool, Any, str, object}
 
 
 ParamsT = TypeVar("ParamsT", bound=SkillParams)

@@ -85,7 +85,8 @@ def _looks_like(path: Path, what: str) -> bool:
     if not (wants_library or wants_task) or _kind(path.name) != ".yaml":
         return True
     try:
-        head = path.read_text(encoding="utf-8", errors="replace")[:4096]
+        with path.open(encoding="utf-8", errors="replace") as file:
+            head = file.read(4096)
     except OSError:
         return False
     has_goal = any(line.startswith("goal:") for line in head.splitlines())

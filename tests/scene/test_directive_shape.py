@@ -95,3 +95,43 @@ def test_a_directives_file_named_on_its_own_is_checked_as_one(tmp_path: Path):
     [issue] = validate_file(bad).issues
     assert str(issue).startswith(f"{bad}:2:26: unknown key 'fiel' in add_model; did you mean "
                                  "'file'?"), str(issue)
+
+
+def test_a_directives_file_reads_scalars_as_drake_does(tmp_path: Path):
+    # YAML 1.2, as Drake: 1e-3 is a number and yes is a name.
+    scene = tmp_path / "scene.dmd.yaml"
+    scene.write_text("directives:\n  - add_frame:\n      name: f\n      X_PF:\n"
+                     "        base_frame: world\n        translation: [0, 0, 1e-3]\n"
+                     f"  - add_model: {{name: yes, file: {TABLE}}}\n")
+    assert validate_file(scene).ok, [str(i) for i in validate_file(scene).issues]
+
+
+@pytest.mark.parametrize(("body", "expected"), [
+    ("default_free_body_pose: [1]", "default_free_body_pose maps body names to poses"),
+    ("default_free_body_pose: base_link", "default_free_body_pose maps body names to poses"),
+    ("default_joint_positions: 3", "default_joint_positions maps joint names"),
+    ("default_joint_positions: [{a: 1}]", "default_joint_positions maps joint names"),
+])
+def test_a_misshapen_default_is_one_line_not_a_traceback(tmp_path: Path, body: str,
+                                                        expected: str):
+    scene = tmp_path / "scene.dmd.yaml"
+    scene.write_text(f"directives:\n  - add_model:\n      name: t\n      file: {TABLE}\n"
+                     f"      {body}\n")
+    [issue] = validate_file(scene).issues
+    assert str(issue).startswith(f"{scene}:5:7: {expected}"), str(issue)
+
+
+def test_drakes_error_is_placed_at_the_directive_of_the_model_it_names():
+    from mosaic_spec.errors import Location
+
+    first, second = Location("s.dmd.yaml", 8, 29), Location("s.dmd.yaml", 9, 29)
+    names = {"world": Location("s.dmd.yaml", 8, 17), "a::base_link": first,
+             "b::base_link": second}
+    drake = ("GetFrameByName(): There is no Frame named 'base_link' in the model instance "
+             "named 'b', but one does exist in other model instances (a)")
+    assert explain_drake_error(drake, names)[1] == second  # type: ignore[index]
+    static = ("AddJoint(): This LinkJointGraph already has joint "
+              "'sdformat_model_static_world_welds_to_link' (model instance 3)")
+    names = {"table::link": first, "big_table::link": second}
+    message, at = explain_drake_error(static, names, ["w", "d", "table", "big_table"]) or ("", None)
+    assert at == second and message.startswith("'big_table::link' is <static>")
