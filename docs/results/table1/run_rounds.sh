@@ -10,5 +10,6 @@ for start in 100 101 102 103 104 105 106 107 108 109; do
     tasks/plate_transport_blocked.yaml \
     --planners mosaic,incremental_roadmap,options,roadmap,cem --trials 1 --seed-start $start \
     --time-limit 120 --workers 2 --out docs/results/table1 >> docs/results/table1/rounds.log 2>&1
+  .venv/bin/python docs/results/table1/update_doc.py >> docs/results/table1/rounds.log 2>&1
 done
 echo "done $(date -Is) load $(cut -d' ' -f1-3 /proc/loadavg)" >> docs/results/table1/rounds.log
