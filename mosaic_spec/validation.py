@@ -343,12 +343,13 @@ def library_file_issues(library: SkillLibrary, source_map: SourceMap, path: Path
         if params is None or declared.checkpoints is None or not spec.enabled:
             continue  # a disabled skill loads no checkpoint
         for key, file in declared.checkpoints(params).items():
-            # Relative to the file that wrote it (a library may extend another), else this one.
+            # Relative to the file that wrote it (a library may extend another, of another
+            # distribution), and inside that file's root; else this one's.
             written = source_map.locate((*inner, key))
             folder = Path(written.file).parent if written is not None and written.file else \
                 path.parent
             try:
-                resolve_named(file, base_dir=folder, root=find_root(path),
+                resolve_named(file, base_dir=folder, root=find_root(folder),
                               allow_outside=allow_outside, what="checkpoint",
                               location=written, key_path=(*inner, key))
             except SpecError as error:
