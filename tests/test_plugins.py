@@ -51,6 +51,18 @@ def install_fake(tmp_path: Path, name: str, entry_points: dict[str, str],
     return target
 
 
+def _task_naming(tmp_path: Path, nudge: str) -> Path:
+    """A library root whose task.yaml is scenario (a) with a library of one skill, ``nudge``
+    (its YAML mapping); the skill's line is line 51 of the task."""
+    root = tmp_path / "lib"
+    root.mkdir()
+    (root / ".mosaic-root").write_text("")
+    task = TASK.read_text().replace("skills: pkg:mosaic-spec/data/skills/tabletop.yaml",
+                                    f"skills:\n  library: nudges\n  skills:\n    nudge: {nudge}")
+    (root / "task.yaml").write_text(task)
+    return root
+
+
 def mosaic(site: Path, *args: str, cwd: Path = REPO) -> subprocess.CompletedProcess[str]:
     """Run the CLI with the fake distribution installed; ``sys.modules`` is reported last."""
     code = ("import sys\nfrom mosaic_spec.cli import main\nsys.argv = ['mosaic', *sys.argv[1:]]\n"
@@ -120,15 +132,8 @@ def test_a_declared_plugin_is_listed_and_validated_without_drake_or_torch(tmp_pa
     assert '"nudge"' in listed.stdout and "light-skill 1.0" in listed.stdout
     assert "HEAVY False False" in listed.stderr
 
-    root = tmp_path / "lib"
-    root.mkdir()
-    (root / ".mosaic-root").write_text("")
-    task = TASK.read_text().replace("skills: pkg:mosaic-spec/data/skills/tabletop.yaml", """\
-skills:
-  library: nudges
-  skills:
-    nudge: {type: nudge, roles: [connector], params: {distance_m: -1, far: 2}}""")
-    (root / "task.yaml").write_text(task)
+    root = _task_naming(tmp_path, "{type: nudge, roles: [connector], "
+                              "params: {distance_m: -1, far: 2}}")
     checked = mosaic(site, "validate", "--no-scene", "task.yaml", cwd=root)
     assert checked.returncode == 1
     assert "HEAVY False False" in checked.stderr
@@ -210,15 +215,7 @@ def test_the_full_validate_imports_each_skill_class_as_a_solve_would(tmp_path):
                 def connect(self, start, target, theta, rng):
                     raise NotImplementedError
             """})
-    root = tmp_path / "lib"
-    root.mkdir()
-    (root / ".mosaic-root").write_text("")
-    task = TASK.read_text().replace("skills: pkg:mosaic-spec/data/skills/tabletop.yaml", """\
-skills:
-  library: nudges
-  skills:
-    nudge: {type: nudge, roles: [generator]}""")
-    (root / "task.yaml").write_text(task)
+    root = _task_naming(tmp_path, "{type: nudge, roles: [generator]}")
     assert mosaic(site, "validate", "--no-scene", "task.yaml", cwd=root).returncode == 0
     checked = mosaic(site, "validate", "task.yaml", cwd=root)
     assert checked.returncode == 1, checked.stderr

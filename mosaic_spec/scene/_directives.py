@@ -106,10 +106,7 @@ def directive_bodies(plant: MultibodyPlant, before: set[ModelInstanceIndex],
     fixed = _welded_to_world(plant)
     free: list[RigidBody] = []
     welded: list[RigidBody] = []
-    for i in range(plant.num_model_instances()):
-        instance = ModelInstanceIndex(i)
-        if instance in before:
-            continue
+    for instance in _added(plant, before):
         for b in plant.GetBodyIndices(instance):
             body = plant.get_body(b)
             if b not in children and b != plant.world_body().index():
@@ -132,15 +129,18 @@ def directive_bodies(plant: MultibodyPlant, before: set[ModelInstanceIndex],
 _RIGID_OR_FREE = ("weld", "quaternion_floating", "rpy_floating")
 
 
+def _added(plant: MultibodyPlant, before: set[ModelInstanceIndex]) -> list[ModelInstanceIndex]:
+    """The model instances the directives added (those not in the plant ``before``)."""
+    return [ModelInstanceIndex(i) for i in range(plant.num_model_instances())
+            if ModelInstanceIndex(i) not in before]
+
+
 def _refuse_moving_joints(plant: MultibodyPlant, before: set[ModelInstanceIndex],
                           loaded: LoadedTask, source: DirectiveSource) -> None:
     """A scene's directive bodies are fixtures (welded) or objects (free): a model with a
     prismatic or revolute joint of its own (a desk whose top slides) is neither, and neither
     the planners' world states nor the robot's command have a place for its position."""
-    for i in range(plant.num_model_instances()):
-        instance = ModelInstanceIndex(i)
-        if instance in before:
-            continue
+    for instance in _added(plant, before):
         for j in plant.GetJointIndices(instance):
             joint = plant.get_joint(j)
             if joint.type_name() in _RIGID_OR_FREE:
