@@ -2,7 +2,10 @@
 
 Usage (from the repository root)::
 
-    python docs/results/table1/update_doc.py
+    python docs/results/table1/update_doc.py [RAW]
+
+RAW is ``raw.jsonl`` beside this script by default; while a sweep is still writing it,
+name a copy, so that the page and the raw file committed with it hold the same trials.
 
 Replaces what lies between the ``<!-- table1:begin -->`` and ``<!-- table1:end -->``
 markers with the rounds run so far, the success count of each planner and the table
@@ -42,7 +45,7 @@ def block(records: list[dict]) -> str:
 
 
 def main() -> int:
-    records = load_records(HERE / "raw.jsonl")
+    records = load_records(Path(sys.argv[1]) if len(sys.argv) > 1 else HERE / "raw.jsonl")
     text = DOC.read_text()
     pattern = re.compile(re.escape(BEGIN) + r".*?" + re.escape(END), re.S)
     if not pattern.search(text):
