@@ -22,6 +22,10 @@ from mosaic_spec.bench.sweep import load_records
 HERE = Path(__file__).resolve().parent
 
 
+def fmt(ratios: list[float]) -> str:
+    return f"{statistics.median(ratios):.2f}" if ratios else "–"
+
+
 def main() -> None:
     records = load_records(Path(sys.argv[1]) if len(sys.argv) > 1 else HERE / "raw.jsonl")
     by: dict[tuple[str, str], dict[int, dict]] = defaultdict(dict)
@@ -40,7 +44,6 @@ def main() -> None:
             both = [s for s in seeds if ours[s]["success"] and theirs[s]["success"]]
             times = [theirs[s]["planning_time_s"] / ours[s]["planning_time_s"] for s in both]
             calls = [theirs[s]["evaluations"] / max(ours[s]["evaluations"], 1) for s in both]
-            fmt = (lambda xs: f"{statistics.median(xs):.2f}" if xs else "–")
             print(f"| {task} | {planner} | {len(seeds)} | "
                   f"{sum(ours[s]['success'] for s in seeds)} | "
                   f"{sum(theirs[s]['success'] for s in seeds)} | {len(both)} | "
