@@ -18,14 +18,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from pydantic import BaseModel, ValidationError
+from pydantic import ValidationError
 
 from mosaic_spec.errors import Issue, Location, MosaicError, SpecError
 from mosaic_spec.spec._paths import find_root, resolve_named
 from mosaic_spec.spec.compile_conditions import compile_condition
 from mosaic_spec.spec.loader import LoadedTask, SourceMap, load_library, load_task
 from mosaic_spec.spec.models import SkillLibrary
-from mosaic_spec.spec.skill_refs import skill_key_path
+from mosaic_spec.spec.skill_refs import skill_key_path, validated_params
 from mosaic_spec.spec.task_geometry import TaskGeometry
 
 if TYPE_CHECKING:
@@ -106,7 +106,7 @@ def _located(loaded: LoadedTask, issues: Iterable[Issue]) -> list[Issue]:
 
 def validate_skills(loaded: LoadedTask) -> list[Issue]:
     """Every skill resolves to a registered type that supports its roles and params."""
-    return _skill_type_issues(loaded.task.library(), lambda name: skill_key_path(name))
+    return _skill_type_issues(loaded.task.library(), skill_key_path)
 
 
 def _skill_type_issues(library: SkillLibrary,
@@ -338,7 +338,10 @@ def library_file_issues(library: SkillLibrary, source_map: SourceMap, path: Path
         except MosaicError:
             continue  # said above
         inner: tuple[str | int, ...] = ("skills", name, "params")
-        params, found = _library_params(declared.params, spec.params, inner, source_map)
+        params, found = validated_params(
+            declared.params, spec.params, inner, f"skills.{name}.params",
+            locate_value=lambda p, inner=inner: source_map.locate((*inner, *p)),
+            locate_key=lambda p, inner=inner: source_map.locate_key((*inner, *p)))
         issues += found
         if params is None or declared.checkpoints is None or not spec.enabled:
             continue  # a disabled skill loads no checkpoint
@@ -357,29 +360,6 @@ def library_file_issues(library: SkillLibrary, source_map: SourceMap, path: Path
                 issues += [dataclasses.replace(i, message=i.message + hint)
                            for i in error.issues]
     return issues
-
-
-def _library_params(model: type[BaseModel], raw: Mapping[str, Any],
-                    inner: tuple[str | int, ...], source_map: SourceMap
-                    ) -> tuple[BaseModel | None, list[Issue]]:
-    """One skill's params validated against its model: the params, or the located issues."""
-    from mosaic_spec.spec._validation import issues_from_validation
-    from mosaic_spec.spec._yaml import dotted
-
-    where = ".".join(str(k) for k in inner)
-    try:
-        return model.model_validate(dict(raw)), []
-    except ValidationError as exc:
-        found = issues_from_validation(
-            exc, model, dict(raw), locate_value=lambda p: source_map.locate((*inner, *p)),
-            locate_key=lambda p: source_map.locate_key((*inner, *p)), root_name=where)
-    issues = []
-    for issue in found:
-        message = issue.message
-        if issue.key_path and message.startswith(dotted(issue.key_path)):
-            message = f"{where}.{message}"  # pydantic's paths start inside params
-        issues.append(Issue(issue.code, message, issue.location, (*inner, *issue.key_path)))
-    return None, issues
 
 
 def _issue_of(error: MosaicError, path: Path) -> Issue:

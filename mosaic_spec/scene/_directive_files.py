@@ -234,17 +234,7 @@ class _Walker:
     def file(self, path: Path, root: Path, *, namespace: str, chain: tuple[Path, ...]) -> str:
         """A ``.dmd.yaml`` file as Drake is to read it: its files absolute, its nested files
         followed; everything else written back as it was."""
-        try:
-            node = yaml.compose(path.read_text(encoding="utf-8"), Loader=yaml.SafeLoader)
-        except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
-            raise _unreadable(path, exc) from exc
-        listed = _entries(node).get("directives") if node is not None else None
-        if not isinstance(listed, yaml.SequenceNode):
-            raise SpecError.single(
-                "not_a_directives_file",
-                f"{path} is not a Drake model directives file: it needs a top-level "
-                "'directives:' list (add_model, add_weld, add_frame, add_directives, ...)",
-                Location(str(path), 1, 1))
+        node, listed = _composed(path)
         values, locate = node_values(listed, str(path))
         shape = check_directives(values, locate)
         # A file included twice (in two namespaces) says each of its problems once.
@@ -303,16 +293,31 @@ class _Walker:
 def directives_file_issues(path: Path) -> list[Issue]:
     """The shape of one ``.dmd.yaml`` file on its own (``mosaic validate scene.dmd.yaml``)."""
     try:
-        node = yaml.compose(path.read_text(encoding="utf-8"), Loader=yaml.SafeLoader)
-    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
-        return list(_unreadable(path, exc).issues)
-    listed = _entries(node).get("directives") if node is not None else None
-    if not isinstance(listed, yaml.SequenceNode):
-        return [Issue("not_a_directives_file", f"{path.name} is not a Drake model directives "
-                      "file: it needs a top-level 'directives:' list (add_model, add_weld, "
-                      "add_frame, add_directives, ...)", Location(str(path), 1, 1))]
+        _, listed = _composed(path)
+    except SpecError as error:
+        return list(error.issues)
     values, locate = node_values(listed, str(path))
     return check_directives(values, locate).issues
+
+
+def _composed(path: Path) -> tuple[yaml.Node, yaml.SequenceNode]:
+    """A directives file as YAML nodes, and its ``directives:`` list.
+
+    Raises:
+        SpecError: ``not_a_directives_file``: no YAML, or no top-level ``directives:`` list.
+    """
+    try:
+        node = yaml.compose(path.read_text(encoding="utf-8"), Loader=yaml.SafeLoader)
+    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
+        raise _unreadable(path, exc) from exc
+    listed = _entries(node).get("directives") if node is not None else None
+    if node is None or not isinstance(listed, yaml.SequenceNode):
+        raise SpecError.single(
+            "not_a_directives_file",
+            f"{path} is not a Drake model directives file: it needs a top-level "
+            "'directives:' list (add_model, add_weld, add_frame, add_directives, ...)",
+            Location(str(path), 1, 1))
+    return node, listed
 
 
 def _unreadable(path: Path, exc: Exception) -> SpecError:

@@ -288,6 +288,27 @@ def _name_issue(kind: Kind, ref: SceneRef, value: str, where: str, task: Any,
     return None
 
 
+def validated_params(model: type[BaseModel], raw: Mapping[str, Any],
+                     base: tuple[str | int, ...], where: str, *, locate_value: Any,
+                     locate_key: Any) -> tuple[BaseModel | None, list[Issue]]:
+    """One skill's ``params:`` block validated against its model: the params, or every
+    problem as the loader reports it (did-you-mean, valid keys), named from ``where``
+    (``skills.pick.params``), with key paths from ``base`` (where the block is), located by
+    the two locators (paths inside the block)."""
+    try:
+        return model.model_validate(dict(raw)), []
+    except ValidationError as exc:
+        found = issues_from_validation(exc, model, dict(raw), locate_value=locate_value,
+                                       locate_key=locate_key, root_name=where)
+    out = []
+    for issue in found:
+        message = issue.message
+        if issue.key_path and message.startswith(dotted(issue.key_path)):
+            message = f"{where}.{message}"  # pydantic's paths start inside params
+        out.append(Issue(issue.code, message, issue.location, (*base, *issue.key_path)))
+    return None, out
+
+
 def skill_param_issues(loaded: LoadedTask, geometry: TaskGeometry, skill: str,
                        model: type[BaseModel], raw: Mapping[str, Any]) -> list[Issue]:
     """Every problem of one skill's ``params:`` block, located in the library.
@@ -305,19 +326,11 @@ def skill_param_issues(loaded: LoadedTask, geometry: TaskGeometry, skill: str,
             return loaded.library_map.locate_key(full[1:])
         return loaded.source_map.locate_key(full)
 
-    try:
-        params = model.model_validate(dict(raw))
-    except ValidationError as exc:
-        found = issues_from_validation(exc, model, dict(raw),
+    params, invalid = validated_params(model, raw, base, where,
                                        locate_value=lambda p: loaded.locate((*base, *p)),
-                                       locate_key=locate_key, root_name=where)
-        out = []
-        for issue in found:
-            message, inner = issue.message, dotted(issue.key_path)
-            if issue.key_path and message.startswith(inner):
-                message = f"{where}.{message}"  # pydantic's paths start inside params
-            out.append(Issue(issue.code, message, issue.location, (*base, *issue.key_path)))
-        return out
+                                       locate_key=locate_key)
+    if params is None:
+        return invalid
     task = loaded.task
     issues: list[Issue] = []
     for name, ref in scene_refs(model).items():
