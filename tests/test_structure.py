@@ -24,7 +24,8 @@ PACKAGE = REPO / "mosaic_spec"
 # `results` (the planner boundary's values) sits below skills and planners; `sdk` (the
 # face for skill authors) below the built-in skills and the learning pipelines, which
 # share a layer: the push skill loads its controllers from `learning`, whose pipeline
-# drives the skill's executor.
+# drives the skill's executor. `_api` (the Python API that the package's top exports) joins
+# the runtime, the bench and the viewers, and the command line is a shell over it.
 LAYERS = [
     {"_lazy", "errors", "reasons", "geometry", "state", "trajectory", "verification",
      "registry", "profiling"},
@@ -38,6 +39,7 @@ LAYERS = [
     {"planners"},
     {"validation", "runtime", "scaffold"},
     {"bench", "viz"},
+    {"_api"},
     {"cli"},
 ]
 MAX_MODULE_LINES = 450

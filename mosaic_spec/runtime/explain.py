@@ -17,7 +17,7 @@ from mosaic_spec.errors import PlanFileError
 from mosaic_spec.planners.trace import Spend, TracedCall, spending
 from mosaic_spec.runtime.plan_file import PlanFile, load_plan
 
-__all__ = ["Explanation", "explain_plan", "render_explanation"]
+__all__ = ["Explanation", "explain_plan", "explain_record", "render_explanation"]
 
 
 @dataclass
@@ -49,6 +49,9 @@ class Explanation:
                                               "calls": [c.index for c in calls]}
                           for kind, calls in self.by_kind.items()}}
 
+    def __str__(self) -> str:
+        return "\n".join(render_explanation(self))
+
 
 def explain_plan(path: Path) -> Explanation:
     """Sort the calls of a plan file's trace by what they were spent on.
@@ -57,10 +60,18 @@ def explain_plan(path: Path) -> Explanation:
         PlanFileError: If the file cannot be read, or holds no trace although the solve
             made calls (a file written before traces existed).
     """
-    plan = load_plan(path)
+    return explain_record(load_plan(path), str(path))
+
+
+def explain_record(plan: PlanFile, source: str = "the plan") -> Explanation:
+    """:func:`explain_plan` of a plan record in memory; ``source`` names it in errors.
+
+    Raises:
+        PlanFileError: If the record holds no trace although the solve made calls.
+    """
     evaluations = int(plan.stats.get("evaluations", len(plan.trace)))
     if not plan.trace and evaluations:
-        raise PlanFileError(f"{path}: the plan has no call trace ({evaluations} calls were "
+        raise PlanFileError(f"{source}: the plan has no call trace ({evaluations} calls were "
                             "made); solve the task again to record one")
     return Explanation(plan, spending(plan.trace), evaluations)
 

@@ -26,7 +26,7 @@ if TYPE_CHECKING:
     from mosaic_spec.sdk import Skill, SkillContext
 
 __all__ = ["CompiledTask", "TaskRef", "build_skills", "check_skill_class", "check_task",
-           "open_task"]
+           "forget_compiled_tasks", "open_task"]
 
 
 @dataclass(frozen=True)
@@ -192,3 +192,12 @@ def open_task(ref: TaskRef) -> CompiledTask:
     skills = build_skills(loaded, context)
     goal = compile_condition(loaded.task.goal, scene.geometry)
     return CompiledTask(ref, loaded, scene, context, skills, goal, scene.start_state())
+
+
+def forget_compiled_tasks() -> None:
+    """Drop every task this process compiled and checked, so that the next use reads its
+    files again: a notebook edits a task file between two solves, and :func:`open_task`
+    would otherwise hand back the scene compiled from the old text."""
+    open_task.cache_clear()
+    _task_issues.cache_clear()
+    _compiled_scene.cache_clear()

@@ -1,4 +1,5 @@
-"""Standalone Meshcat HTML pages: the start scene, or an animation of world states."""
+"""Meshcat: the start scene, or an animation of world states, in a live Meshcat (pydrake's
+``StartMeshcat()``) or as a standalone HTML page."""
 
 from __future__ import annotations
 
@@ -12,7 +13,8 @@ from mosaic_spec.scene.compiler import CompiledScene, compile_scene
 from mosaic_spec.spec.loader import LoadedTask
 from mosaic_spec.state import WorldState
 
-__all__ = ["animate_states_html", "frame_the_task", "render_start_html"]
+__all__ = ["animate_states", "animate_states_html", "frame_the_task", "render_start_html",
+           "show_start"]
 
 _log = logging.getLogger(__name__)
 
@@ -51,14 +53,44 @@ def frame_the_task(meshcat: Meshcat, scene: CompiledScene) -> None:
     meshcat.SetCameraPose(target + distance * direction, target)
 
 
-def render_start_html(loaded: LoadedTask) -> str:
-    """A self-contained HTML page showing the task's start scene."""
-    meshcat = _meshcat()
+def show_start(meshcat: Meshcat, loaded: LoadedTask) -> None:
+    """Draw the task's start scene in ``meshcat``, the camera framing the task."""
     scene = compile_scene(loaded, meshcat=meshcat)
     frame_the_task(meshcat, scene)
     context = scene.create_context()
     scene.diagram.ForcedPublish(context)
+
+
+def render_start_html(loaded: LoadedTask) -> str:
+    """A self-contained HTML page showing the task's start scene."""
+    meshcat = _meshcat()
+    show_start(meshcat, loaded)
     return str(meshcat.StaticHtml())
+
+
+def animate_states(meshcat: Meshcat, loaded: LoadedTask, times: Sequence[float] | np.ndarray,
+                   states: Sequence[WorldState], frame_rate: float = 32.0) -> None:
+    """Animate a sequence of world states in ``meshcat`` (its play controls replay it).
+
+    Args:
+        meshcat: A live Meshcat (pydrake's ``StartMeshcat()``, or one made for a page).
+        loaded: The task the states belong to.
+        times: Time of each state, seconds, increasing.
+        states: The states to show.
+        frame_rate: Frames per second of the recording.
+    """
+    scene = compile_scene(loaded, meshcat=meshcat)
+    frame_the_task(meshcat, scene)
+    context = scene.create_context()
+    visualizer = scene.visualizer
+    assert visualizer is not None
+    visualizer.StartRecording(set_transforms_while_recording=False)
+    for t, state in zip(times, states, strict=True):
+        context.SetTime(float(t))
+        scene.write_state(context, state)
+        scene.diagram.ForcedPublish(context)
+    visualizer.StopRecording()
+    visualizer.PublishRecording()
 
 
 def animate_states_html(loaded: LoadedTask, times: Sequence[float] | np.ndarray,
@@ -72,16 +104,5 @@ def animate_states_html(loaded: LoadedTask, times: Sequence[float] | np.ndarray,
         frame_rate: Frames per second of the recording.
     """
     meshcat = _meshcat()
-    scene = compile_scene(loaded, meshcat=meshcat)
-    frame_the_task(meshcat, scene)
-    context = scene.create_context()
-    visualizer = scene.visualizer
-    assert visualizer is not None
-    visualizer.StartRecording(set_transforms_while_recording=False)
-    for t, state in zip(times, states, strict=True):
-        context.SetTime(float(t))
-        scene.write_state(context, state)
-        scene.diagram.ForcedPublish(context)
-    visualizer.StopRecording()
-    visualizer.PublishRecording()
+    animate_states(meshcat, loaded, times, states, frame_rate)
     return str(meshcat.StaticHtml())
