@@ -141,6 +141,15 @@ def validate_skill_params(loaded: LoadedTask, geometry: TaskGeometry) -> list[Is
     return validate_library_params(loaded, geometry)
 
 
+def validate_goal_service(loaded: LoadedTask, geometry: TaskGeometry) -> list[Issue]:
+    """Every part of the goal that must change has a skill left in the library that may
+    act on its object (the skills with nothing to do in the task are left out, not
+    errors: ``spec/skill_use.py``)."""
+    from mosaic_spec.spec.skill_use import goal_service_issues, library_use
+
+    return goal_service_issues(loaded, geometry, library_use(loaded, geometry))
+
+
 def validate_planner(loaded: LoadedTask) -> list[Issue]:
     """The planner algorithm is registered and its options are valid."""
     from mosaic_spec.registry import PLANNERS
@@ -196,6 +205,7 @@ def compiled_task_issues(scene: CompiledScene, *,
         timings: Filled with the seconds the start checks took (``checks``).
     """
     from mosaic_spec.scene.checks import (
+        check_goal_reach,
         check_home_configuration,
         check_objects_at_rest,
         check_start_penetration,
@@ -206,7 +216,7 @@ def compiled_task_issues(scene: CompiledScene, *,
     spec_issues = _spec_issues(loaded, scene.geometry, load_checkpoints=True)
     t0 = time.perf_counter()
     start = scene.start_state()
-    issues = check_home_configuration(scene)
+    issues = check_home_configuration(scene) + check_goal_reach(scene, start)
     penetration = check_start_penetration(scene, start)
     issues += penetration
     if not penetration:
@@ -256,6 +266,7 @@ def _spec_issues(loaded: LoadedTask, geometry: TaskGeometry, *, load_checkpoints
         if any(i.code not in unknowable for i in exc.issues):
             return _located(loaded, exc.issues)
     issues = validate_skills(loaded) + validate_skill_params(loaded, geometry)
+    issues += validate_goal_service(loaded, geometry)
     issues += validate_planner(loaded)
     issues += validate_plugins_and_checkpoints(loaded, load=load_checkpoints)
     if load_checkpoints:  # the full check imports what a solve imports

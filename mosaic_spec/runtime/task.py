@@ -8,6 +8,7 @@ is what planners see as their :class:`~mosaic_spec.planners.base.Problem`.
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 from functools import lru_cache
 from pathlib import Path
@@ -18,12 +19,15 @@ from mosaic_spec.sdk._base import check_skill_class
 from mosaic_spec.spec.compile_conditions import CompiledCondition, compile_condition
 from mosaic_spec.spec.loader import LoadedTask, load_task
 from mosaic_spec.spec.skill_refs import skill_key_path
+from mosaic_spec.spec.skill_use import skill_use
 from mosaic_spec.state import WorldState
 
 if TYPE_CHECKING:
     from mosaic_spec.results import Role
     from mosaic_spec.scene.compiler import CompiledScene
     from mosaic_spec.sdk import Skill, SkillContext
+
+_log = logging.getLogger(__name__)
 
 __all__ = ["CompiledTask", "TaskRef", "build_skills", "check_skill_class", "check_task",
            "forget_compiled_tasks", "open_task"]
@@ -112,6 +116,11 @@ def build_skills(loaded: LoadedTask, context: SkillContext) -> dict[str, Skill]:
                                    f"skill '{name}': {exc.errors()[0]['msg']} (run mosaic "
                                    "validate for every problem and its location)",
                                    loaded.locate(skill_key_path(name, "params"))) from exc
+        use = skill_use(name, params, context.scene.geometry, spec.enabled)
+        if use.left_out is not None:
+            # Nothing to do in this task: never built, never called (mosaic show says why).
+            _log.info("skill '%s' is left out of this task: %s", name, use.left_out)
+            continue
         roles = tuple(r for r in spec.roles if r in declared.roles)
         if not roles:
             raise PluginError(f"skill '{name}' ({spec.type}) supports none of the roles "

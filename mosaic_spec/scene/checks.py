@@ -18,6 +18,7 @@ from mosaic_spec.state import WorldState
 
 __all__ = [
     "SceneChecks",
+    "check_goal_reach",
     "check_home_configuration",
     "check_objects_at_rest",
     "check_start_penetration",
@@ -139,4 +140,51 @@ def check_objects_at_rest(scene: CompiledScene, state: WorldState,
             f"{checks.rest_duration_s:g} s of simulation (at most "
             f"{checks.rest_tolerance_m * 1000:.0f} mm allowed){hint}",
             key_path=_pose_key(scene, name)))
+    return issues
+
+
+# Slack beyond the sampled reach before a goal part is refused: the sampled reach
+# approaches the true one from below, and the jaws' tips reach past the tool centre.
+_REACH_SLACK_M = 0.1
+
+
+def check_goal_reach(scene: CompiledScene, state: WorldState) -> list[Issue]:
+    """Every part of the goal that must change but whose object, or whose region, lies
+    beyond the arm's reach: no skill call could ever serve it, so the task is refused
+    before the first call instead of spending its budget on calls that are not applicable.
+
+    A point is out of reach when its distance from the first arm joint's origin, less the
+    object's footprint radius, exceeds the robot's sampled reach by more than 10 cm.
+    """
+    from mosaic_spec.spec.free_space import plan_radius
+    from mosaic_spec.spec.skill_use import goal_parts, part_holds_at_start
+
+    reach = scene.robot.reach_m
+    if reach <= 0.0:
+        return []
+    root = scene.create_context()
+    scene.write_state(root, state)
+    shoulder = scene.plant.GetJointByName(scene.robot.arm_joints[0],
+                                          scene.parts.robot_instance)
+    p_WS = shoulder.frame_on_child().CalcPoseInWorld(scene.plant_context(root)).translation()
+    geometry = scene.geometry
+    issues = []
+    for part in goal_parts(scene.loaded.task):
+        region = geometry.regions.get(part.region)
+        if region is None or part.object not in geometry.X_WO_start:
+            continue  # the goal's own check names it
+        if part_holds_at_start(geometry, part):
+            continue
+        radius = plan_radius(geometry, part.object)
+        where = {"its region": region.distance(p_WS),
+                 "the object": float(np.linalg.norm(state.position(part.object) - p_WS))}
+        for what, distance in where.items():
+            beyond = distance - radius - reach
+            if beyond > _REACH_SLACK_M:
+                issues.append(Issue(
+                    "goal_out_of_reach",
+                    f"the goal puts '{part.object}' in '{part.region}', but {what} is "
+                    f"{distance:.2f} m from the arm's shoulder, beyond its reach of "
+                    f"{reach:.2f} m; move it within reach, or the robot's base nearer",
+                    key_path=part.key_path))
     return issues

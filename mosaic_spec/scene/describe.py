@@ -7,6 +7,7 @@ import numpy as np
 from mosaic_spec.scene.compiler import CompiledScene
 from mosaic_spec.spec.compile_conditions import compile_condition
 from mosaic_spec.spec.skill_refs import library_fits, library_resolutions
+from mosaic_spec.spec.skill_use import library_use
 
 __all__ = ["describe_scene"]
 
@@ -52,8 +53,15 @@ def describe_scene(scene: CompiledScene) -> str:
     lines.append(f"skills ({library.library}):")
     chosen = library_resolutions(scene.loaded, scene.geometry)
     fits = library_fits(scene.loaded, scene.geometry)
+    uses = library_use(scene.loaded, scene.geometry)
     for name, skill in library.skills.items():
         lines.append(f"  {name:12s} {skill.type:12s} {', '.join(skill.roles)}")
+        use = uses.get(name)
+        if use is not None and use.left_out is not None:
+            lines.append(f"    left out of this task (never called): {use.left_out}")
+            continue
+        if use is not None:
+            lines.append(f"    acts on: {', '.join(use.objects)}")
         lines += [f"    {resolution}" for resolution in chosen.get(name, [])]
         table = fits.get(name, {})
         if table:

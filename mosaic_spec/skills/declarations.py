@@ -205,6 +205,12 @@ class RearrangeParams(SkillParams):
     lowest point this far above the container's rim, metres: the jaws cannot reach past
     its walls."""
 
+    def acts_on(self, geometry: TaskGeometry) -> list[str]:
+        """The objects it may move before its fit test: ``objects``, or every object of
+        the scene, less those it ``exclude``s."""
+        names = self.objects or tuple(geometry.task.scene.objects)
+        return [n for n in names if n not in (self.exclude or ())]
+
     def object_fits(self, geometry: TaskGeometry, obj: str) -> str | None:
         """A top grasp takes a movable upright cylinder or box no wider than the jaws."""
         moved = _not_movable(geometry, obj)

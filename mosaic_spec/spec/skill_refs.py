@@ -137,21 +137,25 @@ def scene_refs(model: type[BaseModel]) -> dict[str, SceneRef]:
 
 
 def _goal_object(params: BaseModel, geometry: TaskGeometry) -> tuple[Any, str] | _PerCall | str:
-    """``goal_object``: the one object the goal places (as before goals over several objects
-    existed, whatever its fit); of several, those the skill fits (one: that one; more:
-    each call chooses); or why there is none."""
+    """``goal_object``: of the objects the goal places, those the skill fits (one: that one;
+    more: each call chooses); or why there is none (the skill is then left out of the
+    task, :mod:`mosaic_spec.spec.skill_use`)."""
+    from mosaic_spec.spec.skill_use import unfit_reason
+
     placed = placed_objects(geometry.task)
-    if len(placed) == 1:
-        return placed[0], "the object the goal puts in a region"
     if not placed:
         return "the goal puts no object in a region"
-    why = {name: object_fit(params, geometry, name) for name in placed}
+    why = {name: unfit_reason(params, geometry, name) for name in placed}
     fitting = [name for name in placed if why[name] is None]
     if len(fitting) == 1:
+        if len(placed) == 1:
+            return placed[0], "the object the goal puts in a region"
         return fitting[0], ("the only object the goal puts in a region that the skill fits "
                             f"(of {', '.join(placed)})")
     if fitting:
         return _PerCall(tuple(fitting))
+    if len(placed) == 1:
+        return f"the goal puts only '{placed[0]}' in a region, and {why[placed[0]]}"
     return (f"the goal puts several objects in regions ({', '.join(placed)}) and the skill "
             f"fits none: {'; '.join(str(w) for w in why.values())}")
 
@@ -310,13 +314,18 @@ def validated_params(model: type[BaseModel], raw: Mapping[str, Any],
 
 
 def skill_param_issues(loaded: LoadedTask, geometry: TaskGeometry, skill: str,
-                       model: type[BaseModel], raw: Mapping[str, Any]) -> list[Issue]:
+                       model: type[BaseModel], raw: Mapping[str, Any], *,
+                       enabled: bool = True) -> list[Issue]:
     """Every problem of one skill's ``params:`` block, located in the library.
 
     Unknown keys and wrong values are reported as the loader reports them (did-you-mean,
     valid keys); names of scene things are checked against the scene, and names left out
-    must be resolvable.
+    must be resolvable, unless the skill has nothing to do in this task (it fits none of
+    its objects, or it is disabled): then it is left out of the task, not an error, since a
+    shared library serves tasks it was not written for (:mod:`mosaic_spec.spec.skill_use`).
     """
+    from mosaic_spec.spec.skill_use import skill_use
+
     base: tuple[str | int, ...] = skill_key_path(skill, "params")
     where = f"skills.{skill}.params"
 
@@ -342,7 +351,7 @@ def skill_param_issues(loaded: LoadedTask, geometry: TaskGeometry, skill: str,
             problem = _name_issue(ref.kind, ref, item, text, task, geometry)
             if problem is not None:
                 issues.append(Issue(problem[0], problem[1], loaded.locate(key), key))
-    if not issues:
+    if not issues and skill_use(skill, params, geometry, enabled).left_out is None:
         _, chosen, problems, _ = _resolved_values(params, geometry)
         for name, why in problems:
             issues.append(Issue("unresolved_param",
@@ -381,7 +390,8 @@ def validate_library_params(loaded: LoadedTask, geometry: TaskGeometry) -> list[
             model: Any = SKILLS.declaration(spec.type).params
         except MosaicError:
             continue  # reported as unknown_skill_type
-        issues += skill_param_issues(loaded, geometry, name, model, spec.params)
+        issues += skill_param_issues(loaded, geometry, name, model, spec.params,
+                                     enabled=spec.enabled)
     return issues
 
 

@@ -132,9 +132,11 @@ def test_push_refuses_what_no_push_reaches_and_names_what_is_in_the_way(desk):
     assert refused is not None and "'jar'" in refused[1], refused
 
 
-def test_rearrange_generator_is_off_without_anything_to_move(tmp_path):
+def test_rearrange_is_left_out_without_anything_it_may_move(tmp_path):
+    # The dish is too wide for its jaws and the block is movable: false: it has nothing to
+    # do in this task, so it is never built (and never called).
     _, skills = _skills(tmp_path, jar=False)
-    assert skills["rearrange"].roles == ("connector",)
+    assert "rearrange" not in skills and "pick" in skills
 
 
 def test_a_rollout_that_moves_an_immovable_object_is_disturbed(tmp_path):

@@ -24,6 +24,7 @@ from mosaic_spec.spec.skill_refs import (
     resolve_params,
     skill_param_issues,
 )
+from mosaic_spec.spec.skill_use import skill_use
 from mosaic_spec.spec.task_geometry import TaskGeometry
 from mosaic_spec.state import WorldState
 
@@ -135,14 +136,15 @@ def test_an_open_object_cannot_be_resolved_to_one_skill(task) -> None:
         resolve_params(TransportParams(), geometry, "carry")
 
 
-def test_no_placed_object_fits_is_a_located_issue(tmp_path: Path) -> None:
+def test_a_skill_that_fits_no_placed_object_is_left_out_not_refused(tmp_path: Path) -> None:
     text = SCENE.replace("object: dish, region: tub", "object: jar_b, region: tub")
     path = tmp_path / "task.yaml"
     path.write_text(textwrap.dedent(text))
     (tmp_path / ".mosaic-root").touch()
     other = load_task(path)
     geometry = TaskGeometry.from_task(other.task)
-    issues = skill_param_issues(other, geometry, "pick", EdgePickParams, {})
-    assert {i.code for i in issues} == {"unresolved_param"}
-    assert issues[0].key_path[-1] == "object"
-    assert "fits none" in issues[0].message and "jar_a" in issues[0].message
+    # The rim pinch has nothing to do among jars: left out of the task, not an error.
+    assert skill_param_issues(other, geometry, "pick", EdgePickParams, {}) == []
+    use = skill_use("pick", EdgePickParams(), geometry)
+    assert use.objects == ()
+    assert use.left_out is not None and "fits none" in use.left_out and "jar_a" in use.left_out

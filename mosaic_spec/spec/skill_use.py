@@ -1,0 +1,186 @@
+"""What each skill of a library does for one task, and whether the task's goal is served.
+
+A shared library is written for many tasks, so a task will often leave some of its
+skills with nothing to do: a push trained on plates has no work in a task of cans, a
+rim pinch none in a task of boxes. Such a skill is *left out* of that task (never
+built, never called; ``mosaic show`` says why), and the task is refused only when a
+part of its goal has no skill left that could act on its object
+(:func:`goal_service_issues`). Nothing here imports Drake.
+
+A skill's objects, for one task:
+
+* a skill whose ``object`` the library names acts on that object;
+* a skill whose ``object`` is left out acts on the objects the goal puts in regions
+  that it fits (its ``object_fits`` and the shape its ``SceneRef`` asks for);
+* any other skill acts on every object of the scene it fits, narrowed by its own
+  ``SkillParams.acts_on`` (rearrange: not the objects it excludes).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+from typing import Any
+
+from pydantic import BaseModel, ValidationError
+
+from mosaic_spec.errors import Issue, MosaicError
+from mosaic_spec.spec import conditions as c
+from mosaic_spec.spec.goal_objects import object_fit, placed_objects
+from mosaic_spec.spec.loader import LoadedTask
+from mosaic_spec.spec.task_geometry import TaskGeometry
+
+__all__ = ["GoalPart", "SkillUse", "goal_parts", "goal_service_issues", "library_use",
+           "part_holds_at_start", "skill_use", "unfit_reason"]
+
+
+@dataclass(frozen=True)
+class SkillUse:
+    """What one skill of the library does for a task.
+
+    Attributes:
+        skill: The skill's name in the library.
+        objects: The objects it may act on in this task, in scene order.
+        left_out: Why it has nothing to do in this task (then it is never built nor
+            called), or None.
+    """
+
+    skill: str
+    objects: tuple[str, ...]
+    left_out: str | None = None
+
+
+@dataclass(frozen=True)
+class GoalPart:
+    """One ``object_in_region`` of the goal that is not negated, with where it is written.
+
+    Attributes:
+        object: The object the part places.
+        region: The region it must be in.
+        key_path: Where the part is written in the task (``goal.all.2``).
+    """
+
+    object: str
+    region: str
+    key_path: tuple[str | int, ...]
+
+
+def unfit_reason(params: BaseModel, geometry: TaskGeometry, obj: str) -> str | None:
+    """Why a skill cannot act on ``obj``: its fit test, or the shape or ``movable`` its
+    object field asks for; None when it can."""
+    from mosaic_spec.spec.skill_refs import scene_refs
+
+    spec = geometry.task.scene.objects[obj]
+    for ref in scene_refs(type(params)).values():
+        if ref.kind != "object" or ref.resolve != "goal_object":
+            continue
+        if ref.shape is not None and spec.shape_kind != ref.shape:
+            return f"'{obj}' is a {spec.shape_kind}; this skill needs a {ref.shape}"
+        if ref.movable and not spec.movable:
+            return f"'{obj}' is movable: false"
+    return object_fit(params, geometry, obj)
+
+
+def _object_field(params: BaseModel) -> str | None:
+    """The params field that names the one object a call acts on, if the model has one."""
+    from mosaic_spec.spec.skill_refs import scene_refs
+
+    return next((name for name, ref in scene_refs(type(params)).items()
+                 if ref.kind == "object" and ref.resolve == "goal_object"), None)
+
+
+def skill_use(name: str, params: BaseModel, geometry: TaskGeometry,
+              enabled: bool = True) -> SkillUse:
+    """What a skill with validated params does for the task of ``geometry``."""
+    if not enabled:
+        return SkillUse(name, (), "enabled: false")
+    scene_objects = list(geometry.task.scene.objects)
+    field = _object_field(params)
+    if field is not None and getattr(params, field) is not None:
+        return SkillUse(name, (getattr(params, field),))  # named: validate checks it
+    if field is not None:
+        placed = placed_objects(geometry.task)
+        if not placed:
+            return SkillUse(name, (), "the goal puts no object in a region, and the "
+                                      f"library names no {field} for it")
+        why = {obj: unfit_reason(params, geometry, obj) for obj in placed}
+        fitting = tuple(obj for obj in placed if why[obj] is None)
+        if not fitting:
+            return SkillUse(name, (), "it fits none of the objects the goal puts in "
+                                      f"regions: {'; '.join(str(w) for w in why.values())}")
+        return SkillUse(name, fitting)
+    narrowed = getattr(params, "acts_on", None)
+    candidates = narrowed(geometry) if narrowed is not None else scene_objects
+    why = {obj: unfit_reason(params, geometry, obj) for obj in candidates}
+    fitting = tuple(obj for obj in scene_objects if obj in why and why[obj] is None)
+    if not fitting:
+        reasons = "; ".join(str(w) for w in why.values()) or "it may act on none"
+        return SkillUse(name, (), f"it fits no object of the scene: {reasons}")
+    return SkillUse(name, fitting)
+
+
+def library_use(loaded: LoadedTask, geometry: TaskGeometry) -> dict[str, SkillUse]:
+    """:func:`skill_use` of every skill of a task's library whose type is registered and
+    whose params validate (the others are reported by ``mosaic validate``)."""
+    from mosaic_spec.registry import SKILLS
+
+    out: dict[str, SkillUse] = {}
+    for name, spec in loaded.task.library().skills.items():
+        try:
+            model: Any = SKILLS.declaration(spec.type).params
+            params = model.model_validate(spec.params)
+        except (MosaicError, ValidationError):
+            continue
+        out[name] = skill_use(name, params, geometry, enabled=spec.enabled)
+    return out
+
+
+def _leaves(cond: c.Condition, path: tuple[str | int, ...], negated: bool = False
+            ) -> Iterator[tuple[Any, tuple[str | int, ...], bool]]:
+    """Every leaf of a condition with its key path and whether it is under an odd number
+    of ``not``; the branches of an ``any`` are left out (no one of them is required)."""
+    if isinstance(cond, c.All):
+        for i, sub in enumerate(cond.all):
+            yield from _leaves(sub, (*path, "all", i), negated)
+    elif isinstance(cond, c.Not):
+        yield from _leaves(cond.not_, (*path, "not"), not negated)
+    elif not isinstance(cond, c.Any_):
+        yield cond, path, negated
+
+
+def goal_parts(task: Any) -> list[GoalPart]:
+    """The goal's required ``object_in_region`` parts (not negated, not in an ``any``)."""
+    return [GoalPart(leaf.object_in_region.object, leaf.object_in_region.region, path)
+            for leaf, path, negated in _leaves(task.goal, ("goal",))
+            if not negated and isinstance(leaf, c.ObjectInRegion)]
+
+
+def part_holds_at_start(geometry: TaskGeometry, part: GoalPart) -> bool:
+    """Whether a part holds before anything moves (nothing need act on its object)."""
+    X = geometry.X_WO_start.get(part.object)
+    region = geometry.regions.get(part.region)
+    return X is not None and region is not None and region.contains(X[:3])
+
+
+def goal_service_issues(loaded: LoadedTask, geometry: TaskGeometry,
+                        uses: dict[str, SkillUse]) -> list[Issue]:
+    """A part of the goal that does not hold at the start and that no skill left in the
+    library may act on, each at its line in the task, with why each skill does not."""
+    issues = []
+    objects = geometry.task.scene.objects
+    for part in goal_parts(loaded.task):
+        if part.object not in objects or part.region not in geometry.regions:
+            continue  # the goal's own check names it
+        if part_holds_at_start(geometry, part):
+            continue
+        if any(part.object in use.objects for use in uses.values()):
+            continue
+        why = [f"{use.skill}: {use.left_out or 'acts on ' + ', '.join(use.objects)}"
+               for use in uses.values()]
+        issues.append(Issue(
+            "goal_part_unserved",
+            f"the goal puts '{part.object}' in '{part.region}', but no skill of the library "
+            f"can act on '{part.object}' ({'; '.join(why) or 'the library has no skill'}); "
+            "add a skill that fits it, or name it in a skill's params",
+            loaded.locate(part.key_path), part.key_path))
+    return issues

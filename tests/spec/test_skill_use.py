@@ -1,0 +1,142 @@
+"""A library serves the part of a task it can: skills with nothing to do are left out, and
+a task is refused only for a part of its goal that no skill left could serve (a scene of
+its own: a shelf board, a crate marked on it, a mug, a sugar cube and a coaster)."""
+
+from __future__ import annotations
+
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from mosaic_spec.spec.loader import load_task
+from mosaic_spec.spec.skill_use import goal_parts, goal_service_issues, library_use
+from mosaic_spec.spec.task_geometry import TaskGeometry
+from mosaic_spec.validation import validate_file
+
+SCENE = """\
+mosaic: 1
+name: shelf
+scene:
+  robot:
+    model: ur10e_gripper
+    base: {xyz: [0.0, 0.0, 0.6], rpy_deg: [0, 0, 180]}
+  fixtures:
+    stand: {box: [0.2, 0.2, 0.6], pose: {xyz: [0.0, 0.0, 0.3]}}
+    board: {box: [0.5, 1.1, 0.04], pose: {xyz: [0.65, 0.0, 0.58]}}
+  objects:
+    mug: {cylinder: {radius: 0.035, length: 0.09}, mass: 0.25, pose: {xyz: [0.6, 0.3, 0.646]}}
+    cube: {box: [0.04, 0.04, 0.04], mass: 0.05, pose: {xyz: [0.55, -0.2, 0.621]}}
+    coaster: {cylinder: {radius: 0.09, length: 0.01}, mass: 0.1, pose: {xyz: [0.75, 0.0, 0.606]}}
+  regions:
+    crate: {center: [0.8, -0.35, 0.65], size: [0.18, 0.2, 0.1]}
+GOAL
+skills:
+  library: mine
+  skills:
+SKILLS
+planner: {algorithm: mosaic, time_limit_s: 30, seed: 0}
+"""
+
+ALL_SKILLS = """\
+    slide: {type: push, roles: [generator, connector], params: {policy: scripted}}
+    pinch: {type: edge_pick, roles: [generator]}
+    carry: {type: transport, roles: [connector]}
+    lift: {type: rearrange, roles: [generator, connector]}
+"""
+
+CUBE_GOAL = "goal: {object_in_region: {object: cube, region: crate}}"
+
+
+def _task(tmp_path: Path, goal: str = CUBE_GOAL, skills: str = ALL_SKILLS) -> Path:
+    path = tmp_path / "shelf.yaml"
+    path.write_text(SCENE.replace("GOAL", goal).replace("SKILLS", textwrap.indent(
+        textwrap.dedent(skills), "    ")))
+    (tmp_path / ".mosaic-root").touch()
+    return path
+
+
+def _line_of(path: Path, text: str) -> int:
+    return next(n for n, line in enumerate(path.read_text().splitlines(), 1) if text in line)
+
+
+def _uses(path: Path):
+    loaded = load_task(path)
+    geometry = TaskGeometry.from_task(loaded.task)
+    return loaded, geometry, library_use(loaded, geometry)
+
+
+def test_skills_that_fit_no_goal_object_are_left_out_with_the_reason(tmp_path: Path) -> None:
+    _, _, uses = _uses(_task(tmp_path))
+    assert uses["slide"].left_out is not None and "'cube' is a box" in uses["slide"].left_out
+    assert uses["pinch"].left_out is not None
+    assert uses["carry"].objects == ("cube",) and uses["carry"].left_out is None
+    # The top grasp may move anything it fits, the cube and the mug, but not the coaster.
+    assert uses["lift"].objects == ("mug", "cube")
+
+
+def test_a_task_a_library_serves_in_part_validates_without_scene(tmp_path: Path) -> None:
+    report = validate_file(_task(tmp_path), scene_checks=False)
+    assert report.ok, [str(i) for i in report.issues]
+
+
+def test_a_goal_part_no_skill_can_serve_is_refused_at_its_line(tmp_path: Path) -> None:
+    only_plates = """\
+        slide: {type: push, roles: [generator, connector], params: {policy: scripted}}
+        pinch: {type: edge_pick, roles: [generator]}
+    """
+    goal = ("goal:\n  all:\n    - object_in_region: {object: mug, region: crate}\n"
+            "    - object_in_region: {object: coaster, region: crate}")
+    path = _task(tmp_path, goal, only_plates)
+    report = validate_file(path, scene_checks=False)
+    issues = [i for i in report.issues if i.code == "goal_part_unserved"]
+    assert len(issues) == 1, [str(i) for i in report.issues]
+    issue = issues[0]
+    assert "'mug' in 'crate'" in issue.message and "slide:" in issue.message
+    assert issue.location is not None and issue.location.line == _line_of(path, "object: mug")
+    assert issue.key_path == ("goal", "all", 0)
+
+
+def test_disabled_skills_are_left_out_everywhere(tmp_path: Path) -> None:
+    skills = ALL_SKILLS.replace("lift: {type: rearrange,", "lift: {type: rearrange, "
+                                "enabled: false,")
+    skills = skills.replace("carry: {type: transport,", "carry: {type: transport, "
+                            "enabled: false,")
+    loaded, geometry, uses = _uses(_task(tmp_path, skills=skills))
+    assert uses["lift"].left_out == "enabled: false"
+    issues = goal_service_issues(loaded, geometry, uses)
+    assert [i.code for i in issues] == ["goal_part_unserved"]
+    assert "lift: enabled: false" in issues[0].message
+
+
+def test_a_part_that_holds_at_the_start_needs_no_skill(tmp_path: Path) -> None:
+    goal = ("goal:\n  all:\n    - object_in_region: {object: cube, region: crate}\n"
+            "    - object_in_region: {object: coaster, region: board_top}")
+    text = _task(tmp_path, goal).read_text().replace(
+        "  regions:\n", "  regions:\n    board_top: {on: board}\n")
+    path = tmp_path / "shelf.yaml"
+    path.write_text(text)
+    loaded, geometry, uses = _uses(path)
+    assert [p.object for p in goal_parts(loaded.task)] == ["cube", "coaster"]
+    assert goal_service_issues(loaded, geometry, uses) == []
+
+
+@pytest.mark.slow
+def test_a_region_beyond_the_arms_reach_is_refused_before_any_call(tmp_path: Path) -> None:
+    path = _task(tmp_path)
+    path.write_text(path.read_text().replace("center: [0.8, -0.35, 0.65]",
+                                             "center: [2.9, -0.35, 0.65]"))
+    report = validate_file(path)
+    reach = [i for i in report.issues if i.code == "goal_out_of_reach"]
+    assert len(reach) == 1, [str(i) for i in report.issues]
+    assert "'cube' in 'crate'" in reach[0].message and "beyond its reach" in reach[0].message
+    assert reach[0].location is not None and reach[0].location.line == _line_of(path, "goal:")
+
+
+@pytest.mark.slow
+def test_the_solve_builds_only_the_skills_the_task_uses(tmp_path: Path) -> None:
+    from mosaic_spec.runtime.task import TaskRef, check_task, open_task
+
+    ref = TaskRef.of(_task(tmp_path))
+    check_task(ref)  # validate's full checks accept it
+    assert sorted(open_task(ref).skills) == ["carry", "lift"]
