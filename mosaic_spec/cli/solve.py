@@ -3,7 +3,6 @@ replays, and where their skill calls went."""
 
 from __future__ import annotations
 
-import signal
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -68,22 +67,16 @@ def solve(
     """Plan a task with MOSAIC (or another planner) and write the verified plan."""
     from rich.live import Live
 
-    from mosaic_spec.runtime.plan_file import plan_file_from
-    from mosaic_spec.runtime.solve import SolveSettings
-    from mosaic_spec.runtime.solve import solve as run_solve
-    from mosaic_spec.runtime.task import TaskRef
+    from mosaic_spec._api import load_task
+    from mosaic_spec._api import solve as run_solve
 
     loaded = load(task, set_, allow_outside)
     values = variables(set_)
-    ref = TaskRef.of(task, values, allow_outside)
     limit = time_limit or loaded.task.planner.time_limit_s
     out = out or Path("out") / f"{loaded.task.name}.plan.json"
     if executor not in ("local", "ray"):
         say(f"--executor: '{executor}' is not an executor; valid: local, ray", error=True)
         raise typer.Exit(2)
-    settings = SolveSettings(planner=planner, seed=seed, time_limit_s=time_limit,
-                             workers=workers, executor="ray" if executor == "ray" else "local",
-                             address=address)
     # A live display redraws in place only on a terminal. Elsewhere (a CI log, `make solve`
     # piped to a file) Rich printed its last frame with no line end, and the summary ran on
     # from it; there the last frame is printed once, as lines of its own, when the solve ends.
@@ -91,71 +84,50 @@ def solve(
                                                           transient=False)
     last: list[Any] = []
 
-    # Ctrl-C only sets the solve's stop token, which the planner's clock sees between skill
-    # calls: raised inside a Drake simulation, an interrupt came back as a RuntimeError,
-    # which the rollout reports as a diverged simulation, and the solve went on. A second
-    # Ctrl-C stops at once.
-    from mosaic_spec.planners.base import StopToken
-
-    stop = StopToken()
-
-    def on_interrupt(signum: int, frame: Any) -> None:
-        if stop.stopped:
-            raise KeyboardInterrupt
-        stop.stop()
-
     def show(snapshot: Any) -> None:
         if live is not None:
             live.update(_progress_table(snapshot, limit))
         elif not quiet:
             last[:] = [snapshot]
 
-    previous = signal.signal(signal.SIGINT, on_interrupt)
+    # Ctrl-C sets the solve's stop token (the API's solve handles it): the planner returns
+    # what it has, marked interrupted, and a second Ctrl-C stops at once.
     try:
         if live is not None:
             live.start()
-        result, used = run_solve(ref, settings, progress=show, stop=stop)
+        plan = run_solve(load_task(task, set=values, allow_outside=allow_outside),
+                         seed=seed, time_limit=time_limit, workers=workers,
+                         executor="ray" if executor == "ray" else "local", address=address,
+                         planner=planner, progress=show)
     except MosaicError as exc:
         raise fail(exc) from None
     finally:
-        signal.signal(signal.SIGINT, previous)
         if live is not None:
             live.stop()
         elif last:
             err.print(_progress_table(last[0], limit))
-    out.parent.mkdir(parents=True, exist_ok=True)
-    described = loaded.robot.description if loaded.robot is not None else None
-    plan = plan_file_from(result, task_path=task, task_name=loaded.task.name,
-                          planner=used["planner"], seed=used["seed"], variables=values,
-                          relative_to=out.parent,
-                          robot=described.name if described else None,
-                          joints=[*described.arm_joints, *described.gripper.joints]
-                          if described else None)
-    out.write_text(plan.model_dump_json(indent=1), encoding="utf-8")
-    stats = result.stats
+    plan.save(out)
+    stats = plan.stats
     for line in stats.failure_summary():
         say(f"  {line}")
-    if result.error is not None:
-        say(f"stopped: {result.message}; the traceback is in {out}", error=True)
-    say(f"{'solved' if result.solved else 'not solved'} ({result.message}) in "
+    if plan.error is not None:
+        say(f"stopped: {plan.message}; the traceback is in {out}", error=True)
+    say(f"{'solved' if plan.solved else 'not solved'} ({plan.message}) in "
         f"{stats.wall_time_s:.1f} s, {stats.evaluations} evaluations; wrote {out}")
-    if result.solved:
-        say("plan: " + " -> ".join(s.skill for s in result.steps) +
-            f"  (cost {result.cost:.1f})")
+    if plan.solved:
+        say("plan: " + " -> ".join(s.skill for s in plan.steps) +
+            f"  (cost {plan.cost:.1f})")
     if graph is not None:
         from mosaic_spec.spec.task_geometry import TaskGeometry
         from mosaic_spec.viz.graph import draw_top_view
 
         draw_top_view(TaskGeometry.from_task(loaded.task), plan.trace, graph,
-                      title=f"{loaded.task.name}, {used['planner']}, seed {used['seed']}")
+                      title=f"{loaded.task.name}, {plan.planner}, seed {plan.seed}")
         say(f"wrote {graph}")
-    if html is not None and result.solved and result.verification is not None:
-        from mosaic_spec.viz.meshcat import animate_states_html
-
-        v = result.verification
-        html.write_text(animate_states_html(loaded, v.times, v.states), encoding="utf-8")
+    if html is not None and plan.solved:
+        html.write_text(plan.to_html(), encoding="utf-8")
         say(f"wrote {html}")
-    raise typer.Exit(0 if result.solved else 1)
+    raise typer.Exit(0 if plan.solved else 1)
 
 
 def verify(plan: Annotated[Path, typer.Argument(help="A plan file from mosaic solve.")]) -> None:
