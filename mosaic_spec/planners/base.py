@@ -130,11 +130,20 @@ class SkillCall:
 
 @dataclass
 class PlanStep:
-    """One skill trajectory of a plan."""
+    """One skill trajectory of a plan.
+
+    Attributes:
+        skill: The skill's name as the planner knows it (``transport[can]``).
+        role: "generator" or "connector".
+        result: The call's result: its trajectory, start and end.
+        target: A connector's target world state; None when it was aimed at the goal (or
+            for a generator). A shortcut re-aims a re-run connector from it.
+    """
 
     skill: str
     role: str
     result: SkillResult
+    target: WorldState | None = None
 
 
 class SolveStopped(Exception):
@@ -278,6 +287,13 @@ class PlanResult:
     trace: list[TracedCall] = field(default_factory=list)
     """Every skill call whose result the planner used, in order (see
     :mod:`~mosaic_spec.planners.trace`)."""
+    shortened: list[dict[str, object]] = field(default_factory=list)
+    """What the shortcut after the search removed or merged
+    (:class:`~mosaic_spec.planners.shortcut.Shortening` as JSON), in order."""
+    steps_found: int | None = None
+    """How many steps the plan had when the search found it, before the shortcut."""
+    shortcut_calls: int = 0
+    """Skill calls the shortcut made (counted in ``stats`` too; not in ``trace``)."""
 
     @property
     def cost(self) -> float:

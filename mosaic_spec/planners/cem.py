@@ -284,7 +284,7 @@ class _Cem:
             r.failed = r.finished = True
             r.follow = None
             return
-        step = PlanStep(call.skill, call.role, result)
+        step = PlanStep(call.skill, call.role, result, call.target)
         if r.follow is not None:
             r.follow = None
             r.steps[-1].append(step)

@@ -25,13 +25,15 @@ from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+
 from mosaic_spec.planners.base import PlanStep
 from mosaic_spec.results import SkillResult
 from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState, state_distance
 
 __all__ = ["GOAL", "START", "GraphEdge", "GraphNode", "SkillGraph", "makes_progress",
-           "same_state"]
+           "moved_objects", "same_state", "with_bystanders_of"]
 
 START = "start"
 GOAL = "goal"
@@ -44,6 +46,36 @@ _SAME_STATE_DISTANCE = 1e-9
 def same_state(a: WorldState, b: WorldState) -> bool:
     """Whether two states are the same world (an identity join needs no trajectory)."""
     return state_distance(a, b) < _SAME_STATE_DISTANCE
+
+
+# An object whose position changes by more than this in a step was moved by it, metres:
+# above the 1-2 mm a resting object creeps in a rollout.
+_MOVED_M = 0.01
+
+
+def moved_objects(start: WorldState, end: WorldState | None) -> tuple[str, ...]:
+    """The objects a trajectory from ``start`` to ``end`` moved (by more than 1 cm), and the
+    one it ends holding; in ``start``'s order."""
+    if end is None:
+        return ()
+    moved = [name for name, X in start.X_WO.items() if name in end.X_WO
+             and float(np.linalg.norm(end.X_WO[name][:3] - X[:3])) > _MOVED_M]
+    if end.grasped is not None and end.grasped not in moved:
+        moved.append(end.grasped)
+    return tuple(moved)
+
+
+def with_bystanders_of(aim: WorldState, acted_on: Sequence[str], world: WorldState
+                       ) -> WorldState:
+    """``aim`` with every object but ``acted_on`` where ``world`` has it.
+
+    An island is a trajectory about the objects its generator moved; the others only stood
+    where the task's start had them. A connection into the island need not put them back:
+    it aims at the island's start for its own objects and leaves the rest where the
+    connection's source has them, and the island, re-run from the state reached, says
+    whether they are in its way (the re-run is exact, as every node is)."""
+    kept = {name: X for name, X in world.X_WO.items() if name not in acted_on}
+    return aim.with_objects(**kept)
 
 
 def makes_progress(goal: CompiledCondition, start: WorldState, end: WorldState) -> bool:
@@ -270,14 +302,34 @@ class SkillGraph:
         steps: list[PlanStep] = []
         links: list[GraphLink] = []
         for edge in chain:
-            if edge.result is not None:
-                steps.append(PlanStep(edge.skill or "", "connector", edge.result))
-                links.append(edge)
             node = self.nodes.get(edge.target)
+            if edge.result is not None:
+                steps.append(PlanStep(edge.skill or "", "connector", edge.result,
+                                      self._aimed_at(edge.source, node)))
+                links.append(edge)
             if node is not None and node.result is not None:
                 steps.append(PlanStep(node.skill or "", "generator", node.result))
                 links.append(node)
         return steps, links
+
+    def aimed_start(self, source: str, island: str) -> WorldState:
+        """What a connection from ``source``'s end into ``island`` aims at: the island's
+        start for the objects its generator moved, the source's world for the rest
+        (:func:`with_bystanders_of`)."""
+        node = self.nodes[island]
+        return with_bystanders_of(node.start, moved_objects(node.start, node.end),
+                                  self.nodes[source].end)
+
+    def _aimed_at(self, source: str, node: GraphNode | None) -> WorldState | None:
+        """The world state a connector from ``source`` into ``node`` aims at (for the
+        shortcut's re-runs): :meth:`aimed_start` of the island the node re-validates; None
+        for the goal or a waypoint of it."""
+        if node is None or node.waypoint:
+            return None
+        island = node.validates if node.validates is not None else node.key
+        if island not in self.nodes or source not in self.nodes:
+            return None
+        return self.aimed_start(source, island)
 
     def to_json(self) -> dict[str, Any]:
         """A JSON summary (nodes and edges), as plan files store it."""

@@ -248,7 +248,7 @@ class _Search:
             return None
         if not result.ok or result.end is None:
             return False
-        episode.steps.append(PlanStep(call.skill, call.role, result))
+        episode.steps.append(PlanStep(call.skill, call.role, result, call.target))
         episode.state = result.end
         if self.problem.goal.holds(result.end):
             return True

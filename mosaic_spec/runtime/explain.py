@@ -38,7 +38,7 @@ class Explanation:
     def untraced(self) -> int:
         """Calls counted but not in the trace (a solve a skill's crash stopped loses the
         result that stopped it)."""
-        return self.evaluations - len(self.plan.trace)
+        return self.evaluations - len(self.plan.trace) - self.plan.shortcut_calls
 
     def to_json(self) -> dict[str, Any]:
         """Counts per kind and the indices of the calls under each, for ``--json``."""
@@ -97,6 +97,13 @@ def _by_skill(calls: list[TracedCall]) -> str:
     return ", ".join(f"{skill} {n}" for skill, n in counts.most_common())
 
 
+def _shortening(change: dict[str, Any]) -> str:
+    steps = ", ".join(f"{i} ({s})" for i, s in zip(change.get("steps", []),
+                                                     change.get("skills", []), strict=False))
+    return (f"{change.get('kind')} of step(s) {steps}: cost {change.get('cost_before')} -> "
+            f"{change.get('cost_after')}")
+
+
 def render_explanation(explanation: Explanation, *, calls: bool = True) -> list[str]:
     """The explanation as lines of text: one count per kind, then each off-path call.
 
@@ -116,8 +123,14 @@ def render_explanation(explanation: Explanation, *, calls: bool = True) -> list[
             seconds = sum(c.wall_s for c in spent)
             lines.append(f"  {kind!s:<{width}} {len(spent):4d}  {seconds:7.1f} s  "
                          f"{_by_skill(spent)}")
+    if plan.shortcut_calls:
+        lines.append(f"  {'shortcut after the search':<{width}} {plan.shortcut_calls:4d}")
     if explanation.untraced:
         lines.append(f"  {'not traced':<{width}} {explanation.untraced:4d}")
+    if plan.steps_found is not None and plan.solved:
+        lines.append(f"plan: {len(plan.steps)} steps, {plan.steps_found} as found by the "
+                     f"search" + ("" if plan.shortened else " (no shortcut verified)"))
+        lines.extend(f"  removed: {_shortening(change)}" for change in plan.shortened)
     if calls:
         for kind, spent in by_kind.items():
             if kind is Spend.ON_PATH or not spent:

@@ -131,6 +131,14 @@ class PlanFile(_Record):
     error: dict[str, Any] | None = None
     """Why the solve was stopped early, if it was: the skill, its params, the exception,
     where it was raised, how often, and the traceback."""
+    steps_found: int | None = None
+    """How many steps the plan had when the search found it, before the shortcut."""
+    shortcut_calls: int = 0
+    """Skill calls the shortcut made: counted in `stats`, not in `trace`."""
+    shortened: list[dict[str, Any]] = []
+    """What the shortcut after the search removed or merged, in order: the kind
+    (truncate, drop, merge), the steps (1-based, in the plan before the change), their
+    skills, and the plan's cost before and after."""
     robot: str | None = None
     """Name of the robot the plan is for (its description's `name`)."""
     joints: list[str] = []
@@ -171,7 +179,10 @@ def plan_file_from(result: PlanResult, *, task_path: Path, task_name: str, plann
                     interrupted=result.interrupted,
                     cost=float(result.cost) if result.solved else None, steps=steps,
                     verification=verification, stats=result.stats.to_json(), graph=graph,
-                    trace=list(result.trace), error=result.error, robot=robot,
+                    trace=list(result.trace), error=result.error,
+                    steps_found=result.steps_found, shortened=list(result.shortened),
+                    shortcut_calls=result.shortcut_calls,
+                    robot=robot,
                     joints=list(joints or []))
 
 

@@ -8,6 +8,7 @@ the planner from the task's options, and hands it the compiled task as its
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
@@ -50,6 +51,10 @@ class SolveSettings:
     workers), or Ray actors, each holding the compiled task."""
     address: str | None = None
     """With ``executor="ray"``: the cluster to join; a local Ray is started without it."""
+    shortcut: bool = True
+    """After a plan verifies, drop and merge its needless steps while the time limit lasts,
+    keeping each change that still verifies end to end (:mod:`mosaic_spec.planners.shortcut`);
+    the same for every planner."""
 
 
 def make_executor(ref: TaskRef, workers: int, kind: Literal["local", "ray"] = "local",
@@ -129,15 +134,44 @@ def solve(ref: TaskRef, settings: SolveSettings = SolveSettings(),
                                          settings.address)
     try:
         evaluator = TaskEvaluator(ref, executor)
+        t_start = time.perf_counter()
         try:
             result = planner.solve(GuardedProblem.of(task), evaluator, budget,
                                    np.random.default_rng(seed), progress)
-        except SolveStopped as stop:  # raised before the planner's search loop took over
-            result = finish_stopped(evaluator, Clock(evaluator, budget), stop)
+            if settings.shortcut and result.solved and not stopped(stop):
+                shorten(result, evaluator, task, deadline=t_start + budget.time_limit_s,
+                        t_start=t_start)
+        except SolveStopped as stop_:  # raised before the planner's search loop took over
+            result = finish_stopped(evaluator, Clock(evaluator, budget), stop_)
     finally:
         if own:
             executor.close()
     return result, {"planner": name, "seed": seed, "time_limit_s": budget.time_limit_s}
+
+
+def stopped(stop: StopToken | None) -> bool:
+    """Whether a stop was asked for."""
+    return stop is not None and stop.stopped
+
+
+def shorten(result: PlanResult, evaluator: TaskEvaluator, task: CompiledTask, *,
+            deadline: float, t_start: float) -> None:
+    """Shorten a solved result's plan in place (:func:`~mosaic_spec.planners.shortcut.shortcut`)
+    with what is left of the time limit, at most three calls per step; the solve's wall time
+    then includes the shortcut's."""
+    from mosaic_spec.planners.shortcut import shortcut
+
+    if result.verification is None:
+        return
+    result.steps_found = len(result.steps)
+    calls_before = evaluator.stats.evaluations
+    steps, verification, changes = shortcut(
+        evaluator, result.steps, result.verification, task.goal.holds, deadline=deadline,
+        max_calls=3 * len(result.steps))
+    result.steps, result.verification = steps, verification
+    result.shortened = [change.to_json() for change in changes]
+    result.shortcut_calls = evaluator.stats.evaluations - calls_before
+    result.stats.wall_time_s = time.perf_counter() - t_start
 
 
 def task_of_plan(plan_path: Path, plan: PlanFile) -> TaskRef:

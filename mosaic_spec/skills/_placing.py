@@ -92,7 +92,9 @@ def region_placement(geometry: TaskGeometry, state: WorldState, obj: str, region
         X[2] = _rim_z(geometry, fixture) + drop_clearance_m + above_bottom
         return Placement(X, fixture, True)
     others = footprints_on(geometry, fixture, state.X_WO, exclude=(obj,))
-    spot = free_spot(face, others, reach + clearance_m, np.asarray(uv), lo=lo, hi=hi)
+    # Snug: a region the goal fills with several objects keeps room for the later ones.
+    spot = free_spot(face, others, reach + clearance_m, np.asarray(uv), lo=lo, hi=hi,
+                     snug=True)
     if spot is None:
         return f"no free spot in region '{region}' for '{obj}'"
     X[:2] = spot

@@ -188,9 +188,11 @@ class RearrangeParams(SkillParams):
     parking_region: Annotated[str | None, SceneRef("region")] = None
     """Where moved objects are put down: for a condition target, required; for the
     generator, a free spot of the fixture the object stands on when omitted."""
-    clearance_m: float = Field(0.06, ge=0)
-    """Least gap between a put-down object and anything standing near it, metres: the
-    open jaws reach 5 cm from the tool centre."""
+    clearance_m: float | None = Field(None, ge=0)
+    """Least gap between a put-down object and anything standing near it, metres; when
+    omitted, how far the open jaws reach past the object's side (the robot's stroke plus
+    a jaw's thickness, less the object's radius) plus 1 cm. Derived, three 8 cm cans fit a
+    22 cm tray; the former fixed 6 cm left room for two."""
     position_tol_m: float = Field(0.03, gt=0)
     """An object within this distance of its new pose counts as placed, metres."""
     lift_m: float = Field(0.1, gt=0)

@@ -101,12 +101,24 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
 
     @staticmethod
     def _candidates_of(context: SkillContext, params: RearrangeParams) -> list[str]:
-        objects = context.scene.loaded.task.scene.objects
-        names = params.objects or tuple(objects)
-        return [n for n in names if objects[n].movable and n not in (params.exclude or ())]
+        """The objects it may move: those its params allow that its top grasp fits (a plate
+        the goal does not name is not excluded, and is still too wide for the jaws)."""
+        geometry = context.scene.geometry
+        return [n for n in params.acts_on(geometry) if params.object_fits(geometry, n) is None]
 
     def _movable(self) -> list[str]:
         return self._candidates_of(self.context, self.p)
+
+    def _clearance(self, name: str) -> float:
+        """Least gap around ``name`` where it is put down, metres: the params' own, or how
+        far the open jaws reach past its side (stroke plus a jaw's thickness, less its
+        footprint radius), plus 1 cm, and never less than 1 cm."""
+        if self.p.clearance_m is not None:
+            return self.p.clearance_m
+        robot = self.context.robot
+        past_side = (robot.stroke_m + robot.jaw.half_thickness_m
+                     - plan_radius(self.context.scene.geometry, name))
+        return max(0.0, past_side) + 0.01
 
     def sample_theta(self, rng: np.random.Generator) -> Theta:
         """Which object the generator moves, where it goes (fractions of the free area or
@@ -214,7 +226,7 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
             box = geometry.regions[self.p.parking_region]
             lo, hi = box.lo[:2] + reach, box.hi[:2] - reach
         others = footprints_on(geometry, fixture, state.X_WO, exclude=(name,))
-        spot = free_spot(geometry.top_faces[fixture], others, reach + self.p.clearance_m,
+        spot = free_spot(geometry.top_faces[fixture], others, reach + self._clearance(name),
                          np.array([theta.get("u", 0.5), theta.get("v", 0.5)]), lo=lo, hi=hi)
         if spot is None:
             where = self.p.parking_region or f"'{fixture}'"
@@ -309,7 +321,7 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
             geometry = self.context.scene.geometry
             placed = region_placement(geometry, start, name, goal_regions(geometry.task, name)[0],
                                       np.array([theta.get("u", 0.5), theta.get("v", 0.5)]),
-                                      clearance_m=self.p.clearance_m,
+                                      clearance_m=self._clearance(name),
                                       drop_clearance_m=self.p.drop_clearance_m)
             if isinstance(placed, str):
                 return SkillResult.failure(self.name, Reason.NOT_APPLICABLE, placed, start, theta)

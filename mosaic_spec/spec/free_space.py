@@ -161,12 +161,13 @@ def path_blocker(footprints: Sequence[Footprint], a: FloatArray, b: FloatArray,
 
 def free_spot(face: TopFace, footprints: Sequence[Footprint], radius: float,
               uv: FloatArray, *, lo: FloatArray | None = None, hi: FloatArray | None = None,
-              tries: int = 64) -> FloatArray | None:
+              tries: int = 64, snug: bool = False) -> FloatArray | None:
     """A point where a disk of ``radius`` lies on the face, clear of every footprint.
 
     The first candidate is at fractions ``uv`` (2,) of the area ``lo``-``hi`` (the face
     shrunk by ``radius`` by default); further candidates follow a fixed low-discrepancy
-    sequence from there, so the answer depends only on ``uv`` and the scene.
+    sequence from there, so the answer depends only on ``uv`` and the scene. With ``snug``
+    the free candidate is then slid into the corner nearest ``uv`` (:func:`_snug`).
 
     Returns:
         World x-y of the spot, or None when no candidate is free.
@@ -180,5 +181,25 @@ def free_spot(face: TopFace, footprints: Sequence[Footprint], radius: float,
         frac = (np.asarray(uv, dtype=float) + k * golden) % 1.0
         xy = lo + frac * (hi - lo)
         if blocking(footprints, xy, radius) is None:
-            return np.asarray(xy)
+            return _snug(np.asarray(xy), footprints, radius, lo, hi, uv) if snug else \
+                np.asarray(xy)
     return None
+
+
+def _snug(xy: FloatArray, footprints: Sequence[Footprint], radius: float, lo: FloatArray,
+          hi: FloatArray, uv: FloatArray, step_m: float = 0.005) -> FloatArray:
+    """A free spot slid towards the corner of ``lo``-``hi`` nearest ``uv`` (x, then y,
+    twice), as far as it stays free: objects put into one region one after another pack
+    against its sides and each other, and leave room for the next (bottom-left fill)."""
+    towards = np.where(np.asarray(uv, dtype=float) < 0.5, -1.0, 1.0)
+    xy = xy.copy()
+    for _ in range(2):
+        for axis in (0, 1):
+            while True:
+                moved = xy.copy()
+                moved[axis] += towards[axis] * step_m
+                if not lo[axis] <= moved[axis] <= hi[axis] or \
+                        blocking(footprints, moved, radius) is not None:
+                    break
+                xy = moved
+    return xy

@@ -79,6 +79,8 @@ def run(call: SkillCall, start_state: WorldState) -> SkillResult:
             return fail("push", call.start, Reason.TARGET_MISSED, call.theta)
         return ok("push", call.start, state(tx), call.theta)
     if call.skill == "transport":
+        if call.start.grasped is None:
+            return fail("transport", call.start, Reason.NOT_APPLICABLE, call.theta)
         if call.target is not None:
             return fail("transport", call.start, Reason.TARGET_MISSED, call.theta)
         return ok("transport", call.start, state(5.0), call.theta)

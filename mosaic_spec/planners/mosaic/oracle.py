@@ -65,6 +65,22 @@ class OracleConfig(BaseModel):
     re-run is a new node without the island's out-edges (seen: 7 of 8 Transport calls of
     scenario (d) seed 0 were from such islands). On by default; off, the oracle pairs any
     node's end with any target, as the paper's did."""
+    goal_parts_first: bool = True
+    """For a goal over several objects: while a connector admits a pair towards the goal
+    from a node the start reaches where the most parts of the goal hold, that pair is
+    proposed first, before any island is grown, so each object's part is worked on from
+    where the others already are and calls go to the parts that do not hold yet (a goal
+    of k parts takes k such calls when each succeeds). When no such pair is left (each
+    failed too often, or no connector admits one), the oracle is the paper's. No effect
+    on a goal of one part."""
+    bystanders_stay: bool = True
+    """A connection into an island aims at the island's start for the objects the island
+    moves, and leaves every other object where its source has it (the island is then
+    re-run from the state reached, which says whether they are in its way). So an island
+    of one object stays a target while other objects move: a plate's pick island is not
+    left behind once a can is in its tray. Off, a connection aims at the island's whole
+    start, every other object back where the island found it, as the paper's single-object
+    tasks need no more."""
     retire_reached_islands: bool = True
     """Stop offering an island as a connector target once a connection reached it (its
     re-validated copy is in the graph and the start reaches that copy). On by default;
@@ -123,6 +139,7 @@ class Oracle:
     config: OracleConfig
     arms: list[Arm]
     goal_distance: Callable[[WorldState], float]
+    part_holds: Callable[[WorldState], tuple[bool, ...]] | None = None
     _by_key: dict[tuple[str, Kind], Arm] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
@@ -163,13 +180,19 @@ class Oracle:
         arm.calls += 1
         arm.successes += int(ok)
 
+    def aim(self, graph: MosaicGraph, pair: BoundaryPair) -> WorldState | None:
+        """The world state a connection of ``pair`` aims at; None for the goal."""
+        if pair.target == GOAL:
+            return None
+        if self.config.bystanders_stay:
+            return graph.aimed_start(pair.source, pair.target)
+        return graph.nodes[pair.target].start
+
     def pair_distance(self, graph: MosaicGraph, pair: BoundaryPair) -> float:
         """How far apart a pair's boundaries are, plus the failure penalty."""
         source = graph.nodes[pair.source].end
-        if pair.target == GOAL:
-            d = self.goal_distance(source)
-        else:
-            d = state_distance(source, graph.nodes[pair.target].start)
+        aim = self.aim(graph, pair)
+        d = self.goal_distance(source) if aim is None else state_distance(source, aim)
         return d + self.config.pair_failure_penalty * graph.pair_failures[
             (pair.source, pair.target)]
 
@@ -231,6 +254,25 @@ class Oracle:
             pairs_of = _keep_if_any(pairs_of,
                                     lambda p: p.source in reached and p.target in joined)
         return pairs_of
+
+    def progress_pairs(self, graph: MosaicGraph, pairs_of: dict[str, list[BoundaryPair]]
+                       ) -> dict[str, list[BoundaryPair]]:
+        """With ``goal_parts_first`` and a goal of several parts: every connector's pairs
+        towards the goal from the reached nodes where the most parts hold; empty lists
+        otherwise (see :attr:`OracleConfig.goal_parts_first`)."""
+        if not self.config.goal_parts_first or self.part_holds is None:
+            return {skill: [] for skill in pairs_of}
+        if len(self.part_holds(graph.nodes[START].end)) < 2:
+            return {skill: [] for skill in pairs_of}
+        reached = graph.reachable_from_start()
+        met = {key: sum(self.part_holds(graph.nodes[key].end)) for key in reached}
+        sources = {p.source for pairs in pairs_of.values() for p in pairs
+                   if p.target == GOAL and p.source in met}
+        if not sources:
+            return {skill: [] for skill in pairs_of}
+        most = max(met[s] for s in sources)
+        return {skill: [p for p in pairs if p.target == GOAL and met.get(p.source) == most]
+                for skill, pairs in pairs_of.items()}
 
     def choose_boundaries(self, graph: MosaicGraph, pairs: Sequence[BoundaryPair],
                           rng: np.random.Generator) -> BoundaryPair | None:

@@ -91,7 +91,8 @@ class Mosaic(Planner[MosaicOptions]):
         clock = Clock(evaluator, budget, problem.start)
         arms = [Arm(name, kind) for name, skill in problem.skills.items()
                 for kind in skill.roles]
-        oracle = Oracle(self.options.oracle, arms, problem.goal.distance)
+        oracle = Oracle(self.options.oracle, arms, problem.goal.distance,
+                        problem.goal.part_holds)
         graph = MosaicGraph(problem.start)
         if problem.goal.holds(problem.start):
             graph.join_goal(START)
@@ -174,8 +175,8 @@ class _SolveState:
             if pair.target == GOAL and (pair.source, skill_name) in graph.progressed:
                 return False
             source = graph.nodes[pair.source].end
-            target = goal if pair.target == GOAL else graph.nodes[pair.target].start
-            return skill.precheck(source, target) is None
+            aim = self.oracle.aim(graph, pair)
+            return skill.precheck(source, goal if aim is None else aim) is None
 
         return admissible
 
@@ -185,7 +186,7 @@ class _SolveState:
 
     def _connection(self, arm: Arm, pair: BoundaryPair) -> _Proposal:
         source = self.graph.nodes[pair.source].end
-        target = None if pair.target == GOAL else self.graph.nodes[pair.target].start
+        target = self.oracle.aim(self.graph, pair)
         theta = self.problem.skills[arm.skill].sample_theta(self.rng)
         call = SkillCall(arm.skill, "connector", source, target, theta, self._seed())
         reached = pair.source in self.graph.reachable_from_start()
@@ -223,7 +224,28 @@ class _SolveState:
         taken.add(pair)
         return self._connection(arm, pair)
 
+    def _propose_progress(self, taken: set[BoundaryPair]) -> _Proposal | None:
+        """A connection towards a goal of several parts from where the most of them hold,
+        by the connector with the highest U among those that admit one, if any does
+        (:attr:`OracleConfig.goal_parts_first`)."""
+        arms = [a for a in self.oracle.arms if a.kind == "connector"]
+        if not arms or not self.oracle.config.goal_parts_first:
+            return None
+        pairs_of = self.oracle.progress_pairs(
+            self.graph, {a.skill: self._pairs(a.skill, taken) for a in arms})
+        arm = self.oracle.choose_skill("connector", self.rng,
+                                       exclude=[a.skill for a in arms if not pairs_of[a.skill]])
+        if arm is None:
+            return None
+        pair = self.oracle.choose_boundaries(self.graph, pairs_of[arm.skill], self.rng)
+        assert pair is not None  # the arm was chosen among those with a pair
+        taken.add(pair)
+        return self._connection(arm, pair)
+
     def _propose(self, taken: set[BoundaryPair]) -> _Proposal | None:
+        progress = self._propose_progress(taken)
+        if progress is not None:
+            return progress
         if self.oracle.choose_kind(self.graph) == "connector":
             proposal = (self._propose_focused_connection(taken) if self.oracle.focuses_pairs
                         else self._propose_connection(taken))

@@ -1,0 +1,148 @@
+"""Goals of k parts on a fake world (no Drake): calls grow with k, and islands of one
+object stay targets while another moves.
+
+k objects lie at x = 0 and the goal wants each at x >= 5. ``carry[o]`` carries object o
+to the goal, but fails one call in four (seeded by the call); ``nudge`` is a generator
+that moves one object a little, an island that no part of the goal needs (as a
+rearrange generator's cleared world is, when nothing blocks).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pytest
+
+from mosaic_spec.planners.base import Budget, SkillCall
+from mosaic_spec.planners.graph import START
+from mosaic_spec.planners.mosaic.graph import MosaicGraph
+from mosaic_spec.planners.mosaic.oracle import OracleConfig
+from mosaic_spec.planners.mosaic.planner import Mosaic, MosaicOptions
+from mosaic_spec.reasons import Reason
+from mosaic_spec.results import SkillResult, ThetaRange, split_skill_name
+from mosaic_spec.spec.compile_conditions import CompiledCondition
+from mosaic_spec.state import WorldState
+
+from .fakes import FakeEvaluator, fail, ok
+
+Q = np.zeros(1)
+
+
+def names(k: int) -> tuple[str, ...]:
+    return tuple(f"o{i}" for i in range(k))
+
+
+def world(k: int, **x: float) -> WorldState:
+    return WorldState(Q, Q, {n: np.array([x.get(n, 0.0), 0, 0, 1, 0, 0, 0]) for n in names(k)})
+
+
+def goal_of(k: int) -> CompiledCondition:
+    def part(name: str) -> CompiledCondition:
+        return CompiledCondition(lambda s: s.position(name)[0] >= 5.0,
+                                 lambda s: max(0.0, 5.0 - s.position(name)[0]),
+                                 f"{name} placed", frozenset({name}), frozenset({name}))
+
+    parts = tuple(part(n) for n in names(k))
+    return CompiledCondition(lambda s: all(p.holds(s) for p in parts),
+                             lambda s: sum(p.distance(s) for p in parts), "all placed",
+                             frozenset(names(k)), frozenset(names(k)), parts)
+
+
+@dataclass
+class Skill:
+    name: str
+    roles: tuple[str, ...]
+
+    def sample_theta(self, rng: np.random.Generator) -> dict[str, float]:
+        return {"h": float(rng.uniform())}
+
+    def theta_space(self) -> dict[str, ThetaRange]:
+        return {"h": ThetaRange(0.0, 1.0)}
+
+    def precheck(self, start: WorldState, target: object) -> tuple[Reason, str] | None:
+        obj = split_skill_name(self.name)[1]
+        if obj is not None and (isinstance(target, WorldState)
+                                or start.position(obj)[0] >= 5.0):
+            return Reason.NOT_APPLICABLE, "carries an object not there yet to the goal"
+        return None
+
+
+@dataclass
+class KProblem:
+    k: int
+    skills: dict[str, Skill] = field(default_factory=dict)
+    start: WorldState = field(init=False)
+    goal: CompiledCondition = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.skills = {f"carry[{n}]": Skill(f"carry[{n}]", ("connector",))
+                       for n in names(self.k)}
+        self.skills["nudge"] = Skill("nudge", ("generator",))
+        self.start, self.goal = world(self.k), goal_of(self.k)
+
+
+def run(call: SkillCall, k: int) -> SkillResult:
+    start = call.start or world(k)
+    if call.skill == "nudge":
+        moved = names(k)[int(call.theta["h"] * k) % k]
+        return ok("nudge", start, start.with_objects(**{moved: np.array(
+            [0.3, 0, 0, 1, 0, 0, 0])}), call.theta)
+    if np.random.default_rng(call.seed).uniform() < 0.25:
+        return fail(call.skill, start, Reason.TARGET_MISSED, call.theta)
+    obj = split_skill_name(call.skill)[1]
+    assert obj is not None
+    return ok(call.skill, start, start.with_objects(**{obj: np.array([5.0, 0, 0, 1, 0, 0, 0])}),
+              call.theta)
+
+
+@dataclass
+class KEvaluator(FakeEvaluator):
+    k: int = 1
+
+    def __post_init__(self) -> None:
+        self.problem = KProblem(self.k)  # type: ignore[assignment]
+
+    def evaluate(self, calls: list[SkillCall]) -> list[SkillResult]:
+        self.calls.extend(calls)
+        results = [run(c, self.k) for c in calls]
+        for r in results:
+            self.stats.record(r)
+        return results
+
+
+def _calls(k: int, seed: int, **switches: bool) -> int:
+    evaluator = KEvaluator(k=k)
+    planner = Mosaic(MosaicOptions(oracle=OracleConfig(**switches)))
+    result = planner.solve(evaluator.problem, evaluator, Budget(30.0, max_evaluations=400),
+                           np.random.default_rng(seed))
+    assert result.solved, result.message
+    return result.stats.evaluations
+
+
+@pytest.mark.parametrize("k", [2, 4])
+def test_calls_go_to_the_parts_that_do_not_hold_yet(k: int) -> None:
+    seeds = range(6)
+    first = [_calls(k, s) for s in seeds]
+    paper = [_calls(k, s, goal_parts_first=False) for s in seeds]
+    # One generator call opens the search; then about k / 0.75 connections, one per part
+    # (a quarter of them fail and are tried again).
+    assert float(np.median(first)) <= 1 + 2 * k
+    assert sum(first) < sum(paper)
+
+
+def test_the_cost_grows_about_linearly_in_the_parts() -> None:
+    medians = [float(np.median([_calls(k, s) for s in range(6)])) for k in (1, 2, 4)]
+    per_part = [m / k for m, k in zip(medians, (1, 2, 4), strict=True)]
+    assert max(per_part) <= 2.5 * min(per_part), medians
+
+
+def test_an_island_of_one_object_is_aimed_at_with_the_others_where_the_source_has_them():
+    graph = MosaicGraph(world(2))
+    island = graph.add_node(ok("lift[o0]", world(2, o0=1.0), world(2, o0=2.0), {}), island=True)
+    moved = ok("carry[o1]", world(2), world(2, o1=5.0), {})
+    source = graph.add_node(moved, island=False)
+    aim = graph.aimed_start(source, island)
+    assert aim.position("o0")[0] == 1.0  # the island's own object where the island starts
+    assert aim.position("o1")[0] == 5.0  # the other where the source left it
+    assert graph.nodes[START].end.position("o1")[0] == 0.0
