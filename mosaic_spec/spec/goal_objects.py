@@ -25,6 +25,8 @@ __all__ = ["fit_table", "goal_objects", "goal_regions", "object_fit", "placed_ob
 def object_fit(params: BaseModel, geometry: TaskGeometry, obj: str) -> str | None:
     """Why a skill with these params cannot act on ``obj`` (its own fit test: size, shape,
     ``movable``), or None when it can. Params without a fit test fit every object."""
+    if obj not in geometry.task.scene.objects:  # a body the directives add, not read yet
+        return f"'{obj}' is not an object of the scene as written"
     test = getattr(params, "object_fits", None)
     return None if test is None else test(geometry, obj)
 

@@ -70,7 +70,9 @@ def unfit_reason(params: BaseModel, geometry: TaskGeometry, obj: str) -> str | N
     object field asks for; None when it can."""
     from mosaic_spec.spec.skill_refs import scene_refs
 
-    spec = geometry.task.scene.objects[obj]
+    spec = geometry.task.scene.objects.get(obj)
+    if spec is None:  # a body the directives add, before Drake has read them
+        return f"'{obj}' is not an object of the scene as written"
     for ref in scene_refs(type(params)).values():
         if ref.kind != "object" or ref.resolve != "goal_object":
             continue
@@ -99,7 +101,9 @@ def skill_use(name: str, params: BaseModel, geometry: TaskGeometry,
     if field is not None and getattr(params, field) is not None:
         return SkillUse(name, (getattr(params, field),))  # named: validate checks it
     if field is not None:
-        placed = placed_objects(geometry.task)
+        # Without the compiled scene, a goal may name bodies its directives add: those are
+        # judged by the full check, when the scene knows them.
+        placed = [obj for obj in placed_objects(geometry.task) if obj in scene_objects]
         if not placed:
             return SkillUse(name, (), "the goal puts no object in a region, and the "
                                       f"library names no {field} for it")
@@ -110,7 +114,8 @@ def skill_use(name: str, params: BaseModel, geometry: TaskGeometry,
                                       f"regions: {'; '.join(str(w) for w in why.values())}")
         return SkillUse(name, fitting)
     narrowed = getattr(params, "acts_on", None)
-    candidates = narrowed(geometry) if narrowed is not None else scene_objects
+    candidates = [obj for obj in (narrowed(geometry) if narrowed is not None else scene_objects)
+                  if obj in scene_objects]
     why = {obj: unfit_reason(params, geometry, obj) for obj in candidates}
     fitting = tuple(obj for obj in scene_objects if obj in why and why[obj] is None)
     if not fitting:

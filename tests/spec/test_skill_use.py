@@ -140,3 +140,19 @@ def test_the_solve_builds_only_the_skills_the_task_uses(tmp_path: Path) -> None:
     ref = TaskRef.of(_task(tmp_path))
     check_task(ref)  # validate's full checks accept it
     assert sorted(open_task(ref).skills) == ["carry", "lift"]
+
+
+def test_a_goal_naming_a_body_of_the_directives_checks_without_drake(tmp_path: Path) -> None:
+    # --no-scene cannot know the directives' bodies: the goal's part about one is left to
+    # the full check, and nothing about it may raise.
+    goal = ("goal:\n  all:\n    - object_in_region: {object: cube, region: crate}\n"
+            "    - object_in_region: {object: wheel_cube, region: crate}")
+    path = _task(tmp_path, goal)
+    text = path.read_text().replace("  regions:\n", (
+        "  directives:\n    - add_model:\n        name: wheel_cube\n        file: "
+        "package://drake/examples/kuka_iiwa_arm/models/objects/simple_cuboid.urdf\n"
+        "        default_free_body_pose:\n          base_link: {translation: [0.7, 0.3, "
+        "0.631]}\n  regions:\n"))
+    path.write_text(text)
+    report = validate_file(path, scene_checks=False)
+    assert report.ok, [str(i) for i in report.issues]
