@@ -34,6 +34,9 @@ def _progress_table(snapshot: Any, time_limit: float) -> Any:
     table.add_row("success", rates)
     best = " -> ".join(snapshot.best_path) if snapshot.best_path else "none yet"
     table.add_row("best path", best)
+    parts = getattr(snapshot, "parts_met", None)
+    if parts is not None and parts[1] > 1:
+        table.add_row("goal parts", f"{parts[0]} of {parts[1]} met so far")
     return table
 
 

@@ -261,6 +261,9 @@ class Progress:
     evaluations: int
     success_rates: dict[str, float]
     best_path: list[str] | None
+    parts_met: tuple[int, int] | None = None
+    """Of a goal's parts, how many hold where the search has got furthest (a node the start
+    reaches), and how many there are; None where the planner does not say."""
 
 
 class GraphSummary(Protocol):

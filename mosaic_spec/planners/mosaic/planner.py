@@ -371,9 +371,12 @@ class _SolveState:
         best = None if chain is None else [
             name for _, name in _chain_skills(self.graph, chain)]
         rates = {f"{a.skill}/{a.kind[:3]}": a.success_rate for a in self.oracle.arms}
+        parts = self.problem.goal.part_holds
+        met = max(sum(parts(self.graph.nodes[key].end))
+                  for key in self.graph.reachable_from_start())
         return Progress(elapsed_s, self.graph.node_count,
                         self.graph.connector_edge_count, self.evaluator.stats.evaluations,
-                        rates, best)
+                        rates, best, (met, len(parts(self.problem.start))))
 
 
 def _chain_skills(graph: MosaicGraph, chain: list[GraphEdge]) -> list[tuple[str, str]]:
