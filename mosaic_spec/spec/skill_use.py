@@ -188,4 +188,9 @@ def goal_service_issues(loaded: LoadedTask, geometry: TaskGeometry,
             f"can act on '{part.object}' ({'; '.join(why) or 'the library has no skill'}); "
             "add a skill that fits it, or name it in a skill's params",
             loaded.locate(part.key_path), part.key_path))
+    if not issues and uses and all(use.left_out is not None for use in uses.values()):
+        why = "; ".join(f"{use.skill}: {use.left_out}" for use in uses.values())
+        issues.append(Issue("library_unused", "no skill of the library has anything to do "
+                            f"in this task ({why}); add a skill that fits its objects",
+                            loaded.locate(("skills",)), ("skills",)))
     return issues

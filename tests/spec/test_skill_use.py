@@ -156,3 +156,13 @@ def test_a_goal_naming_a_body_of_the_directives_checks_without_drake(tmp_path: P
     path.write_text(text)
     report = validate_file(path, scene_checks=False)
     assert report.ok, [str(i) for i in report.issues]
+
+
+def test_a_library_with_nothing_to_do_is_refused_in_one_line(tmp_path: Path) -> None:
+    only_plates = """\
+        slide: {type: push, roles: [generator, connector], params: {policy: scripted}}
+    """
+    goal = "goal: {object_near_pose: {object: cube, pose: {xyz: [0.7, 0.1, 0.62]}}}"
+    report = validate_file(_task(tmp_path, goal, only_plates), scene_checks=False)
+    assert [i.code for i in report.issues] == ["library_unused"]
+    assert "slide: the goal puts no object in a region" in report.issues[0].message
