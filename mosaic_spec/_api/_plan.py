@@ -260,12 +260,10 @@ class Plan:
             return self.verify()
         return self._verification
 
-    def show(self, meshcat: Any) -> Verification:
+    def show(self, meshcat: Any) -> None:
         """Animate the plan, as the physics replays it, in a live Meshcat: one that you
         started with pydrake's ``StartMeshcat()`` (its play controls run the animation).
-
-        Returns:
-            The replay shown (a solve's own, or a fresh one for a loaded plan).
+        A solve's own replay is shown; a loaded plan is replayed first (:meth:`verify`).
 
         Raises:
             PlanFileError: If the plan has no steps, or its task cannot be opened.
@@ -274,7 +272,6 @@ class Plan:
 
         replay = self._checked_replay()
         animate_states(meshcat, self.task.loaded, replay.times, replay.states)
-        return replay
 
     def to_html(self) -> str:
         """A standalone HTML page animating the replayed plan (``mosaic replay``'s page).
