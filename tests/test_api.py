@@ -171,17 +171,58 @@ def test_a_plan_is_solved_saved_read_back_replayed_and_explained(family: Path,
 
 
 @pytest.mark.slow
-def test_show_animates_the_plan_in_a_live_meshcat(family: Path):
+def test_a_solve_is_watched_call_by_call_and_its_plan_shown_in_a_live_meshcat(
+        family: Path, monkeypatch: pytest.MonkeyPatch):
     from pydrake.geometry import StartMeshcat
 
-    plan = ms.solve(ms.load_task(family, set={"x": 0.8}), time_limit=60)
-    assert plan.solved, plan.message
+    from mosaic_spec.viz.meshcat import MeshcatAnimator
+
+    played: list[int] = []
+    play = MeshcatAnimator.play
+
+    def spy(self: MeshcatAnimator, times, states) -> None:
+        played.append(len(states))
+        play(self, times, states)
+
+    monkeypatch.setattr(MeshcatAnimator, "play", spy)
     meshcat = StartMeshcat()
     assert not meshcat.HasPath("/drake/visualizer")
-    plan.show(meshcat)
+    plan = ms.solve(ms.load_task(family, set={"x": 0.8}), time_limit=60, meshcat=meshcat)
+    assert plan.solved, plan.message
     assert meshcat.HasPath("/drake/visualizer")
+    # every call's rollout as it came back, then the plan's replay
+    assert 2 <= len(played) - 1 <= plan.stats.evaluations
+    assert all(n >= 1 for n in played)
+    played.clear()
+    plan.show(meshcat)
+    assert len(played) == 1 and played[0] > 10
     assert meshcat.web_url().startswith("http://")
     assert "<html" in plan.to_html()[:2000].lower()
+
+
+def test_a_watched_executor_hands_over_each_result_once_and_survives_its_watcher():
+    from mosaic_spec._api._live import WatchedExecutor
+    from mosaic_spec.results import SkillResult
+    from mosaic_spec.runtime.executors import InlineExecutor
+    from mosaic_spec.state import WorldState
+
+    start = WorldState(q_arm=np.zeros(6), q_gripper=np.zeros(2), X_WO={})
+    seen: list[str] = []
+
+    def watch(result: SkillResult) -> None:
+        seen.append(result.skill)
+        if result.skill == "b":
+            raise RuntimeError("a viewer that breaks")
+
+    def run(name: str):
+        return SkillResult(skill=name, ok=True, reason=None, message="", start=start) if name else 0
+
+    pool = WatchedExecutor(InlineExecutor(), watch)
+    assert [r.skill for _, r in pool.as_completed(run, ["a", "b"])] == ["a", "b"]
+    pending = pool.start(run, "c")
+    assert pending.result().skill == "c" and pending.result().skill == "c"
+    assert pool.map(run, ["d", ""])[1] == 0  # not a skill result: nothing to show
+    assert seen == ["a", "b", "c", "d"]
 
 
 @pytest.mark.slow

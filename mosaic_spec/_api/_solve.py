@@ -10,11 +10,13 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Literal
 
+from mosaic_spec._api._live import LiveRollouts, WatchedExecutor
 from mosaic_spec._api._plan import Plan
 from mosaic_spec._api._task import Task, as_task
 from mosaic_spec.planners.base import Progress, StopToken
+from mosaic_spec.runtime.executors import Executor
 from mosaic_spec.runtime.plan_file import plan_file_from
-from mosaic_spec.runtime.solve import SolveSettings
+from mosaic_spec.runtime.solve import SolveSettings, make_executor
 from mosaic_spec.runtime.solve import solve as run_solve
 
 __all__ = ["solve"]
@@ -25,7 +27,7 @@ def solve(task: Task | str | Path, *, seed: int | None = None,
           workers: int = 1, executor: Literal["local", "ray"] = "local",
           address: str | None = None, planner: str | None = None,
           progress: Callable[[Progress], None] | None = None,
-          stop: StopToken | None = None) -> Plan:
+          stop: StopToken | None = None, meshcat: Any | None = None) -> Plan:
     """Plan a task with MOSAIC (or another planner), and verify the plan end to end.
 
     The task is checked as ``mosaic validate`` checks it before the first skill call. An
@@ -48,6 +50,9 @@ def solve(task: Task | str | Path, *, seed: int | None = None,
         progress: Called with a :class:`~mosaic_spec.planners.base.Progress` snapshot (the
             graph's size, calls made, success rates, the best path) as the search goes.
         stop: Set it (``stop.stop()``, from another thread) to end the solve early.
+        meshcat: A live Meshcat (pydrake's ``StartMeshcat()``): each skill call's rollout
+            is animated in it as the solve takes its result, and a plan that is found
+            replaces them at the end.
 
     Returns:
         The plan, solved or not: ``plan.solved``, ``plan.message`` and ``plan.stats`` say
@@ -68,8 +73,20 @@ def solve(task: Task | str | Path, *, seed: int | None = None,
                              max_evaluations=max_evaluations, workers=workers,
                              executor=executor, address=address)
     stop = stop or StopToken()
-    with _interrupts_stop(stop):
-        result, used = run_solve(task.ref, settings, progress=progress, stop=stop)
+    live = None
+    pool: Executor | None = None
+    if meshcat is not None:
+        live = LiveRollouts(meshcat, loaded)
+        pool = WatchedExecutor(make_executor(task.ref, workers, executor, address), live)
+    try:
+        with _interrupts_stop(stop):
+            result, used = run_solve(task.ref, settings, progress=progress, executor=pool,
+                                     stop=stop)
+    finally:
+        if pool is not None:
+            pool.close()
+    if live is not None and result.solved and result.verification is not None:
+        live.animator.play(result.verification.times, result.verification.states)
     described = loaded.robot.description if loaded.robot is not None else None
     record = plan_file_from(result, task_path=task.path, task_name=loaded.task.name,
                             planner=used["planner"], seed=used["seed"],

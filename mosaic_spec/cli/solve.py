@@ -3,6 +3,7 @@ replays, and where their skill calls went."""
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -66,6 +67,9 @@ def solve(
     set_: SetOption = None,
     allow_outside: AllowOutside = False,
     quiet: Annotated[bool, typer.Option("--quiet", help="No live progress.")] = False,
+    meshcat: Annotated[bool, typer.Option(
+        "--meshcat", help="Watch the solve in a live Meshcat (its URL is printed): each "
+        "skill call's rollout as it is evaluated, then the plan.")] = False,
 ) -> None:
     """Plan a task with MOSAIC (or another planner) and write the verified plan."""
     from rich.live import Live
@@ -93,6 +97,12 @@ def solve(
         elif not quiet:
             last[:] = [snapshot]
 
+    viewer = None
+    if meshcat:
+        from pydrake.geometry import StartMeshcat
+
+        viewer = StartMeshcat()
+        say(f"Meshcat: {viewer.web_url()}", error=True)
     # Ctrl-C sets the solve's stop token (the API's solve handles it): the planner returns
     # what it has, marked interrupted, and a second Ctrl-C stops at once.
     try:
@@ -101,7 +111,7 @@ def solve(
         plan = run_solve(load_task(task, set=values, allow_outside=allow_outside),
                          seed=seed, time_limit=time_limit, workers=workers,
                          executor="ray" if executor == "ray" else "local", address=address,
-                         planner=planner, progress=show)
+                         planner=planner, progress=show, meshcat=viewer)
     except MosaicError as exc:
         raise fail(exc) from None
     finally:
@@ -130,6 +140,8 @@ def solve(
     if html is not None and plan.solved:
         html.write_text(plan.to_html(), encoding="utf-8")
         say(f"wrote {html}")
+    if viewer is not None and sys.stdin.isatty():
+        err.input(f"Meshcat ({viewer.web_url()}) is open until Enter: ")
     raise typer.Exit(0 if plan.solved else 1)
 
 

@@ -13,8 +13,8 @@ from mosaic_spec.scene.compiler import CompiledScene, compile_scene
 from mosaic_spec.spec.loader import LoadedTask
 from mosaic_spec.state import WorldState
 
-__all__ = ["animate_states", "animate_states_html", "frame_the_task", "render_start_html",
-           "show_start"]
+__all__ = ["MeshcatAnimator", "animate_states", "animate_states_html", "frame_the_task",
+           "render_start_html", "show_start"]
 
 _log = logging.getLogger(__name__)
 
@@ -68,6 +68,32 @@ def render_start_html(loaded: LoadedTask) -> str:
     return str(meshcat.StaticHtml())
 
 
+class MeshcatAnimator:
+    """Animations of a task's world states in one Meshcat, on one scene compiled for it: a
+    solve shows each skill call's rollout in turn, and a call takes about a second, while
+    compiling the scene again for each would take a few tenths of one."""
+
+    def __init__(self, meshcat: Meshcat, loaded: LoadedTask) -> None:
+        """Compile the task's scene with a visualizer on ``meshcat``, the camera framing it."""
+        self.meshcat = meshcat
+        self.scene = compile_scene(loaded, meshcat=meshcat)
+        frame_the_task(meshcat, self.scene)
+        self._context = self.scene.create_context()
+
+    def play(self, times: Sequence[float] | np.ndarray, states: Sequence[WorldState]) -> None:
+        """Replace Meshcat's animation with these states (times in seconds, increasing)."""
+        visualizer = self.scene.visualizer
+        assert visualizer is not None
+        visualizer.DeleteRecording()
+        visualizer.StartRecording(set_transforms_while_recording=False)
+        for t, state in zip(times, states, strict=True):
+            self._context.SetTime(float(t))
+            self.scene.write_state(self._context, state)
+            self.scene.diagram.ForcedPublish(self._context)
+        visualizer.StopRecording()
+        visualizer.PublishRecording()
+
+
 def animate_states(meshcat: Meshcat, loaded: LoadedTask, times: Sequence[float] | np.ndarray,
                    states: Sequence[WorldState], frame_rate: float = 32.0) -> None:
     """Animate a sequence of world states in ``meshcat`` (its play controls replay it).
@@ -79,18 +105,7 @@ def animate_states(meshcat: Meshcat, loaded: LoadedTask, times: Sequence[float] 
         states: The states to show.
         frame_rate: Frames per second of the recording.
     """
-    scene = compile_scene(loaded, meshcat=meshcat)
-    frame_the_task(meshcat, scene)
-    context = scene.create_context()
-    visualizer = scene.visualizer
-    assert visualizer is not None
-    visualizer.StartRecording(set_transforms_while_recording=False)
-    for t, state in zip(times, states, strict=True):
-        context.SetTime(float(t))
-        scene.write_state(context, state)
-        scene.diagram.ForcedPublish(context)
-    visualizer.StopRecording()
-    visualizer.PublishRecording()
+    MeshcatAnimator(meshcat, loaded).play(times, states)
 
 
 def animate_states_html(loaded: LoadedTask, times: Sequence[float] | np.ndarray,
