@@ -74,8 +74,8 @@ def solve(
     """Plan a task with MOSAIC (or another planner) and write the verified plan."""
     from rich.live import Live
 
-    from mosaic_spec._api import load_task
-    from mosaic_spec._api import solve as run_solve
+    from mosaic_spec import load_task
+    from mosaic_spec import solve as run_solve
 
     loaded = load(task, set_, allow_outside)
     values = variables(set_)
