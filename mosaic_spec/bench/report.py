@@ -65,6 +65,8 @@ class ReportRow:
         evaluations_per_solve: Mean skill evaluations of the successes.
         plan_length: Mean number of steps of the successes' plans.
         mean_time_all_s: Mean planning time of all trials, failures at the limit, seconds.
+        plan_length_found: Mean number of steps of the successes' plans as the search found
+            them, before the shortcut (None for trials recorded before the shortcut).
     """
 
     task: str
@@ -78,6 +80,7 @@ class ReportRow:
     evaluations_per_solve: float | None
     plan_length: float | None
     mean_time_all_s: float
+    plan_length_found: float | None = None
 
     @property
     def success_rate(self) -> float:
@@ -119,7 +122,9 @@ def summarise(records: Sequence[dict[str, Any]],
                     statistics.median(times) if times else None,
                     _mean([float(r["evaluations"]) for r in wins]),
                     _mean([float(r["plan_length"]) for r in wins]),
-                    statistics.fmean(all_times)))
+                    statistics.fmean(all_times),
+                    _mean([float(r["plan_length_found"]) for r in wins
+                           if r.get("plan_length_found") is not None]) or None))
     return rows
 
 
@@ -148,6 +153,9 @@ def render_markdown(rows: Sequence[ReportRow]) -> str:
             ("Skill evaluations per solve", [_fmt(r.evaluations_per_solve) for r in block]),
             ("Plan length [steps]", [_fmt(r.plan_length) for r in block]),
         ]
+        if any(r.plan_length_found is not None for r in block):
+            lines.append(("Plan length as found [steps]",
+                          [_fmt(r.plan_length_found) for r in block]))
         if any(r.errors for r in block):
             lines.append(("Crashed trials", [str(r.errors) for r in block]))
         for label, values in lines:

@@ -126,6 +126,9 @@ def trial_record(spec: TrialSpec, result: PlanResult, trial_wall_s: float) -> di
         "planning_time_s": round(planning, 3),
         "evaluations": stats.evaluations,
         "plan_length": len(result.steps) if result.solved else None,
+        # Before the shortcut (None: the shortcut did not run).
+        "plan_length_found": result.steps_found if result.solved else None,
+        "shortcut_calls": result.shortcut_calls,
         "plan": [s.skill for s in result.steps] if result.solved else None,
         "plan_hash": plan_hash(result),
         "cost": round(float(result.cost), 6) if result.solved else None,

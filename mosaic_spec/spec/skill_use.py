@@ -189,8 +189,8 @@ def goal_service_issues(loaded: LoadedTask, geometry: TaskGeometry,
             "add a skill that fits it, or name it in a skill's params",
             loaded.locate(part.key_path), part.key_path))
     if not issues and uses and all(use.left_out is not None for use in uses.values()):
-        why = "; ".join(f"{use.skill}: {use.left_out}" for use in uses.values())
+        unused = "; ".join(f"{use.skill}: {use.left_out}" for use in uses.values())
         issues.append(Issue("library_unused", "no skill of the library has anything to do "
-                            f"in this task ({why}); add a skill that fits its objects",
+                            f"in this task ({unused}); add a skill that fits its objects",
                             loaded.locate(("skills",)), ("skills",)))
     return issues
