@@ -18,11 +18,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
-import subprocess
 import sys
 from pathlib import Path
 from statistics import median
+
+sys.path.insert(0, str(Path(__file__).parent))
+from bench_solves import solve_one, table  # a script beside this one
 
 # (shape line, x, y) of each object, in the order k adds them; z follows from the shape.
 OBJECTS = [
@@ -66,51 +67,26 @@ planner: {{algorithm: mosaic, time_limit_s: 120, seed: 0}}
 """
 
 
-def _mosaic() -> str:
-    return str(Path(sys.executable).with_name("mosaic"))
-
-
-def solve_one(out: Path, k: int, seed: int, time_limit: float) -> dict[str, object]:
-    """Solve and verify one (k, seed) in fresh processes; the row for raw.jsonl."""
-    task = out / f"objects_{k}.yaml"
-    task.write_text(task_text(k))
+def rows_of(out: Path, ks: list[int], seeds: list[int], time_limit: float
+            ) -> list[dict[str, object]]:
+    """Solve every (k, seed) not yet in ``out/raw.jsonl``; every row of this limit."""
+    raw = out / "raw.jsonl"
+    rows = [json.loads(line) for line in raw.read_text().splitlines()] if raw.exists() else []
+    done = {(r["k"], r["seed"], r["time_limit_s"]) for r in rows}
     (out / ".mosaic-root").touch()
-    plan = out / f"objects_{k}.seed{seed}.plan.json"
-    solve = subprocess.run([_mosaic(), "solve", str(task), "--seed", str(seed),
-                            "--time-limit", str(time_limit), "--out", str(plan), "--quiet"],
-                           capture_output=True, text=True, env={**os.environ})
-    row: dict[str, object] = {"k": k, "seed": seed, "time_limit_s": time_limit,
-                              "solve_exit": solve.returncode}
-    if not plan.exists():
-        row["error"] = (solve.stderr or solve.stdout).strip().splitlines()[-1:]
-        return row
-    record = json.loads(plan.read_text())
-    verify = subprocess.run([_mosaic(), "verify", str(plan)], capture_output=True, text=True)
-    stats = record.get("stats", {})
-    row.update(solved=record["solved"], verified=record["solved"] and verify.returncode == 0,
-               calls=stats.get("evaluations"), wall_s=stats.get("wall_time_s"),
-               steps=len(record.get("steps", [])), steps_found=record.get("steps_found"),
-               shortcut_calls=record.get("shortcut_calls", 0))
-    return row
-
-
-def table(rows: list[dict[str, object]]) -> str:
-    """Per k: solved and verified of tried, median calls, wall, steps, calls per object."""
-    out = ["| k | verified / tried | median calls | median wall s | median steps (found) "
-           "| calls per object |", "|---|---|---|---|---|---|"]
-    for k in sorted({int(r["k"]) for r in rows}):  # type: ignore[call-overload]
-        mine = [r for r in rows if r["k"] == k]
-        good = [r for r in mine if r.get("verified")]
-        if not good:
-            out.append(f"| {k} | 0 / {len(mine)} | - | - | - | - |")
-            continue
-        calls = median(float(r["calls"]) for r in good)  # type: ignore[arg-type]
-        wall = median(float(r["wall_s"]) for r in good)  # type: ignore[arg-type]
-        steps = median(float(r["steps"]) for r in good)  # type: ignore[arg-type]
-        found = median(float(r["steps_found"] or r["steps"]) for r in good)  # type: ignore[arg-type]
-        out.append(f"| {k} | {len(good)} / {len(mine)} | {calls:.0f} | {wall:.1f} | "
-                   f"{steps:.0f} ({found:.0f}) | {calls / k:.1f} |")
-    return "\n".join(out)
+    for k in ks:
+        task = out / f"objects_{k}.yaml"
+        task.write_text(task_text(k))
+        for seed in seeds:
+            if (k, seed, time_limit) in done:
+                continue
+            row = {"k": k, **solve_one(task, seed, time_limit,
+                                       out / f"objects_{k}.seed{seed}.plan.json")}
+            print(json.dumps(row), flush=True)
+            rows.append(row)
+            with raw.open("a") as f:
+                f.write(json.dumps(row) + "\n")
+    return [r for r in rows if r["time_limit_s"] == time_limit]
 
 
 def main() -> None:
@@ -121,19 +97,13 @@ def main() -> None:
     parser.add_argument("--out", type=Path, default=Path("out/bench_objects"))
     args = parser.parse_args()
     args.out.mkdir(parents=True, exist_ok=True)
-    raw = args.out / "raw.jsonl"
-    rows = [json.loads(line) for line in raw.read_text().splitlines()] if raw.exists() else []
-    done = {(r["k"], r["seed"], r["time_limit_s"]) for r in rows}
-    for k in args.k:
-        for seed in args.seeds:
-            if (k, seed, args.time_limit) in done:
-                continue
-            row = solve_one(args.out, k, seed, args.time_limit)
-            print(json.dumps(row), flush=True)
-            rows.append(row)
-            with raw.open("a") as f:
-                f.write(json.dumps(row) + "\n")
-    print(table([r for r in rows if r["time_limit_s"] == args.time_limit]))
+    rows = rows_of(args.out, args.k, args.seeds, args.time_limit)
+    print(table(rows, key="k"))
+    for k in sorted({int(r["k"]) for r in rows}):  # type: ignore[call-overload]
+        good = [r for r in rows if r["k"] == k and r.get("verified")]
+        if good:
+            calls = median(float(r["calls"]) for r in good)  # type: ignore[arg-type]
+            print(f"k = {k}: {calls / k:.1f} calls per object")
 
 
 if __name__ == "__main__":
