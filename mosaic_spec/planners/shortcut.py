@@ -6,14 +6,16 @@ the table; two pushes where one does). After a plan verifies, :func:`shortcut` t
 in turn:
 
 1. **truncating** it where the goal already holds (no call; one replay);
-2. **dropping** one step, the steps after it re-run from the world the shorter chain
-   reaches (their own parameters; a connector aimed at a world state moves what it
-   moved before and leaves the rest where the new chain has it);
+2. **dropping** one step that makes no more parts of the goal hold, the steps after it
+   re-run from the world the shorter chain reaches (their own parameters; a connector
+   aimed at a world state moves what it moved before and leaves the rest where the new
+   chain has it);
 3. **merging** two steps of one connector in a row on the same objects into one call,
    from the first's start to the second's end (two pushes into one).
 
 Each change is kept only if its chain re-simulates end to end to the goal (the
-evaluator's ``verify``, the same replay every solved plan passes) and costs less. The
+evaluator's ``verify``, the same replay every solved plan passes) and costs less. No
+call is started that the mean call so far would take past the solve's time limit. The
 calls are counted in the solve's statistics like any other; the plan's validity never
 goes down, only its cost and length. Nothing here knows a skill or Drake.
 """
@@ -22,11 +24,12 @@ from __future__ import annotations
 
 import time
 import zlib
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 from mosaic_spec.planners.base import Evaluator, PlanStep, SkillCall
 from mosaic_spec.planners.graph import moved_objects, with_bystanders_of
+from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState
 from mosaic_spec.verification import Verification
 
@@ -91,8 +94,16 @@ class _Shortcutter:
     deadline: float
     calls_left: int
 
+    def _call_s(self) -> float:
+        """The mean wall time of one call so far: what the next will likely take."""
+        stats = self.evaluator.stats
+        return stats.evaluation_wall_s / max(1, stats.evaluations)
+
     def out_of_budget(self) -> bool:
-        return time.perf_counter() >= self.deadline or self.calls_left <= 0
+        """No call left, or too little time for one more and the replay after it: the
+        shortcut must not take the solve past its time limit."""
+        return (self.calls_left <= 0
+                or time.perf_counter() + 2.0 * self._call_s() >= self.deadline)
 
     def rerun(self, start: WorldState, head: list[PlanStep], tail: Sequence[PlanStep]
               ) -> list[PlanStep] | None:
@@ -134,8 +145,16 @@ def _truncated(steps: list[PlanStep], holds_at: int | None) -> list[PlanStep] | 
     return None if holds_at is None or holds_at >= len(steps) - 1 else steps[:holds_at + 1]
 
 
+def _progressed(goal: CompiledCondition, step: PlanStep) -> bool:
+    """Whether a step makes more parts of the goal hold than before it (such a step is
+    kept: dropping it would leave its part to a later step that does not do it)."""
+    if step.result.end is None:
+        return False
+    return sum(goal.part_holds(step.result.end)) > sum(goal.part_holds(step.result.start))
+
+
 def shortcut(evaluator: Evaluator, steps: list[PlanStep], verification: Verification,
-             goal_holds: Callable[[WorldState], bool], *, deadline: float, max_calls: int
+             goal: CompiledCondition, *, deadline: float, max_calls: int
              ) -> tuple[list[PlanStep], Verification, list[Shortening]]:
     """Shorten a verified plan (see the module docstring).
 
@@ -143,14 +162,14 @@ def shortcut(evaluator: Evaluator, steps: list[PlanStep], verification: Verifica
         evaluator: Runs the re-run calls and the replays (both counted).
         steps: The verified plan.
         verification: Its replay.
-        goal_holds: The goal's ``holds(state)``.
+        goal: The goal (``holds`` and ``part_holds``).
         deadline: Stop trying at this ``time.perf_counter`` time.
         max_calls: Stop after this many skill calls.
 
     Returns:
         The plan kept, its replay, and the changes made, in order.
     """
-    holds = goal_holds
+    holds = goal.holds
     worker = _Shortcutter(evaluator, deadline, max_calls)
     changes: list[Shortening] = []
 
@@ -174,7 +193,8 @@ def shortcut(evaluator: Evaluator, steps: list[PlanStep], verification: Verifica
     start = steps[0].result.start
     i = 0
     while i < len(steps) and len(steps) > 1 and not worker.out_of_budget():
-        if keep("drop", [i], worker.rerun(start, steps[:i], steps[i + 1:])):
+        if not _progressed(goal, steps[i]) and keep(
+                "drop", [i], worker.rerun(start, steps[:i], steps[i + 1:])):
             continue  # the step now at i is tried next
         i += 1
     i = 0

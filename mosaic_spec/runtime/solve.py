@@ -166,7 +166,7 @@ def shorten(result: PlanResult, evaluator: TaskEvaluator, task: CompiledTask, *,
     result.steps_found = len(result.steps)
     calls_before = evaluator.stats.evaluations
     steps, verification, changes = shortcut(
-        evaluator, result.steps, result.verification, task.goal.holds, deadline=deadline,
+        evaluator, result.steps, result.verification, task.goal, deadline=deadline,
         max_calls=3 * len(result.steps))
     result.steps, result.verification = steps, verification
     result.shortened = [change.to_json() for change in changes]

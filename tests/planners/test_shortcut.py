@@ -26,7 +26,7 @@ def _plan() -> list[PlanStep]:
 def _shortcut(evaluator: FakeEvaluator, steps: list[PlanStep]):
     first = evaluator.verify(steps)
     assert first.ok
-    return shortcut(evaluator, steps, first, evaluator.problem.goal.holds,
+    return shortcut(evaluator, steps, first, evaluator.problem.goal,
                     deadline=time.perf_counter() + 10, max_calls=3 * len(steps))
 
 
