@@ -260,6 +260,32 @@ class SkillGraph:
                     stack.append(edge.target)
         return [k for k in self.nodes if k in seen]
 
+    def step_cost(self, edge: GraphEdge) -> float:
+        """What taking ``edge`` adds to a plan: its trajectory, and the trajectory of the
+        generator node it leads into, if any."""
+        node = self.nodes.get(edge.target)
+        own = 0.0 if node is None or node.result is None else float(node.result.cost)
+        return edge.cost + own
+
+    def costs_from_start(self) -> dict[str, float]:
+        """The cheapest path cost from the start to every node it reaches (Dijkstra over
+        :meth:`step_cost`; the goal left out)."""
+        best: dict[str, float] = {START: 0.0}
+        tie = itertools.count()
+        heap: list[tuple[float, int, str]] = [(0.0, next(tie), START)]
+        while heap:
+            cost, _, key = heapq.heappop(heap)
+            if cost > best.get(key, float("inf")):
+                continue
+            for edge in self.out_edges.get(key, []):
+                if edge.target == GOAL:
+                    continue
+                total = cost + self.step_cost(edge)
+                if total < best.get(edge.target, float("inf")):
+                    best[edge.target] = total
+                    heapq.heappush(heap, (total, next(tie), edge.target))
+        return best
+
     def has_path(self) -> bool:
         """Whether the goal is reachable from the start."""
         return any(self.has_edge(key, GOAL) for key in self.reachable())
@@ -267,8 +293,11 @@ class SkillGraph:
     def cheapest_chain(self) -> list[GraphEdge] | None:
         """The minimum-cost edges from the start to the goal (Dijkstra), or None.
 
-        Ties go to the path found first: edges are relaxed in :meth:`edges_from` order,
-        and a later path replaces an earlier one only when it is strictly cheaper.
+        A path costs what its plan would: each edge's trajectory and each generator node's
+        it passes through (an island joined at no cost is still a step of the plan, so a
+        path through an island nothing needs is dearer than one without it). Ties go to
+        the path found first: edges are relaxed in :meth:`edges_from` order, and a later
+        path replaces an earlier one only when it is strictly cheaper.
         """
         best: dict[str, float] = {START: 0.0}
         via: dict[str, GraphEdge] = {}
@@ -283,7 +312,7 @@ class SkillGraph:
             if key == GOAL:
                 break
             for edge in self.edges_from(key):
-                total = cost + edge.cost
+                total = cost + self.step_cost(edge)
                 if edge.target not in done and total < best.get(edge.target, float("inf")):
                     best[edge.target] = total
                     via[edge.target] = edge

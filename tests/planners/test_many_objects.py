@@ -146,3 +146,19 @@ def test_an_island_of_one_object_is_aimed_at_with_the_others_where_the_source_ha
     assert aim.position("o0")[0] == 1.0  # the island's own object where the island starts
     assert aim.position("o1")[0] == 5.0  # the other where the source left it
     assert graph.nodes[START].end.position("o1")[0] == 0.0
+
+
+def test_a_path_through_an_island_pays_for_the_island() -> None:
+    from mosaic_spec.planners.graph import GOAL
+
+    graph = MosaicGraph(world(1))
+    aside = ok("nudge", world(1), world(1, o0=0.3), {})
+    aside.cost = 5.0
+    island = graph.add_node(aside, island=True)  # joined to the start at no cost
+    via = ok("carry[o0]", world(1, o0=0.3), world(1, o0=5.0), {})
+    direct = ok("carry[o0]", world(1), world(1, o0=5.0), {})
+    via.cost, direct.cost = 1.0, 3.0
+    graph.add_edge(island, GOAL, via)
+    graph.add_edge(START, GOAL, direct)
+    chain = graph.cheapest_chain()
+    assert chain is not None and [e.source for e in chain] == [START]

@@ -264,14 +264,24 @@ class Oracle:
             return {skill: [] for skill in pairs_of}
         if len(self.part_holds(graph.nodes[START].end)) < 2:
             return {skill: [] for skill in pairs_of}
-        reached = graph.reachable_from_start()
-        met = {key: sum(self.part_holds(graph.nodes[key].end)) for key in reached}
+        cost = graph.costs_from_start()
+        met = {key: sum(self.part_holds(graph.nodes[key].end)) for key in cost}
         sources = {p.source for pairs in pairs_of.values() for p in pairs
                    if p.target == GOAL and p.source in met}
         if not sources:
             return {skill: [] for skill in pairs_of}
         most = max(met[s] for s in sources)
-        return {skill: [p for p in pairs if p.target == GOAL and met.get(p.source) == most]
+        # Of the sources where the most parts hold, the cheapest to reach (a failed pair
+        # costs its penalty): a path through an island nothing needed would carry a
+        # needless step into the plan.
+        penalty = self.config.pair_failure_penalty
+
+        def price(source: str) -> float:
+            return cost[source] + penalty * graph.pair_failures[(source, GOAL)]
+
+        cheapest = min(price(s) for s in sources if met[s] == most)
+        keep = {s for s in sources if met[s] == most and price(s) <= cheapest + 1e-9}
+        return {skill: [p for p in pairs if p.target == GOAL and p.source in keep]
                 for skill, pairs in pairs_of.items()}
 
     def choose_boundaries(self, graph: MosaicGraph, pairs: Sequence[BoundaryPair],
