@@ -162,3 +162,94 @@ def test_a_path_through_an_island_pays_for_the_island() -> None:
     graph.add_edge(START, GOAL, direct)
     chain = graph.cheapest_chain()
     assert chain is not None and [e.source for e in chain] == [START]
+
+
+@dataclass
+class _Hand(Skill):
+    """``grab``: a generator that lifts the plate ``p`` where it can be lifted (an island of
+    the plate alone); ``reach``: a connector to world states that slides the plate to where
+    the target has it; ``carry[p]``: carries the held plate to the goal. The cans'
+    carries refuse while the plate is held, as rearrange does."""
+
+    def precheck(self, start: WorldState, target: object) -> tuple[Reason, str] | None:
+        if self.name == "reach":
+            return None if isinstance(target, WorldState) else (Reason.NOT_APPLICABLE, "")
+        if self.name == "carry[p]":
+            ok_ = start.grasped == "p" and not isinstance(target, WorldState)
+            return None if ok_ else (Reason.NOT_APPLICABLE, "needs the plate held")
+        if start.grasped is not None:
+            return Reason.NOT_APPLICABLE, "holding the plate"
+        return super().precheck(start, target)
+
+
+def _plate_world(k: int) -> WorldState:
+    base = world(k)
+    return base.with_objects(p=np.array([0.0, 0, 0, 1, 0, 0, 0]))
+
+
+@dataclass
+class PlateEvaluator(FakeEvaluator):
+    k: int = 2
+
+    def __post_init__(self) -> None:
+        problem = KProblem(self.k)
+        problem.skills = {**{n: _Hand(n, s.roles) for n, s in problem.skills.items()
+                             if n != "nudge"},
+                          "grab": _Hand("grab", ("generator",)),
+                          "reach": _Hand("reach", ("connector",)),
+                          "carry[p]": _Hand("carry[p]", ("connector",))}
+        problem.start = _plate_world(self.k)
+        parts = (*goal_of(self.k).parts, CompiledCondition(
+            lambda s: s.position("p")[0] >= 5.0 and s.grasped is None,
+            lambda s: max(0.0, 5.0 - s.position("p")[0]), "p placed", frozenset({"p"}),
+            frozenset({"p"})))
+        problem.goal = CompiledCondition(lambda s: all(q.holds(s) for q in parts),
+                                         lambda s: sum(q.distance(s) for q in parts),
+                                         "all placed", frozenset(), frozenset(), parts)
+        self.problem = problem  # type: ignore[assignment]
+
+    def evaluate(self, calls: list[SkillCall]) -> list[SkillResult]:
+        self.calls.extend(calls)
+        results = [self._run(c) for c in calls]
+        for r in results:
+            self.stats.record(r)
+        return results
+
+    def _run(self, call: SkillCall) -> SkillResult:
+        # An island of its own choosing starts with the plate where it can be lifted, as
+        # a pick's overhang island does.
+        start = call.start or self.problem.start.with_objects(
+            p=np.array([1.0, 0, 0, 1, 0, 0, 0]))
+        if call.skill == "grab":
+            if start.position("p")[0] != 1.0:
+                return fail("grab", start, Reason.NOT_APPLICABLE, call.theta)
+            return ok("grab", start, WorldState(Q, Q, dict(start.X_WO), "p"), call.theta)
+        if call.skill == "reach":  # slides the plate to where the target has it
+            assert call.target is not None
+            return ok("reach", start, start.with_objects(p=call.target.X_WO["p"]), call.theta)
+        if call.skill == "carry[p]":
+            end = WorldState(Q, Q, dict(start.X_WO), None).with_objects(
+                p=np.array([5.0, 0, 0, 1, 0, 0, 0]))
+            return ok("carry[p]", start, end, call.theta)
+        return run(call, self.k)
+
+
+def _plate_calls(seed: int, **switches: bool) -> int:
+    evaluator = PlateEvaluator(k=2)
+    planner = Mosaic(MosaicOptions(oracle=OracleConfig(**switches)))
+    result = planner.solve(evaluator.problem, evaluator, Budget(30.0, max_evaluations=120),
+                           np.random.default_rng(seed))
+    assert result.solved, result.message
+    return len(evaluator.calls)
+
+
+def test_a_part_the_furthest_node_cannot_serve_falls_back_to_islands() -> None:
+    # Once the cans are placed, no connection towards the goal is left from there: the
+    # plate needs its island, reached from there. Progress from nodes where fewer parts
+    # hold would only place the cans again elsewhere in the graph; the fallback is the
+    # paper's oracle, and the calls that went first still count.
+    seeds = range(8)
+    first = [_plate_calls(s) for s in seeds]
+    paper = [_plate_calls(s, goal_parts_first=False) for s in seeds]
+    assert min(first) == 7  # two cans, then reach, grab and carry: the plan's five + 2
+    assert float(np.median(first)) < float(np.median(paper))

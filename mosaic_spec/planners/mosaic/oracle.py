@@ -67,10 +67,10 @@ class OracleConfig(BaseModel):
     node's end with any target, as the paper's did."""
     goal_parts_first: bool = True
     """For a goal over several objects: while a connector admits a pair towards the goal
-    from a node the start reaches where the most parts of the goal hold, that pair is
-    proposed first, before any island is grown, so each object's part is worked on from
-    where the others already are and calls go to the parts that do not hold yet (a goal
-    of k parts takes k such calls when each succeeds). When no such pair is left (each
+    from a node the start reaches where the most parts of the goal hold (of all the nodes
+    it reaches), that pair is proposed first, before any island is grown, so each
+    object's part is worked on from where the others already are and calls go to the
+    parts that do not hold yet (a goal of k parts takes k such calls when each succeeds). When no such pair is left (each
     failed too often, or no connector admits one), the oracle is the paper's. No effect
     on a goal of one part."""
     bystanders_stay: bool = True
@@ -266,11 +266,14 @@ class Oracle:
             return {skill: [] for skill in pairs_of}
         cost = graph.costs_from_start()
         met = {key: sum(self.part_holds(graph.nodes[key].end)) for key in cost}
+        # The most parts held anywhere the start reaches: a connection from a node with
+        # fewer is no progress (it repeats a part done elsewhere), so when the furthest
+        # nodes admit none, this proposes nothing and the oracle is the paper's.
+        most = max(met.values())
         sources = {p.source for pairs in pairs_of.values() for p in pairs
-                   if p.target == GOAL and p.source in met}
+                   if p.target == GOAL and met.get(p.source) == most}
         if not sources:
             return {skill: [] for skill in pairs_of}
-        most = max(met[s] for s in sources)
         # Of the sources where the most parts hold, the cheapest to reach (a failed pair
         # costs its penalty): a path through an island nothing needed would carry a
         # needless step into the plan.
@@ -279,8 +282,8 @@ class Oracle:
         def price(source: str) -> float:
             return cost[source] + penalty * graph.pair_failures[(source, GOAL)]
 
-        cheapest = min(price(s) for s in sources if met[s] == most)
-        keep = {s for s in sources if met[s] == most and price(s) <= cheapest + 1e-9}
+        cheapest = min(price(s) for s in sources)
+        keep = {s for s in sources if price(s) <= cheapest + 1e-9}
         return {skill: [p for p in pairs if p.target == GOAL and p.source in keep]
                 for skill, pairs in pairs_of.items()}
 
