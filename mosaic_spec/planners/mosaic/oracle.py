@@ -70,9 +70,9 @@ class OracleConfig(BaseModel):
     from a node the start reaches where the most parts of the goal hold (of all the nodes
     it reaches), that pair is proposed first, before any island is grown, so each
     object's part is worked on from where the others already are and calls go to the
-    parts that do not hold yet (a goal of k parts takes k such calls when each succeeds). When no such pair is left (each
-    failed too often, or no connector admits one), the oracle is the paper's. No effect
-    on a goal of one part."""
+    parts that do not hold yet (a goal of k parts takes k such calls when each
+    succeeds). When no such pair is left (each failed too often, or no connector admits
+    one), the oracle is the paper's. No effect on a goal of one part."""
     bystanders_stay: bool = True
     """A connection into an island aims at the island's start for the objects the island
     moves, and leaves every other object where its source has it (the island is then
