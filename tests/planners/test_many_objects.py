@@ -253,3 +253,18 @@ def test_a_part_the_furthest_node_cannot_serve_falls_back_to_islands() -> None:
     paper = [_plate_calls(s, goal_parts_first=False) for s in seeds]
     assert min(first) == 7  # two cans, then reach, grab and carry: the plan's five + 2
     assert float(np.median(first)) < float(np.median(paper))
+
+
+def test_an_island_that_starts_where_it_is_given_grows_from_the_furthest_node() -> None:
+    # nudge, called without a start, begins at the task's start: once a part holds, its
+    # islands are grown from where the most parts hold, and carry what is done (the
+    # paper's pairing, so that islands are grown between the connections).
+    grown = []
+    for seed in range(6):
+        evaluator = KEvaluator(k=4)
+        planner = Mosaic(MosaicOptions(oracle=OracleConfig(goal_parts_first=False)))
+        planner.solve(evaluator.problem, evaluator, Budget(30.0, max_evaluations=400),
+                      np.random.default_rng(seed))
+        grown += [c for c in evaluator.calls if c.skill == "nudge" and c.start is not None]
+    assert grown, "no island was grown from a node where a part holds"
+    assert all(any(c.start.position(n)[0] >= 5.0 for n in names(4)) for c in grown)

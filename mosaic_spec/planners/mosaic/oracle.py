@@ -73,6 +73,13 @@ class OracleConfig(BaseModel):
     parts that do not hold yet (a goal of k parts takes k such calls when each
     succeeds). When no such pair is left (each failed too often, or no connector admits
     one), the oracle is the paper's. No effect on a goal of one part."""
+    islands_from_progress: bool = True
+    """For a goal over several objects: a generator whose islands start where it is given
+    (one that, called without a start, began at the task's start) is called from the
+    furthest node instead, the reached node where the most parts hold (the cheapest of
+    them), once that is not the start: its island then carries the parts already done,
+    where one grown from the start would need them all done again. No effect on a goal of
+    one part, or before any part holds."""
     bystanders_stay: bool = True
     """A connection into an island aims at the island's start for the objects the island
     moves, and leaves every other object where its source has it (the island is then
@@ -254,6 +261,20 @@ class Oracle:
             pairs_of = _keep_if_any(pairs_of,
                                     lambda p: p.source in reached and p.target in joined)
         return pairs_of
+
+    def furthest(self, graph: MosaicGraph) -> str | None:
+        """With ``islands_from_progress`` and a goal of several parts: the cheapest reached
+        node where the most parts hold, if any holds there; else None."""
+        if not self.config.islands_from_progress or self.part_holds is None:
+            return None
+        if len(self.part_holds(graph.nodes[START].end)) < 2:
+            return None
+        cost = graph.costs_from_start()
+        met = {key: sum(self.part_holds(graph.nodes[key].end)) for key in cost}
+        most = max(met.values())
+        if most == 0 or most == met[START]:
+            return None
+        return min((cost[key], key) for key in cost if met[key] == most)[1]
 
     def progress_pairs(self, graph: MosaicGraph, pairs_of: dict[str, list[BoundaryPair]]
                        ) -> dict[str, list[BoundaryPair]]:

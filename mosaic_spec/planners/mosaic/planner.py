@@ -44,7 +44,7 @@ from mosaic_spec.planners.base import (
     SolveStopped,
 )
 from mosaic_spec.planners.budget import Clock, finish, finish_stopped
-from mosaic_spec.planners.graph import GraphEdge, GraphNode
+from mosaic_spec.planners.graph import GraphEdge, GraphNode, same_state
 from mosaic_spec.planners.mosaic.graph import GOAL, START, MosaicGraph
 from mosaic_spec.planners.mosaic.oracle import Arm, BoundaryPair, Oracle, OracleConfig
 from mosaic_spec.planners.trace import CallPurpose
@@ -144,6 +144,9 @@ class _SolveState:
         self.pending: list[_Proposal] = []
         # Proposals submitted and not folded yet, oldest first (the evaluator's order).
         self.in_flight: deque[_Proposal] = deque()
+        # Generators seen to start an island where they are given (the task's start when
+        # given none), which may grow islands from the furthest node instead.
+        self.anchored: set[str] = set()
 
     @property
     def seeding(self) -> bool:
@@ -156,7 +159,11 @@ class _SolveState:
     def _generator_call(self, name: str) -> _Proposal:
         skill = self.problem.skills[name]
         theta = skill.sample_theta(self.rng)
-        return _Proposal(SkillCall(name, "generator", None, None, theta, self._seed()),
+        start = None
+        if name in self.anchored:  # its islands start where it is given: from the furthest
+            furthest = self.oracle.furthest(self.graph)
+            start = None if furthest is None else self.graph.nodes[furthest].end
+        return _Proposal(SkillCall(name, "generator", start, None, theta, self._seed()),
                          "generator", None, CallPurpose("island"))
 
     def queue_seed_generators(self) -> None:
@@ -312,6 +319,9 @@ class _SolveState:
             return
         self.oracle.record(call.skill, proposal.kind, result.ok)  # type: ignore[arg-type]
         if proposal.kind == "generator":
+            if result.ok and call.start is None and same_state(result.start,
+                                                               self.problem.start):
+                self.anchored.add(call.skill)
             if result.ok:
                 key = graph.add_node(result, island=True)
                 self.clock.trace.made_node(result, key)
