@@ -252,7 +252,8 @@ def test_a_part_the_furthest_node_cannot_serve_falls_back_to_islands() -> None:
     first = [_plate_calls(s) for s in seeds]
     paper = [_plate_calls(s, goal_parts_first=False) for s in seeds]
     assert min(first) == 7  # two cans, then reach, grab and carry: the plan's five + 2
-    assert float(np.median(first)) < float(np.median(paper))
+    # Connections go on from where the cans are placed (8 over 8 seeds; 32.5 without).
+    assert float(np.median(first)) <= 9 < float(np.median(paper))
 
 
 def test_an_island_that_starts_where_it_is_given_grows_from_the_furthest_node() -> None:

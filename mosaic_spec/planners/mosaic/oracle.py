@@ -72,7 +72,9 @@ class OracleConfig(BaseModel):
     object's part is worked on from where the others already are and calls go to the
     parts that do not hold yet (a goal of k parts takes k such calls when each
     succeeds). When no such pair is left (each failed too often, or no connector admits
-    one), the oracle is the paper's. No effect on a goal of one part."""
+    one), the oracle is the paper's, but for its connections: while any connector admits
+    a pair out of such a furthest node (into an island), only those are proposed. No
+    effect on a goal of one part."""
     islands_from_progress: bool = True
     """For a goal over several objects: a generator whose islands start where it is given
     (one that, called without a start, began at the task's start) is called from the
@@ -240,7 +242,8 @@ class Oracle:
     @property
     def focuses_pairs(self) -> bool:
         """Whether a switch narrows the pairs across connectors (:meth:`focus_pairs`)."""
-        return self.config.bridge_components or self.config.reachable_sources_first
+        return (self.config.bridge_components or self.config.reachable_sources_first
+                or self.config.goal_parts_first)
 
     def focus_pairs(self, graph: MosaicGraph, pairs_of: dict[str, list[BoundaryPair]]
                     ) -> dict[str, list[BoundaryPair]]:
@@ -260,7 +263,23 @@ class Oracle:
             joined = graph.reaching_goal()
             pairs_of = _keep_if_any(pairs_of,
                                     lambda p: p.source in reached and p.target in joined)
+        furthest = self.furthest_nodes(graph)
+        if furthest:
+            pairs_of = _keep_if_any(pairs_of, lambda p: p.source in furthest)
         return pairs_of
+
+    def furthest_nodes(self, graph: MosaicGraph) -> set[str]:
+        """With ``goal_parts_first`` and a goal of several parts of which some hold at a
+        reached node: every reached node where the most hold (connections go on from
+        there, to an island or towards the goal); else the empty set."""
+        if not self.config.goal_parts_first or self.part_holds is None:
+            return set()
+        if len(self.part_holds(graph.nodes[START].end)) < 2:
+            return set()
+        met = {key: sum(self.part_holds(graph.nodes[key].end))
+               for key in graph.reachable_from_start()}
+        most = max(met.values())
+        return set() if most == met[START] else {k for k, m in met.items() if m == most}
 
     def furthest(self, graph: MosaicGraph) -> str | None:
         """With ``islands_from_progress`` and a goal of several parts: the cheapest reached
