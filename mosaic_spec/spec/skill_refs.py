@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import difflib
 import logging
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any, Literal, TypeVar
 
@@ -47,6 +47,7 @@ __all__ = [
     "goal_objects",
     "goal_regions",
     "library_fits",
+    "library_params",
     "library_resolutions",
     "object_choices",
     "object_fit",
@@ -395,38 +396,33 @@ def validate_library_params(loaded: LoadedTask, geometry: TaskGeometry) -> list[
     return issues
 
 
-def library_resolutions(loaded: LoadedTask, geometry: TaskGeometry
-                        ) -> dict[str, list[Resolution]]:
-    """For every skill of a task's library, the names it leaves out and what they resolve
-    to (``mosaic show`` reports them); skills whose params do not validate are skipped."""
+def library_params(loaded: LoadedTask) -> Iterator[tuple[str, Any, BaseModel]]:
+    """Every skill of a task's library whose type is registered and whose params validate:
+    its name, its library entry and its params (``mosaic validate`` reports the others)."""
     from mosaic_spec.registry import SKILLS
 
-    out: dict[str, list[Resolution]] = {}
     for name, spec in loaded.task.library().skills.items():
         try:
             model: Any = SKILLS.declaration(spec.type).params
             params = model.model_validate(spec.params)
         except (MosaicError, ValidationError):
             continue
-        out[name] = _resolved_values(params, geometry)[1]
-    return out
+        yield name, spec, params
+
+
+def library_resolutions(loaded: LoadedTask, geometry: TaskGeometry
+                        ) -> dict[str, list[Resolution]]:
+    """For every skill of a task's library, the names it leaves out and what they resolve
+    to (``mosaic show`` reports them); skills whose params do not validate are skipped."""
+    return {name: _resolved_values(params, geometry)[1]
+            for name, _, params in library_params(loaded)}
 
 
 def library_fits(loaded: LoadedTask, geometry: TaskGeometry
                  ) -> dict[str, dict[str, str | None]]:
     """For every skill of a task's library whose params validate, which objects of the
     scene it fits (None) and why it fits the others not (``mosaic show``)."""
-    from mosaic_spec.registry import SKILLS
-
-    out: dict[str, dict[str, str | None]] = {}
-    for name, spec in loaded.task.library().skills.items():
-        try:
-            model: Any = SKILLS.declaration(spec.type).params
-            params = model.model_validate(spec.params)
-        except (MosaicError, ValidationError):
-            continue
-        out[name] = fit_table(params, geometry)
-    return out
+    return {name: fit_table(params, geometry) for name, _, params in library_params(loaded)}
 
 
 # -- documentation ----------------------------------------------------------------------------

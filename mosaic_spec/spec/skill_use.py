@@ -22,9 +22,9 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from typing import Any
 
-from pydantic import BaseModel, ValidationError
+from pydantic import BaseModel
 
-from mosaic_spec.errors import Issue, MosaicError
+from mosaic_spec.errors import Issue
 from mosaic_spec.spec import conditions as c
 from mosaic_spec.spec.goal_objects import object_fit, placed_objects
 from mosaic_spec.spec.loader import LoadedTask
@@ -127,17 +127,10 @@ def skill_use(name: str, params: BaseModel, geometry: TaskGeometry,
 def library_use(loaded: LoadedTask, geometry: TaskGeometry) -> dict[str, SkillUse]:
     """:func:`skill_use` of every skill of a task's library whose type is registered and
     whose params validate (the others are reported by ``mosaic validate``)."""
-    from mosaic_spec.registry import SKILLS
+    from mosaic_spec.spec.skill_refs import library_params
 
-    out: dict[str, SkillUse] = {}
-    for name, spec in loaded.task.library().skills.items():
-        try:
-            model: Any = SKILLS.declaration(spec.type).params
-            params = model.model_validate(spec.params)
-        except (MosaicError, ValidationError):
-            continue
-        out[name] = skill_use(name, params, geometry, enabled=spec.enabled)
-    return out
+    return {name: skill_use(name, params, geometry, enabled=spec.enabled)
+            for name, spec, params in library_params(loaded)}
 
 
 def _leaves(cond: c.Condition, path: tuple[str | int, ...], negated: bool = False

@@ -222,6 +222,12 @@ class _SolveState:
         arms = [a for a in self.oracle.arms if a.kind == "connector"]
         pairs_of = self.oracle.focus_pairs(
             self.graph, {a.skill: self._pairs(a.skill, taken) for a in arms})
+        return self._connection_among(arms, pairs_of, taken)
+
+    def _connection_among(self, arms: list[Arm], pairs_of: dict[str, list[BoundaryPair]],
+                          taken: set[BoundaryPair]) -> _Proposal | None:
+        """The connector with the highest U among ``arms`` that ``pairs_of`` leaves a pair,
+        and its pair (nearest or random); None if none has one."""
         arm = self.oracle.choose_skill("connector", self.rng,
                                        exclude=[a.skill for a in arms if not pairs_of[a.skill]])
         if arm is None:
@@ -240,14 +246,7 @@ class _SolveState:
             return None
         pairs_of = self.oracle.progress_pairs(
             self.graph, {a.skill: self._pairs(a.skill, taken) for a in arms})
-        arm = self.oracle.choose_skill("connector", self.rng,
-                                       exclude=[a.skill for a in arms if not pairs_of[a.skill]])
-        if arm is None:
-            return None
-        pair = self.oracle.choose_boundaries(self.graph, pairs_of[arm.skill], self.rng)
-        assert pair is not None  # the arm was chosen among those with a pair
-        taken.add(pair)
-        return self._connection(arm, pair)
+        return self._connection_among(arms, pairs_of, taken)
 
     def _propose(self, taken: set[BoundaryPair]) -> _Proposal | None:
         progress = self._propose_progress(taken)
