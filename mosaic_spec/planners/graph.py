@@ -32,8 +32,18 @@ from mosaic_spec.results import SkillResult
 from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState, state_distance
 
-__all__ = ["GOAL", "START", "GraphEdge", "GraphNode", "SkillGraph", "makes_progress",
-           "moved_objects", "same_state", "with_bystanders_of"]
+__all__ = [
+    "GOAL",
+    "MOVED_TOLERANCE_M",
+    "START",
+    "GraphEdge",
+    "GraphNode",
+    "SkillGraph",
+    "makes_progress",
+    "moved_objects",
+    "same_state",
+    "with_bystanders_of",
+]
 
 START = "start"
 GOAL = "goal"
@@ -50,7 +60,7 @@ def same_state(a: WorldState, b: WorldState) -> bool:
 
 # An object whose position changes by more than this in a step was moved by it, metres:
 # above the 1-2 mm a resting object creeps in a rollout.
-_MOVED_M = 0.01
+MOVED_TOLERANCE_M = 0.01
 
 
 def moved_objects(start: WorldState, end: WorldState | None) -> tuple[str, ...]:
@@ -59,7 +69,7 @@ def moved_objects(start: WorldState, end: WorldState | None) -> tuple[str, ...]:
     if end is None:
         return ()
     moved = [name for name, X in start.X_WO.items() if name in end.X_WO
-             and float(np.linalg.norm(end.X_WO[name][:3] - X[:3])) > _MOVED_M]
+             and float(np.linalg.norm(end.X_WO[name][:3] - X[:3])) > MOVED_TOLERANCE_M]
     if end.grasped is not None and end.grasped not in moved:
         moved.append(end.grasped)
     return tuple(moved)

@@ -9,7 +9,8 @@ in turn:
 2. **dropping** one step that makes no more parts of the goal hold, the steps after it
    re-run from the world the shorter chain reaches (their own parameters; a connector
    aimed at a world state moves what it moved before and leaves the rest where the new
-   chain has it);
+   chain has it), or reused as they are, with no call, where nothing they depend on
+   differs (the arm, the held object, the objects they move);
 3. **merging** two steps of one connector in a row on the same objects into one call,
    from the first's start to the second's end (two pushes into one).
 
@@ -25,10 +26,12 @@ from __future__ import annotations
 import time
 import zlib
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
+
+import numpy as np
 
 from mosaic_spec.planners.base import Evaluator, PlanStep, SkillCall
-from mosaic_spec.planners.graph import moved_objects, with_bystanders_of
+from mosaic_spec.planners.graph import MOVED_TOLERANCE_M, moved_objects, with_bystanders_of
 from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState
 from mosaic_spec.verification import Verification
@@ -79,6 +82,34 @@ def _retarget(step: PlanStep, state: WorldState) -> WorldState | None:
                               state)
 
 
+# A step is reused as it is when the chain hands it the arm within this of where it began
+# (radians, or metres for a jaw), and what it moves within MOVED_TOLERANCE_M of where it
+# was.
+_SAME_JOINTS = 1e-3
+
+
+def _reused(step: PlanStep, state: WorldState) -> PlanStep | None:
+    """``step`` itself, moved to start from ``state``, when nothing it depends on differs
+    there: the same arm and jaws, the same held object, and each object it moves where it
+    was. Its trajectory is open loop and begins at that arm, so it runs as before; what it
+    leaves alone stays where ``state`` has it (the replay says whether that is in its way).
+    None when it must be re-run."""
+    before = step.result.start
+    if state.grasped != before.grasped:
+        return None
+    joints = np.concatenate([state.q_arm - before.q_arm, state.q_gripper - before.q_gripper])
+    if joints.size and float(np.max(np.abs(joints))) > _SAME_JOINTS:
+        return None
+    moved = moved_objects(before, step.result.end)
+    if any(float(np.linalg.norm(state.X_WO[n][:3] - before.X_WO[n][:3])) > MOVED_TOLERANCE_M
+           for n in moved if n in state.X_WO and n in before.X_WO):
+        return None
+    end = step.result.end
+    result = replace(step.result, start=state,
+                     end=None if end is None else with_bystanders_of(end, moved, state))
+    return PlanStep(step.skill, step.role, result, step.target)
+
+
 def _rerun_call(step: PlanStep, state: WorldState, position: int) -> SkillCall:
     # A seed of the step's skill and place: the same plan is shortened the same way.
     seed = zlib.crc32(f"{step.skill}:{position}".encode())
@@ -116,6 +147,10 @@ class _Shortcutter:
             state = steps[-1].result.end if steps else start
             if state is None:
                 return None
+            same = _reused(step, state)
+            if same is not None:  # no call: the step does not depend on what changed
+                steps.append(same)
+                continue
             self.calls_left -= 1
             call = _rerun_call(step, state, len(steps))
             result = self.evaluator.evaluate([call])[0]

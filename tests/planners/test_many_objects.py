@@ -82,13 +82,13 @@ class KProblem:
         self.start, self.goal = world(self.k), goal_of(self.k)
 
 
-def run(call: SkillCall, k: int) -> SkillResult:
+def run(call: SkillCall, k: int, fail_rate: float = 0.25) -> SkillResult:
     start = call.start or world(k)
     if call.skill == "nudge":
         moved = names(k)[int(call.theta["h"] * k) % k]
         return ok("nudge", start, start.with_objects(**{moved: np.array(
             [0.3, 0, 0, 1, 0, 0, 0])}), call.theta)
-    if np.random.default_rng(call.seed).uniform() < 0.25:
+    if np.random.default_rng(call.seed).uniform() < fail_rate:
         return fail(call.skill, start, Reason.TARGET_MISSED, call.theta)
     obj = split_skill_name(call.skill)[1]
     assert obj is not None
@@ -99,13 +99,14 @@ def run(call: SkillCall, k: int) -> SkillResult:
 @dataclass
 class KEvaluator(FakeEvaluator):
     k: int = 1
+    fail_rate: float = 0.25
 
     def __post_init__(self) -> None:
         self.problem = KProblem(self.k)  # type: ignore[assignment]
 
     def evaluate(self, calls: list[SkillCall]) -> list[SkillResult]:
         self.calls.extend(calls)
-        results = [run(c, self.k) for c in calls]
+        results = [run(c, self.k, self.fail_rate) for c in calls]
         for r in results:
             self.stats.record(r)
         return results

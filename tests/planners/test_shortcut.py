@@ -73,3 +73,21 @@ def test_a_step_names_what_it_moved() -> None:
     plan = _plan()
     assert moved_objects(plan[0].result.start, plan[0].result.end) == ("plate",)
     assert moved_objects(plan[2].result.start, plan[2].result.end) == ("plate",)  # held
+
+
+def test_a_step_that_does_not_depend_on_the_dropped_one_is_reused_without_a_call() -> None:
+    from .test_many_objects import KEvaluator, world
+
+    aside = world(2, o1=0.3)
+    placed = world(2, o0=5.0, o1=0.3)
+    plan = [PlanStep("nudge", "generator", ok("nudge", world(2), aside, {"h": 0.9})),
+            PlanStep("carry[o0]", "connector", ok("carry[o0]", aside, placed, {"h": 0.1})),
+            PlanStep("carry[o1]", "connector",
+                     ok("carry[o1]", placed, world(2, o0=5.0, o1=5.0), {"h": 0.2}))]
+    evaluator = KEvaluator(k=2, fail_rate=0.0)
+    steps, verification, _ = _shortcut(evaluator, plan)
+    assert [s.skill for s in steps] == ["carry[o0]", "carry[o1]"] and verification.ok
+    # carry[o0] moves o0 alone, from the same arm: it runs as it was, from the start.
+    assert steps[0].result.trajectory is plan[1].result.trajectory
+    assert steps[0].result.start.position("o1")[0] == 0.0
+    assert [c.skill for c in evaluator.calls] == ["carry[o1]"]  # o1 is elsewhere: re-run
