@@ -19,7 +19,9 @@ plan not found, a failed replay) are returned as data.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+import sys
+import types
+from typing import TYPE_CHECKING, Any
 
 from mosaic_spec._lazy import lazy_getattr
 
@@ -89,3 +91,22 @@ __getattr__ = lazy_getattr(__name__, _HOME_OF)
 
 def __dir__() -> list[str]:
     return sorted(__all__)
+
+
+class _Package(types.ModuleType):
+    """This package's module type: ``mosaic_spec.bench`` stays the API's function.
+
+    Importing a submodule sets it as an attribute of its package, so once anything had
+    imported the subpackage ``mosaic_spec.bench`` (the sweeps), ``ms.bench`` was that
+    module, and ``ms.bench(...)`` raised "'module' object is not callable". The subpackage
+    is still imported by its name (``sys.modules``, ``from mosaic_spec.bench import ...``);
+    only the attribute is not set, so the name resolves through :func:`__getattr__`.
+    """
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        if name == "bench" and isinstance(value, types.ModuleType):
+            return
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package

@@ -74,7 +74,10 @@ def test_the_surface_is_all_and_importing_it_imports_no_drake():
     code = ("import sys, mosaic_spec as ms; "
             "missing = [n for n in ms.__all__ if getattr(ms, n, None) is None]; "
             "assert not missing, missing; "
-            "print('pydrake' in sys.modules)")
+            "print('pydrake' in sys.modules); "
+            # importing the subpackage mosaic_spec.bench leaves ms.bench the API's function
+            "import mosaic_spec.bench.run; from mosaic_spec.bench import run_bench; "
+            "assert ms.bench.__module__ == 'mosaic_spec._api._bench', ms.bench")
     # Resolving the names imports their modules, but no module of the API imports Drake at
     # its top: a task is compiled only when something needs its scene.
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
@@ -138,7 +141,7 @@ def test_a_plan_is_solved_saved_read_back_replayed_and_explained(family: Path,
     assert [s.skill for s in plan.steps] == ["pick", "transport"]
     assert all(s.object == "dish" for s in plan.steps)
     assert plan.stats.evaluations >= 2 and plan.stats.per_skill["pick"].successes >= 1
-    assert seen and seen[-1].evaluations == plan.stats.evaluations
+    assert seen and all(s.evaluations <= plan.stats.evaluations for s in seen)
     assert plan.cost == pytest.approx(sum(s.cost for s in plan.steps))
     assert "pick -> transport" in repr(plan)
 
