@@ -50,9 +50,9 @@ def test_the_readme_example_runs_as_written(tmp_path: Path):
     done = subprocess.run([sys.executable, "-c", _readme_example()], cwd=REPO,
                           capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stdout + done.stderr
-    assert "<Plan plate_transport: solved" in done.stdout, done.stdout
-    assert done.stdout.count("plate_transport,mosaic,0,") == 1, done.stdout
-    assert done.stdout.count("plate_transport,incremental_roadmap,0,") == 1, done.stdout
+    assert "<Plan plate_at_edge: solved" in done.stdout, done.stdout
+    assert done.stdout.count("plate_at_edge,mosaic,0,") == 1, done.stdout
+    assert done.stdout.count("plate_at_edge,incremental_roadmap,0,") == 1, done.stdout
     assert "Traceback" not in done.stderr
 
 
