@@ -89,9 +89,11 @@ def collect_task_files(paths: Iterable[Path]) -> list[Path]:
 def _is_library(path: Path) -> bool:
     if path.name.endswith(".j2"):
         return False
-    try:
-        head = path.read_text(encoding="utf-8", errors="replace")
-    except OSError:
+    from mosaic_spec.spec._yaml_files import read_capped
+
+    try:  # a pipe, a device or a file over the cap is refused by the load that follows
+        head = read_capped(path, what="file").decode("utf-8", errors="replace")
+    except SpecError:
         return False
     return any(line.startswith("library:") for line in head.splitlines())
 

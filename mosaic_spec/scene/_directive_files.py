@@ -31,12 +31,13 @@ from typing import Any
 import yaml
 
 from mosaic_spec.errors import Issue, Location, SpecError
-from mosaic_spec.scene._directive_shape import check_directives, node_values
+from mosaic_spec.scene._directive_shape import Locate, check_directives
 from mosaic_spec.scene.meshes import cache_dir, model_with_drake_meshes, write_atomically
 from mosaic_spec.spec._drake_tags import TaggedMapping
 from mosaic_spec.spec._packages import PACKAGE_SCHEME, is_package_uri, resolve_in_model
 from mosaic_spec.spec._paths import resolve_named
-from mosaic_spec.spec._yaml import KeyPath, resolve_plain
+from mosaic_spec.spec._yaml import KeyPath
+from mosaic_spec.spec._yaml_files import read_yaml_file
 from mosaic_spec.spec.loader import LoadedTask
 
 __all__ = ["DirectiveSource", "directives_file_issues", "read_directives"]
@@ -82,22 +83,24 @@ Resolver = Callable[[str, KeyPath, Location | None, str], tuple[Path, Path]]
 """(name, key path, location, what) -> (the file, the folder names written in it stay in)."""
 
 
-def _inline_refs(directives: list[Any], loaded: LoadedTask) -> list[_FileRef]:
-    """The file names of the task's own ``scene.directives`` list (parsed with the task)."""
+def _refs(directives: list[Any], locate: Locate, base: KeyPath) -> list[_FileRef]:
+    """The file names of a list of directives (plain values, a task's own or a file's), each
+    with where it is written; ``base`` is the list's key path (for a task's own list)."""
     refs = []
     for i, directive in enumerate(directives):
         for kind in _FILE_KEYS:
             body = directive.get(kind) if isinstance(directive, dict) else None
             if not isinstance(body, dict) or not isinstance(body.get("file"), str):
-                continue
-            key = ("scene", "directives", i, kind)
+                continue  # no file name: the shape check says so
+            key = (i, kind)
             refs.append(_FileRef(
-                kind, body["file"], loaded.locate((*key, "file")), (*key, "file"),
+                kind, body["file"], locate((*key, "file")), (*base, *key, "file"),
                 functools.partial(_set_file, body),
-                str(body.get("name", "")), loaded.locate((*key, "name")),
-                loaded.locate((*key, "default_free_body_pose"))
+                str(body.get("name", "")), locate((*key, "name")),
+                locate((*key, "default_free_body_pose"))
                 if "default_free_body_pose" in body else None,
-                body.get("model_namespace")))
+                body.get("model_namespace") if isinstance(body.get("model_namespace"), str)
+                else None))
     return refs
 
 
@@ -114,40 +117,6 @@ _Dumper.add_representer(TaggedMapping, _represent_tagged)
 
 def _set_file(body: dict[str, Any], value: str) -> None:
     body["file"] = value
-
-
-def _at(path: Path, node: yaml.Node) -> Location:
-    return Location(str(path), node.start_mark.line + 1, node.start_mark.column + 1)
-
-
-def _entries(node: yaml.Node) -> dict[str, yaml.Node]:
-    """A mapping node's values by their plain-string keys ({} for any other node)."""
-    if not isinstance(node, yaml.MappingNode):
-        return {}
-    return {k.value: v for k, v in node.value if isinstance(k, yaml.ScalarNode)}
-
-
-def _node_refs(path: Path, listed: yaml.SequenceNode) -> list[_FileRef]:
-    """The file names of a directives file's ``directives:`` list, as YAML nodes: the rest of
-    the file (Drake's ``!Rpy`` and other tags included) is written back as it was."""
-    refs = []
-    for directive in listed.value:
-        for kind, body in _entries(directive).items():
-            fields = _entries(body) if kind in _FILE_KEYS else {}
-            file = fields.get("file")
-            if not isinstance(file, yaml.ScalarNode) or (
-                    file.style is None and not isinstance(resolve_plain(file.value), str)):
-                continue  # no file name: the shape check says so
-            name, scope, pose = fields.get("name"), fields.get("model_namespace"), fields.get(
-                "default_free_body_pose")
-            refs.append(_FileRef(
-                kind, file.value, _at(path, file), (),
-                functools.partial(setattr, file, "value"),
-                name.value if isinstance(name, yaml.ScalarNode) else "",
-                _at(path, name) if name is not None else _at(path, file),
-                _at(path, pose) if pose is not None else None,
-                scope.value if isinstance(scope, yaml.ScalarNode) else None))
-    return refs
 
 
 def read_directives(loaded: LoadedTask) -> DirectiveSource:
@@ -171,14 +140,16 @@ def read_directives(loaded: LoadedTask) -> DirectiveSource:
         except SpecError as error:
             walker.issues.extend(error.issues)
     else:
-        shape = check_directives(list(named),
-                                 lambda path: loaded.locate(("scene", "directives", *path)))
+        def locate(path: KeyPath) -> Location | None:
+            return loaded.locate(("scene", "directives", *path))
+
+        shape = check_directives(list(named), locate)
         walker.issues.extend(shape.issues)
         walker.names_at.update(shape.names_at)
         directives = copy.deepcopy(list(named))
-        walker.rewrite(_inline_refs(directives, loaded), walker.in_task, namespace="",
-                       chain=())
-        text = yaml.dump({"directives": directives}, Dumper=_Dumper)
+        walker.rewrite(_refs(directives, locate, ("scene", "directives")), walker.in_task,
+                       namespace="", chain=())
+        text = _dump({"directives": directives})
     if walker.issues:
         raise SpecError(issues=walker.issues)
     return DirectiveSource(text, walker.added_at, walker.pose_at, walker.names_at)
@@ -233,17 +204,17 @@ class _Walker:
 
     def file(self, path: Path, root: Path, *, namespace: str, chain: tuple[Path, ...]) -> str:
         """A ``.dmd.yaml`` file as Drake is to read it: its files absolute, its nested files
-        followed; everything else written back as it was."""
-        node, listed = _composed(path)
-        values, locate = node_values(listed, str(path))
-        shape = check_directives(values, locate)
+        followed; everything else written back as it was read (Drake's tags kept)."""
+        data, listed, locate, locate_value = _read_file(path)
+        shape = check_directives(listed, locate)
+        shape.issues[:0] = _other_keys(data, path, locate)
         # A file included twice (in two namespaces) says each of its problems once.
         self.issues.extend(i for i in shape.issues if i not in self.issues)
         for name, at in shape.names_at.items():  # as written: Drake's errors quote them so
             self.names_at.setdefault(name, at)
-        self.rewrite(_node_refs(path, listed), self._beside(path, root), namespace=namespace,
-                     chain=(*chain, path))
-        return str(yaml.serialize(node, Dumper=yaml.SafeDumper))
+        self.rewrite(_refs(listed, locate_value, ("directives",)), self._beside(path, root),
+                     namespace=namespace, chain=(*chain, path))
+        return _dump(data)
 
     def rewrite(self, refs: list[_FileRef], resolve: Resolver, *, namespace: str,
                 chain: tuple[Path, ...]) -> None:
@@ -293,43 +264,58 @@ class _Walker:
 def directives_file_issues(path: Path) -> list[Issue]:
     """The shape of one ``.dmd.yaml`` file on its own (``mosaic validate scene.dmd.yaml``)."""
     try:
-        _, listed = _composed(path)
+        data, listed, locate, _ = _read_file(path)
     except SpecError as error:
         return list(error.issues)
-    values, locate = node_values(listed, str(path))
-    return check_directives(values, locate).issues
+    return _other_keys(data, path, locate) + check_directives(listed, locate).issues
 
 
-def _composed(path: Path) -> tuple[yaml.Node, yaml.SequenceNode]:
-    """A directives file as YAML nodes, and its ``directives:`` list.
+def _other_keys(data: dict[str, Any], path: Path, locate: Locate) -> list[Issue]:
+    """Top-level keys Drake would refuse: a directives file holds ``directives:`` alone."""
+    return [Issue("bad_directive", f"unknown top-level key '{key}' in {path.name}; a Drake "
+                  "directives file holds only 'directives:' (define an &anchor inside the "
+                  "list)", locate(("..", key)) or Location(str(path)))
+            for key in data if key != "directives"]
+
+
+def _read_file(path: Path) -> tuple[dict[str, Any], list[Any], Locate, Locate]:
+    """A directives file read as every spec file is (one reader, one set of caps), its
+    ``directives:`` list, and where each path below the list is written: for a message (one
+    about a key at the key), and its value.
 
     Raises:
-        SpecError: ``not_a_directives_file``: no YAML, or no top-level ``directives:`` list.
+        SpecError: The file's own YAML problems (syntax, a duplicate key, an alias bomb,
+            too large, not UTF-8), or ``not_a_directives_file``: no top-level
+            ``directives:`` list.
     """
-    try:
-        node = yaml.compose(path.read_text(encoding="utf-8"), Loader=yaml.SafeLoader)
-    except (OSError, UnicodeDecodeError, yaml.YAMLError) as exc:
-        raise _unreadable(path, exc) from exc
-    listed = _entries(node).get("directives") if node is not None else None
-    if node is None or not isinstance(listed, yaml.SequenceNode):
+    read = read_yaml_file(path, what="directives file", tags_below=("directives",))
+    listed = read.data.get("directives") if isinstance(read.data, dict) else None
+    if not isinstance(listed, list):
         raise SpecError.single(
             "not_a_directives_file",
             f"{path} is not a Drake model directives file: it needs a top-level "
             "'directives:' list (add_model, add_weld, add_frame, add_directives, ...)",
-            Location(str(path), 1, 1))
-    return node, listed
+            read.keys.get(("directives",)) or Location(str(path), 1, 1))
+    values, keys = read.values, read.keys
+
+    def locate_value(below: KeyPath) -> Location | None:
+        full = ("directives", *below)
+        for end in range(len(full), -1, -1):
+            if full[:end] in values:
+                return values[full[:end]]
+        return None
+
+    def locate(below: KeyPath) -> Location | None:
+        if below[:1] == ("..",):  # a top-level key
+            return keys.get(below[1:])
+        return keys.get(("directives", *below)) or locate_value(below)
+
+    return read.data, listed, locate, locate_value
 
 
-def _unreadable(path: Path, exc: Exception) -> SpecError:
-    """A directives file that is not YAML, located where the reader stopped."""
-    mark = getattr(exc, "problem_mark", None)
-    where = (Location(str(path), mark.line + 1, mark.column + 1) if mark is not None
-             else Location(str(path)))
-    problem = getattr(exc, "problem", None) or " ".join(str(exc).split())
-    context = getattr(exc, "context", None)
-    return SpecError.single("not_a_directives_file",
-                            f"{path.name} is not valid YAML: {problem}"
-                            + (f" ({context})" if context else ""), where)
+def _dump(data: dict[str, Any]) -> str:
+    """Directives as Drake reads them; a ``TaggedMapping`` with its tag, keys in order."""
+    return str(yaml.dump(data, Dumper=_Dumper, sort_keys=False))
 
 
 def _cached_copy(source: Path, rewritten: str) -> Path:

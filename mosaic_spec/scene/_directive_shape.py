@@ -15,21 +15,20 @@ from __future__ import annotations
 
 import difflib
 import functools
+import math
 import re
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from numbers import Real
 from typing import Any
 
-import yaml
 from pydrake.common import schema
 from pydrake.multibody import parsing
 
 from mosaic_spec.errors import Issue, Location
 from mosaic_spec.spec._drake_tags import TaggedMapping
-from mosaic_spec.spec._yaml import resolve_plain
 
-__all__ = ["DirectiveShape", "check_directives", "node_values"]
+__all__ = ["DirectiveShape", "Locate", "check_directives"]
 
 Path = tuple[str | int, ...]
 Locate = Callable[[Path], "Location | None"]
@@ -193,7 +192,8 @@ class _Checker:
         translation = value.get("translation")
         if translation is not None and not _numbers(translation, 3):
             self.problem((*path, "translation"),
-                         f"{what}.translation must be three numbers [x, y, z] in metres")
+                         f"{what}.translation must be three numbers [x, y, z] in metres, "
+                         "each finite")
         if "rotation" in value:
             self.rotation(value["rotation"], (*path, "rotation"), f"{what}.rotation")
 
@@ -211,7 +211,7 @@ class _Checker:
         if self.keys(value, path, f"{what} ({tag})", tags[tag]):
             for key, size in (("deg", 3), ("axis", 3)):
                 if key in value and not _numbers(value[key], size):
-                    self.problem((*path, key), f"{what}.{key} must be {size} numbers")
+                    self.problem((*path, key), f"{what}.{key} must be {size} numbers, each finite")
 
     def joint_positions(self, value: Any, path: Path) -> bool:
         """Whether ``default_joint_positions`` is a mapping (its lists checked)."""
@@ -223,13 +223,15 @@ class _Checker:
         for joint, positions in value.items():
             if not _numbers(positions, None):
                 self.problem((*path, joint), f"default_joint_positions of '{joint}' must be a "
-                             "list of numbers (radians or metres)")
+                             "list of numbers (radians or metres), each finite")
         return True
 
 
 def _numbers(value: Any, size: int | None) -> bool:
+    """A list of ``size`` finite numbers (Drake takes a NaN, and the plant fails later)."""
     return (isinstance(value, list) and (size is None or len(value) == size)
-            and all(isinstance(v, Real) and not isinstance(v, bool) for v in value))
+            and all(isinstance(v, Real) and not isinstance(v, bool) and math.isfinite(v)
+                    for v in value))
 
 
 def check_directives(items: Any, locate: Locate) -> DirectiveShape:
@@ -246,46 +248,6 @@ def check_directives(items: Any, locate: Locate) -> DirectiveShape:
     for i, item in enumerate(items):
         checker.directive(item, (i,))
     return checker.shape
-
-
-def node_values(node: yaml.Node, source: str) -> tuple[Any, Locate]:
-    """A composed YAML node as plain values (Drake's tags kept), and where each path is."""
-    where: dict[Path, Location] = {}
-
-    def at(item: yaml.Node) -> Location:
-        return Location(source, item.start_mark.line + 1, item.start_mark.column + 1)
-
-    def walk(item: yaml.Node, path: Path) -> Any:
-        where[path] = at(item)
-        if isinstance(item, yaml.MappingNode):
-            pairs = {}
-            for key, value in item.value:
-                # A key that is no scalar is named by its place: Drake takes string keys only.
-                name = key.value if isinstance(key, yaml.ScalarNode) else \
-                    f"<a {key.id} at line {key.start_mark.line + 1}>"
-                pairs[name] = walk(value, (*path, name))
-                where[(*path, name)] = at(key)  # a message about a key points at the key
-            local = item.tag.startswith("!") and not item.tag.startswith("!!")
-            return TaggedMapping(item.tag, pairs) if local else pairs
-        if isinstance(item, yaml.SequenceNode):
-            return [walk(v, (*path, i)) for i, v in enumerate(item.value)]
-        # Scalars as Drake reads them, YAML 1.2 (1e-3 is a number, yes is a string), as the
-        # task reader does; a quoted scalar is a string.
-        assert isinstance(item, yaml.ScalarNode)
-        return resolve_plain(item.value) if item.style is None else item.value
-
-    value = walk(node, ())
-
-    def locate(path: Path) -> Location | None:
-        for end in range(len(path), -1, -1):
-            try:
-                if path[:end] in where:
-                    return where[path[:end]]
-            except TypeError:  # a path through a key that is no string
-                continue
-        return None
-
-    return value, locate
 
 
 def _quoted(message: str) -> Iterator[str]:

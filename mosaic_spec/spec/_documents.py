@@ -26,6 +26,7 @@ from mosaic_spec.spec._describe import describe_value
 from mosaic_spec.spec._paths import resolve_named
 from mosaic_spec.spec._template import render_template
 from mosaic_spec.spec._yaml import KeyPath, parse_yaml
+from mosaic_spec.spec._yaml_files import read_text
 
 __all__ = ["EXTENDS", "Document", "DocumentReader", "SourceMap", "merge"]
 
@@ -187,7 +188,7 @@ class DocumentReader:
             root=self.root,
             allow_outside=True,
             what=what,
-            location=None,
+            location=Location(str(source)),
         )
         if not self.allow_outside and not source.resolve().is_relative_to(self.root):
             raise SpecError.single(
@@ -223,27 +224,13 @@ class DocumentReader:
         issues.sort(key=order)
         return SpecError(issues=issues)
 
-    def _read(self, path: Path) -> str:
-        try:
-            return path.read_text(encoding="utf-8-sig")
-        except UnicodeDecodeError as error:
-            line = path.read_bytes()[: error.start].count(b"\n") + 1
-            raise SpecError.single(
-                "bad_encoding",
-                f"byte {error.object[error.start]:#04x} is not UTF-8; save the file as UTF-8 text",
-                Location(str(path), line, 1),
-            ) from error
-        except OSError as error:
-            raise SpecError.single(
-                "file_not_found",
-                f"cannot read {path}: {error.strerror}; check that it is a readable file",
-                Location(str(path)),
-            ) from error
+    def _read(self, path: Path, what: str) -> str:
+        return read_text(path, what=f"{what} file")
 
     def document(self, path: Path, chain: tuple[Path, ...], what: str) -> Document:
         """Reads one file (rendering a template), then merges it over what it extends."""
         file = str(path)
-        text = self._read(path)
+        text = self._read(path, what)
         if path.name.endswith(".j2"):
             text, renumbered = render_template(text, file, self.variables)
             self.rendered_any = True

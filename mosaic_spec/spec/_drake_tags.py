@@ -36,7 +36,9 @@ class TaggedMapping(dict[str, Any]):
         return (TaggedMapping, (self.tag, dict(self)))
 
 
-def drake_tag(tag: str, path: tuple[str | int, ...]) -> bool:
-    """Whether a mapping's tag is a local one (``!Rpy``) in a place Drake reads."""
+def drake_tag(tag: str, path: tuple[str | int, ...],
+              below: tuple[str | int, ...] | None = _TAGS_ALLOWED_BELOW) -> bool:
+    """Whether a mapping's tag is a local one (``!Rpy``) in a place Drake reads: below
+    ``below`` (a task's ``scene.directives`` by default; None for nowhere)."""
     local = tag.startswith("!") and not tag.startswith("!!") and tag[1:].isidentifier()
-    return local and path[:len(_TAGS_ALLOWED_BELOW)] == _TAGS_ALLOWED_BELOW
+    return local and below is not None and path[:len(below)] == below

@@ -84,6 +84,8 @@ def _looks_like(path: Path, what: str) -> bool:
     wants_library, wants_task = "library" in what, what == "task"
     if not (wants_library or wants_task) or _kind(path.name) != ".yaml":
         return True
+    if not path.is_file():
+        return False  # a pipe would block the read
     try:
         with path.open(encoding="utf-8", errors="replace") as file:
             head = file.read(4096)
@@ -192,6 +194,9 @@ def resolve_named(
     if must_exist and not target.is_file():
         if target.is_dir():
             problem = f"{what} '{relative}' is a directory ({target}); name a file"
+        elif target.exists():
+            problem = (f"{what} '{relative}' is not a regular file (a pipe or a device: "
+                       f"{target}); name a file")
         else:
             problem = (
                 f"{what} '{relative}' not found (looked for {target})"

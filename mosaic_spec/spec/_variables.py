@@ -29,15 +29,11 @@ def load_params_file(path: Path) -> dict[str, str]:
         SpecError: ``bad_params_file`` (unreadable, not a mapping, or a name a template cannot
             use), located at ``file:line:col``.
     """
-    from mosaic_spec.spec._yaml import parse_yaml
+    from mosaic_spec.spec._yaml_files import read_yaml_file
 
     file = str(path)
-    try:
-        text = Path(path).read_text(encoding="utf-8-sig")
-    except (OSError, UnicodeDecodeError) as error:
-        raise SpecError.single("bad_params_file", f"cannot read the params file: {error}; "
-                               "pass a UTF-8 YAML file", Location(file)) from error
-    data, values, keys = parse_yaml(text, file)
+    read = read_yaml_file(Path(path), what="params file", code="bad_params_file")
+    data, values, keys = read.data, read.values, read.keys
     if not isinstance(data, dict):
         raise SpecError.single("bad_params_file", "a params file is a mapping of template "
                                "variables, e.g. 'n_obstacles: 4'", values.get(()) or
@@ -62,12 +58,9 @@ def render_task_template(path: Path, variables: Mapping[str, str]) -> str:
         SpecError: The file cannot be read, or the template fails (located).
     """
     from mosaic_spec.spec._template import render_template
+    from mosaic_spec.spec._yaml_files import read_text
 
-    try:
-        text = Path(path).read_text(encoding="utf-8-sig")
-    except (OSError, UnicodeDecodeError) as error:
-        raise SpecError.single("file_not_found", f"cannot read {path}: {error}; name a "
-                               "readable UTF-8 file", Location(str(path))) from error
+    text = read_text(Path(path), what="task family")
     if not Path(path).name.endswith(".j2"):
         return text
     return render_template(text, str(path), variables)[0]

@@ -5,8 +5,9 @@ built by :class:`_Builder`, which records where every key and value starts,
 rejects duplicate keys and non-standard tags, and caps the expanded size so
 that an alias bomb fails fast.
 
-One exception to "no tags": below ``scene.directives`` a mapping may carry a local
-tag (``rotation: !Rpy {deg: [0, 0, 90]}``), because Drake's directives spell
+One exception to "no tags": where Drake reads the YAML (below a task's
+``scene.directives``, or a ``.dmd.yaml`` file's ``directives``) a mapping may carry a
+local tag (``rotation: !Rpy {deg: [0, 0, 90]}``), because Drake's directives spell
 their variants that way. Such a mapping is a :class:`TaggedMapping`, which
 keeps the tag for the directives written out for Drake; it is data, and
 nothing is constructed from it.
@@ -20,6 +21,7 @@ Mapping keys are always strings, taken as written.
 from __future__ import annotations
 
 import math
+import os
 import re
 from typing import Any
 
@@ -33,7 +35,10 @@ KeyPath = tuple[str | int, ...]
 """A path of mapping keys and sequence indices from the document root."""
 
 MAX_VALUES = 100_000
-"""Most values one document may expand to; the largest shipped task has a few hundred."""
+"""Most values one document may expand to by default; the largest shipped task has a few
+hundred. ``MOSAIC_MAX_YAML_VALUES`` raises it."""
+
+VALUES_ENV = "MOSAIC_MAX_YAML_VALUES"
 
 MAX_DEPTH = 100
 """Deepest nesting of mappings and lists; conditions nest a handful of levels at most."""
@@ -126,11 +131,19 @@ class _Abort(Exception):
         self.issue = issue
 
 
+def max_values() -> int:
+    """The cap on the values of one document: ``MOSAIC_MAX_YAML_VALUES``, else MAX_VALUES."""
+    text = os.environ.get(VALUES_ENV, "")
+    return int(text) if text.isdigit() and int(text) > 0 else MAX_VALUES
+
+
 class _Builder:
     """Builds plain Python values from a node tree and records every position."""
 
-    def __init__(self, file: str) -> None:
+    def __init__(self, file: str, tags_below: KeyPath | None) -> None:
         self.file = file
+        self.tags_below = tags_below
+        self.max_values = max_values()
         self.values: dict[KeyPath, Location] = {}
         self.keys: dict[KeyPath, Location] = {}
         self.issues: list[Issue] = []
@@ -147,7 +160,7 @@ class _Builder:
         if id(node) in self._seen:
             self._aliased = True
         self._seen.add(id(node))
-        if self._count > MAX_VALUES:
+        if self._count > self.max_values:
             self._too_many(node, path)
         self.values[path] = self.location(node)
         if isinstance(node, ScalarNode):
@@ -183,7 +196,7 @@ class _Builder:
             if isinstance(node, MappingNode):
                 result: dict[str, Any] = {}
                 if node.tag != _MAP:
-                    if not drake_tag(node.tag, path):
+                    if not drake_tag(node.tag, path, self.tags_below):
                         self._forbidden(node, path)
                         return None
                     result = TaggedMapping(node.tag)
@@ -196,25 +209,15 @@ class _Builder:
     def _too_many(self, node: Node, path: KeyPath) -> None:
         top = path[:1]
         where = self.keys.get(top) or self.location(node)
+        raise_cap = f"(set {VALUES_ENV} to raise the cap)"
         if self._aliased:
-            raise _Abort(
-                Issue(
-                    "alias_bomb",
-                    f"the document expands to more than {MAX_VALUES} values through YAML "
-                    "aliases (an alias bomb?); a task needs far fewer, so repeat less through "
-                    "*aliases",
-                    where,
-                    top,
-                )
-            )
-        raise _Abort(
-            Issue(
-                "too_large",
-                f"the document holds more than {MAX_VALUES} values; a task needs far fewer",
-                where,
-                top,
-            )
-        )
+            raise _Abort(Issue(
+                "alias_bomb", f"the document expands to more than {self.max_values} values "
+                "through YAML aliases (an alias bomb?); a spec file needs far fewer, so repeat "
+                f"less through *aliases {raise_cap}", where, top))
+        raise _Abort(Issue(
+            "too_large", f"the document holds more than {self.max_values} values; a spec "
+            f"file needs far fewer {raise_cap}", where, top))
 
     def _forbidden(self, node: Node, path: KeyPath) -> None:
         self.issues.append(
@@ -359,13 +362,15 @@ def _syntax_issue(error: yaml.YAMLError, file: str) -> Issue:
 
 
 def parse_yaml(
-    text: str, file: str
+    text: str, file: str, *, tags_below: KeyPath | None = ("scene", "directives")
 ) -> tuple[Any, dict[KeyPath, Location], dict[KeyPath, Location]]:
     """Parses one YAML document safely and records the position of every key and value.
 
     Args:
         text: The document.
         file: The name that locations carry.
+        tags_below: Where Drake reads the values, so that a mapping may carry its local tag
+            (``!Rpy``); None: nowhere.
 
     Returns:
         The value (``None`` for an empty document), the start of every value by key path,
@@ -390,7 +395,7 @@ def parse_yaml(
         composer.dispose()
     if node is None:
         return None, {}, {}
-    builder = _Builder(file)
+    builder = _Builder(file, tags_below)
     try:
         data = builder.build(node, (), 0)
     except _Abort as stop:

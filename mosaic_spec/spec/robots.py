@@ -37,7 +37,8 @@ from mosaic_spec.spec._names import listing
 from mosaic_spec.spec._packages import PackageMap, is_package_uri, package_folders
 from mosaic_spec.spec._paths import PKG_SCHEME, distribution_root, is_pkg_reference, resolve_named
 from mosaic_spec.spec._validation import issues_from_validation
-from mosaic_spec.spec._yaml import KeyPath, parse_yaml
+from mosaic_spec.spec._yaml import KeyPath
+from mosaic_spec.spec._yaml_files import read_yaml_file
 from mosaic_spec.spec.models import SkillLibrary, Task
 from mosaic_spec.spec.robot_description import RobotDescription
 
@@ -160,11 +161,12 @@ def _resolve_name(name: str, *, base_dir: Path, root: Path, allow_outside: bool,
 def _read_description(path: Path, location: Location | None
                       ) -> tuple[object, Locator, Locator]:
     try:
-        text = path.read_text(encoding="utf-8-sig")
-    except OSError as exc:
-        raise SpecError.single("file_not_found", f"cannot read the robot description {path}: "
-                               f"{exc.strerror}", location) from exc
-    data, values, keys = parse_yaml(text, str(path))
+        read = read_yaml_file(path, what="robot description")
+    except SpecError as error:
+        if error.code != "file_not_found":
+            raise
+        raise SpecError.single("file_not_found", f"{error.message}", location) from error
+    data, values, keys = read.data, read.values, read.keys
 
     def locate(key_path: KeyPath) -> Location | None:
         for end in range(len(key_path), -1, -1):

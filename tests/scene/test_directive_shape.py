@@ -63,7 +63,7 @@ def test_a_explain_drake_error_keeps_the_valid_names_of_the_model_it_was_scoped_
      "  - add_weld:\n      parent: world\n      child: t::no_such_link\n", "5:7",
      "no 'no_such_link' in model 't'; valid: table_surface_center, table_top"),
     (f"directives:\n  - add_model: {{name: t, file: {TABLE}\n", "3:1",
-     "is not valid YAML: expected ',' or '}'"),
+     "YAML syntax error: expected ',' or '}'"),
     (f"directives:\n  - add_model: {{name: t, file: {TABLE}}}\n  - add_weld:\n      parent: world\n"
      "      child: t::table_surface_center\n      X_PC:\n"
      "        rotation: !Rpy {degs: [0, 0, 0]}\n", "7:25",
