@@ -27,6 +27,7 @@ from pydantic import BaseModel, ValidationError
 
 from mosaic_spec.errors import Issue, MosaicError, SpecError
 from mosaic_spec.spec._names import listing
+from mosaic_spec.spec._ranges import range_issues
 from mosaic_spec.spec._validation import issues_from_validation
 from mosaic_spec.spec._yaml import dotted
 from mosaic_spec.spec.goal_objects import (
@@ -301,10 +302,13 @@ def validated_params(model: type[BaseModel], raw: Mapping[str, Any],
     (``skills.pick.params``), with key paths from ``base`` (where the block is), located by
     the two locators (paths inside the block)."""
     try:
-        return model.model_validate(dict(raw)), []
+        params = model.model_validate(dict(raw))
     except ValidationError as exc:
         found = issues_from_validation(exc, model, dict(raw), locate_value=locate_value,
                                        locate_key=locate_key, root_name=where)
+    else:
+        ranges = range_issues(params, base, where, locate_value)
+        return (None, ranges) if ranges else (params, [])
     out = []
     for issue in found:
         message = issue.message
