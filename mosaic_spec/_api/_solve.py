@@ -18,6 +18,7 @@ from mosaic_spec.runtime.executors import Executor
 from mosaic_spec.runtime.plan_file import plan_file_from
 from mosaic_spec.runtime.solve import SolveSettings, make_executor
 from mosaic_spec.runtime.solve import solve as run_solve
+from mosaic_spec.spec.task_files import task_file_hashes
 
 __all__ = ["solve"]
 
@@ -93,7 +94,7 @@ def solve(task: Task | str | Path, *, seed: int | None = None,
                             variables=dict(task.variables),
                             robot=described.name if described else None,
                             joints=[*described.arm_joints, *described.gripper.joints]
-                            if described else None)
+                            if described else None, task_files=task_file_hashes(loaded))
     return Plan(record, task.path, allow_outside=task.allow_outside, stats=result.stats,
                 verification=result.verification)
 

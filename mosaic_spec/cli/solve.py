@@ -131,10 +131,16 @@ def solve(
         say("plan: " + " -> ".join(s.skill for s in plan.steps) +
             f"  (cost {plan.cost:.1f})")
     if graph is not None:
-        from mosaic_spec.spec.task_geometry import TaskGeometry
+        from mosaic_spec.runtime.task import TaskRef, open_task
         from mosaic_spec.viz.graph import draw_top_view
 
-        draw_top_view(TaskGeometry.from_task(loaded.task), plan.trace, graph,
+        # The compiled scene's geometry: a region may stand on a fixture only the
+        # directives add, which the task as written does not know.
+        try:
+            geometry = open_task(TaskRef.of(task, values, allow_outside)).scene.geometry
+        except MosaicError as exc:
+            raise fail(exc) from None
+        draw_top_view(geometry, plan.trace, graph,
                       title=f"{loaded.task.name}, {plan.planner}, seed {plan.seed}")
         say(f"wrote {graph}")
     if html is not None and plan.solved:
@@ -145,12 +151,13 @@ def solve(
     raise typer.Exit(0 if plan.solved else 1)
 
 
-def verify(plan: Annotated[Path, typer.Argument(help="A plan file from mosaic solve.")]) -> None:
+def verify(plan: Annotated[Path, typer.Argument(help="A plan file from mosaic solve.")],
+           allow_outside: AllowOutside = False) -> None:
     """Replay a plan open loop in a fresh simulation; exit 0 if the goal holds, 1 if not."""
     from mosaic_spec.runtime.solve import verify_plan
 
     try:
-        record, verification = verify_plan(plan)
+        record, verification = verify_plan(plan, allow_outside=allow_outside)
     except MosaicError as exc:
         raise fail(exc) from None
     if not record.steps:
@@ -169,17 +176,18 @@ def replay(
     plan: Annotated[Path, typer.Argument(help="A plan file from mosaic solve.")],
     output: Annotated[Path, typer.Option("-o", "--output", help="HTML file to write.")] = Path(
         "plan.html"),
+    allow_outside: AllowOutside = False,
 ) -> None:
     """Write a standalone Meshcat animation of a plan, simulated from its start state."""
     from mosaic_spec.runtime.solve import verify_plan
     from mosaic_spec.viz.meshcat import animate_states_html
 
     try:
-        record, verification = verify_plan(plan)
+        record, verification = verify_plan(plan, allow_outside=allow_outside)
         from mosaic_spec.runtime.solve import task_of_plan
         from mosaic_spec.runtime.task import open_task
 
-        loaded = open_task(task_of_plan(plan, record)).loaded
+        loaded = open_task(task_of_plan(plan, record, allow_outside)).loaded
     except MosaicError as exc:
         raise fail(exc) from None
     html = animate_states_html(loaded, verification.times, verification.states)
@@ -197,6 +205,7 @@ def explain(
     calls: Annotated[bool, typer.Option(
         "--calls/--no-calls", help="List each call off the path under its kind.")] = True,
     as_json: Annotated[bool, typer.Option("--json", help="Print the counts as JSON.")] = False,
+    allow_outside: AllowOutside = False,
 ) -> None:
     """Print where a solve's skill calls went: on the path, or off it by kind."""
     from mosaic_spec.cli._common import print_json
@@ -206,12 +215,12 @@ def explain(
         explanation = explain_plan(plan)
         if graph is not None:
             from mosaic_spec.runtime.solve import task_of_plan
-            from mosaic_spec.spec.task_geometry import TaskGeometry
+            from mosaic_spec.runtime.task import open_task
             from mosaic_spec.viz.graph import draw_top_view
 
             record = explanation.plan
-            task = task_of_plan(plan, record).load().task
-            draw_top_view(TaskGeometry.from_task(task), record.trace, graph,
+            geometry = open_task(task_of_plan(plan, record, allow_outside)).scene.geometry
+            draw_top_view(geometry, record.trace, graph,
                           title=f"{record.task_name}, {record.planner}, seed {record.seed}")
     except MosaicError as exc:
         raise fail(exc) from None

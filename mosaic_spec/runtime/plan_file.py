@@ -145,12 +145,17 @@ class PlanFile(_Record):
     """The joint of each entry of a command vector, in order: the arm joints (radians, or
     metres for a prismatic joint), then the jaw joints (metres from the centre). A
     controller reads each step's `trajectory` (knot times `t`, seconds) by these names."""
+    task_files: dict[str, str] = {}
+    """The sha256 of every file the task was read from (the task, its bases, its library,
+    its directives file), by absolute path: `mosaic verify` and `replay` say so when one has
+    changed since the plan was made. Empty in files written before it existed."""
 
 
 def plan_file_from(result: PlanResult, *, task_path: Path, task_name: str, planner: str, seed: int,
                    variables: dict[str, str] | None = None,
                    relative_to: Path | None = None, robot: str | None = None,
-                   joints: list[str] | None = None) -> PlanFile:
+                   joints: list[str] | None = None,
+                   task_files: dict[str, str] | None = None) -> PlanFile:
     """Build the file record of a ``PlanResult``; ``robot`` and ``joints`` name the robot
     and the joint of each command entry."""
     task = str(Path(task_path).resolve())
@@ -183,7 +188,7 @@ def plan_file_from(result: PlanResult, *, task_path: Path, task_name: str, plann
                     steps_found=result.steps_found, shortened=list(result.shortened),
                     shortcut_calls=result.shortcut_calls,
                     robot=robot,
-                    joints=list(joints or []))
+                    joints=list(joints or []), task_files=dict(task_files or {}))
 
 
 def load_plan(path: Path) -> PlanFile:
@@ -192,10 +197,20 @@ def load_plan(path: Path) -> PlanFile:
     Raises:
         PlanFileError: If it is missing, not JSON, or not a plan.
     """
-    try:
-        data = json.loads(Path(path).read_text(encoding="utf-8"))
-    except OSError as exc:
-        raise PlanFileError(f"{path}: cannot read the plan file: {exc.strerror}") from exc
+    from mosaic_spec.errors import SpecError
+    from mosaic_spec.spec._yaml_files import max_bytes, read_capped
+
+    try:  # a plan carries trajectories and a trace: a larger cap than a spec file's
+        text = read_capped(Path(path), what="plan file",
+                           cap=max_bytes(64 << 20, "MOSAIC_MAX_PLAN_BYTES"),
+                           env="MOSAIC_MAX_PLAN_BYTES").decode("utf-8")
+        data = json.loads(text, parse_constant=_no_constant)
+    except SpecError as exc:
+        raise PlanFileError(str(exc.issues[0])) from exc
+    except UnicodeDecodeError as exc:
+        raise PlanFileError(f"{path}: the plan file is not UTF-8 JSON") from exc
+    except RecursionError as exc:
+        raise PlanFileError(f"{path}: not a mosaic-spec plan: it nests too deep") from exc
     except json.JSONDecodeError as exc:
         raise PlanFileError(f"{path}:{exc.lineno}:{exc.colno}: not JSON: {exc.msg}") from exc
     try:
@@ -204,6 +219,10 @@ def load_plan(path: Path) -> PlanFile:
         first = exc.errors()[0]
         where = ".".join(str(p) for p in first["loc"])
         raise PlanFileError(f"{path}: not a mosaic-spec plan: {where}: {first['msg']}") from exc
+
+
+def _no_constant(name: str) -> Any:
+    raise json.JSONDecodeError(f"{name} is not a number a plan may hold", name, 0)
 
 
 def plan_chain(plan: PlanFile) -> list[tuple[JointTrajectory, WorldState]]:

@@ -174,8 +174,9 @@ def shorten(result: PlanResult, evaluator: TaskEvaluator, task: CompiledTask, *,
     result.stats.wall_time_s = time.perf_counter() - t_start
 
 
-def task_of_plan(plan_path: Path, plan: PlanFile) -> TaskRef:
-    """The task a plan belongs to (its path is relative to the plan file when relative).
+def task_of_plan(plan_path: Path, plan: PlanFile, allow_outside: bool = False) -> TaskRef:
+    """The task a plan belongs to (its path is relative to the plan file when relative);
+    ``allow_outside`` as the solve was given it.
 
     Raises:
         PlanFileError: If the task file does not exist.
@@ -186,17 +187,29 @@ def task_of_plan(plan_path: Path, plan: PlanFile) -> TaskRef:
     if not task.exists():
         raise PlanFileError(f"{plan_path}: its task {plan.task} does not exist (looked for "
                             f"{task})")
-    return TaskRef.of(task, plan.variables)
+    return TaskRef.of(task, plan.variables, allow_outside)
 
 
-def verify_plan(plan_path: Path) -> tuple[PlanFile, Verification]:
+def verify_plan(plan_path: Path, *, allow_outside: bool = False
+                ) -> tuple[PlanFile, Verification]:
     """Replay a plan open loop in a fresh simulation of its task and test the goal.
 
     Raises:
-        PlanFileError: If the plan or its task cannot be read.
+        PlanFileError: If the plan or its task cannot be read, or (``task_changed``) a file
+            the task was read from has changed since the plan was made: said before
+            anything is simulated.
     """
+    from mosaic_spec.spec.task_files import changed_files
+
     plan = load_plan(plan_path)
-    task = open_task(task_of_plan(plan_path, plan))
+    changed = changed_files(plan.task_files)
+    if changed:
+        more = f" (and {len(changed) - 1} more)" if len(changed) > 1 else ""
+        raise PlanFileError(f"{plan_path}: the task has changed since the plan was made: "
+                            f"{changed[0]}{more} differs from the file the plan was solved "
+                            "on; solve the task again, or restore the file",
+                            code="task_changed")
+    task = open_task(task_of_plan(plan_path, plan, allow_outside))
     if plan.task_name != task.loaded.task.name:
         raise PlanFileError(f"{plan_path}: the plan is for task '{plan.task_name}', but "
                             f"{plan.task} is task '{task.loaded.task.name}'")
