@@ -380,8 +380,9 @@ def parse_yaml(
         SpecError: On a syntax error, a duplicate key, a non-standard tag, an alias bomb,
             or nesting too deep.
     """
-    composer = _Composer(text)
-    try:
+    composer: _Composer | None = None
+    try:  # the reader checks the characters as it is built: a NUL byte raises there
+        composer = _Composer(text)
         node = composer.get_single_node()
     except yaml.YAMLError as error:
         raise SpecError(issues=[_syntax_issue(error, file)]) from error
@@ -392,7 +393,8 @@ def parse_yaml(
             Location(file),
         ) from error
     finally:
-        composer.dispose()
+        if composer is not None:
+            composer.dispose()
     if node is None:
         return None, {}, {}
     builder = _Builder(file, tags_below)
