@@ -14,6 +14,7 @@ from collections.abc import Callable
 from contextlib import nullcontext
 from dataclasses import dataclass, field
 from functools import partial
+from pathlib import Path
 from typing import Any, TypeVar
 
 import numpy as np
@@ -43,6 +44,9 @@ class SkillBenchRow:
     simulated_s: float = 0.0
     # Seconds per phase summed over the calls (``--profile``; see mosaic_spec.profiling).
     phases_s: dict[str, float] = field(default_factory=dict)
+    # Why the skill's calls stopped: it raised (one line), and the file with the traceback.
+    crash: str | None = None
+    traceback_file: str | None = None
 
     def add(self, result: SkillResult, wall: float) -> None:
         """Count one call."""
@@ -72,13 +76,19 @@ class SkillBenchRow:
             **({"phases_s_per_call": {k: round(v / self.calls, 4)
                                       for k, v in self.phases_s.items()}}
                if self.phases_s and self.calls else {}),
+            **({"crash": self.crash, "traceback_file": self.traceback_file}
+               if self.crash else {}),
         }
 
 
 def bench_skills(task: CompiledTask, samples: int, seed: int = 0,
                  on_call: Callable[[str], None] | None = None,
-                 profile: bool = False) -> list[SkillBenchRow]:
+                 profile: bool = False, crash_dir: Path | None = None) -> list[SkillBenchRow]:
     """Run every skill ``samples`` times on a compiled task.
+
+    A skill that raises stops its own calls, not the bench: its row says what it raised,
+    and its traceback is written to ``crash_dir`` (``out/skills-bench`` by default), in a
+    file the row names; the other skills go on.
 
     Args:
         task: The compiled task.
@@ -86,6 +96,7 @@ def bench_skills(task: CompiledTask, samples: int, seed: int = 0,
         seed: Seed of every random choice.
         on_call: Called after each call with the skill's name (for progress bars).
         profile: Split each call's wall time by phase (:mod:`mosaic_spec.profiling`).
+        crash_dir: Where the tracebacks of skills that raised are written.
     """
     rng = np.random.default_rng(seed)
     rows: dict[tuple[str, str], SkillBenchRow] = {}
@@ -105,50 +116,71 @@ def bench_skills(task: CompiledTask, samples: int, seed: int = 0,
             on_call(name)
         return result
 
+    def crashed(name: str, role: str, error: _Crashed) -> None:
+        folder = crash_dir if crash_dir is not None else Path("out") / "skills-bench"
+        folder.mkdir(parents=True, exist_ok=True)
+        file = folder / f"{name}.{role}.traceback.txt"
+        file.write_text(error.crash.traceback, encoding="utf-8")
+        row = rows.setdefault((name, role), SkillBenchRow(name, role))
+        row.crash, row.traceback_file = error.message, str(file)
+
     for name, skill in task.skills.items():
         if not (isinstance(skill, Generator) and skill.is_generator):
             continue
-        for _ in range(samples):
-            theta = _named_crash(name, "sample_theta", partial(skill.sample_theta, rng))
-            result = call(name, "generator", partial(skill.generate, None, theta, rng))
-            if result.ok and result.end is not None:
-                starts.append(result.start)
-                ends.append(result.end)
+        try:
+            for _ in range(samples):
+                theta = _named_crash(name, "sample_theta", partial(skill.sample_theta, rng))
+                result = call(name, "generator", partial(skill.generate, None, theta, rng))
+                if result.ok and result.end is not None:
+                    starts.append(result.start)
+                    ends.append(result.end)
+        except _Crashed as error:
+            crashed(name, "generator", error)
     targets: list[Target] = [*starts, task.goal]
     for name, skill in task.skills.items():
         if not (isinstance(skill, Connector) and skill.is_connector):
             continue
-        pairs = [(s, t) for s in ends for t in targets
-                 if _named_crash(name, "precheck", partial(skill.precheck, s, t)) is None]
-        if not pairs:
-            continue
-        for _ in range(samples):
-            source, target = pairs[int(rng.integers(len(pairs)))]
-            theta = _named_crash(name, "sample_theta", partial(skill.sample_theta, rng))
-            call(name, "connector", partial(skill.connect, source, target, theta, rng))
+        try:
+            pairs = [(s, t) for s in ends for t in targets
+                     if _named_crash(name, "precheck", partial(skill.precheck, s, t)) is None]
+            for _ in range(samples if pairs else 0):
+                source, target = pairs[int(rng.integers(len(pairs)))]
+                theta = _named_crash(name, "sample_theta", partial(skill.sample_theta, rng))
+                call(name, "connector", partial(skill.connect, source, target, theta, rng))
+        except _Crashed as error:
+            crashed(name, "connector", error)
     return list(rows.values())
 
 
 R = TypeVar("R")
 
 
+class _Crashed(PluginError):
+    """A skill raised during the bench; carries the crash with its traceback."""
+
+    def __init__(self, message: str, crash: SkillCrash) -> None:
+        super().__init__(message, code="skill_crashed")
+        self.crash = crash
+
+
 def _named_crash(skill: str, during: str, fn: Callable[[], R]) -> R:
-    """``fn()``; an exception it raises becomes one line naming the skill (the bench stops:
-    every later call would be measured on a bug)."""
+    """``fn()``; an exception it raises becomes one line naming the skill (that skill's
+    calls stop: every later one would be measured on a bug)."""
     try:
         return fn()
     except (MosaicError, KeyboardInterrupt):
         raise
     except Exception as exc:
         crash = SkillCrash.of(exc)
-        raise PluginError(f"skill '{skill}' raised {crash.error_type} in {during}: "
-                          f"{crash.message} (at {crash.where})", code="skill_crashed") from exc
+        raise _Crashed(f"skill '{skill}' raised {crash.error_type} in {during}: "
+                       f"{crash.message} (at {crash.where})", crash) from exc
 
 
 def bench_task_skills(ref: TaskRef, samples: int, seed: int = 0, *,
                       on_start: Callable[[int], None] | None = None,
                       on_call: Callable[[str], None] | None = None,
-                      profile: bool = False) -> list[SkillBenchRow]:
+                      profile: bool = False,
+                      crash_dir: Path | None = None) -> list[SkillBenchRow]:
     """Compile a task and run :func:`bench_skills` on it.
 
     Args:
@@ -160,6 +192,7 @@ def bench_task_skills(ref: TaskRef, samples: int, seed: int = 0, *,
             precheck).
         on_call: Called after each call with the skill's name.
         profile: Split each call's wall time by phase.
+        crash_dir: Where the tracebacks of skills that raised are written.
 
     Raises:
         MosaicError: If the task does not load, its scene does not compile, or it fails any
@@ -169,4 +202,5 @@ def bench_task_skills(ref: TaskRef, samples: int, seed: int = 0, *,
     task = open_task(ref)
     if on_start is not None:
         on_start(samples * sum(len(s.roles) for s in task.skills.values()))
-    return bench_skills(task, samples, seed, on_call=on_call, profile=profile)
+    return bench_skills(task, samples, seed, on_call=on_call, profile=profile,
+                        crash_dir=crash_dir)

@@ -126,9 +126,12 @@ def skills_bench(
     except MosaicError as exc:
         raise fail(exc) from None
     data = [r.to_json() for r in rows]
+    crashes = [row for row in rows if row.crash]
+    for row in crashes:
+        say(f"{row.crash}; its traceback is in {row.traceback_file}", error=True)
     if output is OutputFormat.json:
         print_json({"task": str(task), "samples": samples, "seed": seed, "skills": data})
-        return
+        raise typer.Exit(1 if crashes else 0)
     from rich.table import Table
 
     table = Table("skill", "role", "calls", "success", "wall median / p90 s",
@@ -143,6 +146,7 @@ def skills_bench(
     out.print(table)
     if profile:
         _print_phases(data)
+    raise typer.Exit(1 if crashes else 0)
 
 
 def _print_phases(data: list[dict[str, Any]]) -> None:
