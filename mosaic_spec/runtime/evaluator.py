@@ -36,7 +36,9 @@ from mosaic_spec.results import (
 from mosaic_spec.runtime.executors import Executor, InlineExecutor, Pending
 from mosaic_spec.runtime.task import CompiledTask, TaskRef, open_task
 from mosaic_spec.sdk import Connector, Generator
+from mosaic_spec.spec._ranges import theta_problem
 from mosaic_spec.spec.compile_conditions import CompiledCondition
+from mosaic_spec.spec.skill_refs import skill_key_path
 from mosaic_spec.state import WorldState
 from mosaic_spec.trajectory import JointTrajectory
 from mosaic_spec.verification import Verification
@@ -266,9 +268,10 @@ def _stopped(skill: str, crash: SkillCrash, params: Mapping[str, Any], count: in
 class _GuardedSkill:
     """A skill as a planner sees it, whose direct calls stop the solve when they raise."""
 
-    def __init__(self, skill: PlannerSkill, params: Mapping[str, Any]) -> None:
+    def __init__(self, skill: PlannerSkill, params: Mapping[str, Any], where: str = "") -> None:
         self._skill = skill
         self._params = params
+        self._where = where  # the skill's place in its library, file:line:col
 
     @property
     def name(self) -> str:
@@ -289,7 +292,16 @@ class _GuardedSkill:
             raise _stopped(self.name, crash, self._params, 1, during) from exc
 
     def sample_theta(self, rng: np.random.Generator) -> Theta:
-        return self._guarded("sample_theta", lambda: self._skill.sample_theta(rng))
+        theta = self._guarded("sample_theta", lambda: self._skill.sample_theta(rng))
+        problem = theta_problem(theta, self.theta_space())
+        if problem is not None:  # a planner searching the declared space would miss it
+            where = f"{self._where}: " if self._where else ""
+            message = (f"{where}skill '{self.name}' drew a theta outside its declared "
+                       f"theta_space: {problem}; make sample_theta draw inside theta_space")
+            raise SolveStopped(message, {"skill": self.name, "params": dict(self._params),
+                                         "exception": message, "where": self._where,
+                                         "repeats": 1, "traceback": ""})
+        return theta
 
     def theta_space(self) -> ThetaSpace:
         return self._guarded("theta_space", self._skill.theta_space)
@@ -317,7 +329,9 @@ class GuardedProblem:
         """The problem of a compiled task."""
         library = task.loaded.task.library().skills
         return cls(task.start, task.goal,
-                   {name: _GuardedSkill(skill, library[split_skill_name(name)[0]].params)
+                   {name: _GuardedSkill(skill, library[split_skill_name(name)[0]].params,
+                                        str(task.loaded.locate(skill_key_path(
+                                            split_skill_name(name)[0])) or ""))
                     for name, skill in task.skills.items()})
 
 

@@ -1,15 +1,17 @@
-"""Ranges in a skill's params, checked where they are written."""
+"""Ranges in a skill's params, checked where they are written; a drawn theta checked
+against the skill's declared space."""
 
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from typing import Any
 
 from pydantic import BaseModel
 
 from mosaic_spec.errors import Issue
 
-__all__ = ["range_issues"]
+__all__ = ["range_issues", "theta_problem"]
 
 _PAIR = tuple[float, float]
 
@@ -35,3 +37,21 @@ def range_issues(params: BaseModel, base: tuple[str | int, ...], where: str,
             issues.append(Issue("inverted_range" if low > high else "not_finite", problem,
                                 locate_value((name,)), (*base, name)))
     return issues
+
+
+def theta_problem(theta: Mapping[str, float], space: Mapping[str, Any]) -> str | None:
+    """What is wrong with a drawn theta against its declared space (each entry a range with
+    ``low`` and ``high``), or None: an undeclared key, or a value outside its range or not
+    finite. A skill that declares no space (an empty one) is not checked."""
+    if not space:
+        return None
+    extra = sorted(set(theta) - set(space))
+    if extra:
+        return (f"{', '.join(repr(k) for k in extra)} not declared (declared: "
+                f"{', '.join(space)})")
+    for key, value in theta.items():
+        low, high = space[key].low, space[key].high
+        slack = 1e-9 * max(1.0, abs(low), abs(high))
+        if not (math.isfinite(value) and low - slack <= value <= high + slack):
+            return f"'{key}' = {value} is outside [{low}, {high}]"
+    return None
