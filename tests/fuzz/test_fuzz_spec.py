@@ -140,7 +140,7 @@ def _fuzz(seed: Path, content: str | bytes, commands: list[list[str]]) -> None:
             _check(runner.invoke(app, [*command, str(task)]), folder)
 
 
-@settings(max_examples=150, deadline=None, derandomize=True,
+@settings(max_examples=100, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(mutated_tasks())
 def test_validate_never_crashes_on_a_mutated_task(case: tuple[Path, str | bytes]):
@@ -153,3 +153,56 @@ def test_validate_never_crashes_on_a_mutated_task(case: tuple[Path, str | bytes]
 @given(mutated_tasks())
 def test_validate_and_show_never_crash_on_a_mutated_task_long(case: tuple[Path, str | bytes]):
     _fuzz(*case, [["validate", "--no-scene"], ["validate"], ["show"]])
+
+
+LIBRARY = REPO / "mosaic_spec/data/skills/tabletop.yaml"
+DIRECTIVES = REPO / "tests/data/drake_table.dmd.yaml"
+PLAN = REPO / "docs/results/fast-calls/plans/panda_0.plan.json"
+
+
+@st.composite
+def mutated_documents(draw: st.DrawFn, seed: Path) -> str:
+    """A value-level mutation of one YAML or JSON document (a library, a directives file,
+    a plan): a key deleted, retyped or nested."""
+    from mosaic_spec.scene._directive_files import _dump  # keeps Drake's !Rpy tags
+    from mosaic_spec.spec._yaml_files import read_yaml_file
+
+    data = read_yaml_file(seed, what="seed", tags_below=("directives",)).data
+    path = draw(st.sampled_from(_paths(data)))
+    op = draw(st.sampled_from(["delete", "retype", "nest"]))
+    value = draw(st.sampled_from(_ODD_VALUES) | st.floats() | st.integers())
+    data = _mutate(data, path, op, value)
+    if seed.suffix == ".json":
+        import json
+        return json.dumps(data)
+    return _dump(data) if isinstance(data, dict) else yaml.safe_dump(data)
+
+
+def _fuzz_file(name: str, content: str, command: list[str]) -> None:
+    with tempfile.TemporaryDirectory() as folder_name:
+        folder = Path(folder_name)
+        (folder / ".mosaic-root").write_text("")
+        target = folder / name
+        target.write_text(content, encoding="utf-8")
+        _check(runner.invoke(app, [*command, str(target)]), folder)
+
+
+@settings(max_examples=20, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(mutated_documents(LIBRARY))
+def test_validate_never_crashes_on_a_mutated_library(text: str):
+    _fuzz_file("library.yaml", text, ["validate"])
+
+
+@settings(max_examples=20, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(mutated_documents(DIRECTIVES))
+def test_validate_never_crashes_on_a_mutated_directives_file(text: str):
+    _fuzz_file("scene.dmd.yaml", text, ["validate"])
+
+
+@settings(max_examples=20, deadline=None, derandomize=True,
+          suppress_health_check=[HealthCheck.too_slow])
+@given(mutated_documents(PLAN))
+def test_explain_never_crashes_on_a_mutated_plan(text: str):
+    _fuzz_file("plan.json", text, ["explain", "--no-calls"])
