@@ -11,7 +11,10 @@ failing every call.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import importlib
+import importlib.metadata
+from pathlib import Path
 
 from pydantic import ValidationError
 
@@ -26,6 +29,30 @@ __all__ = ["check_checkpoints", "checkpoint_issues"]
 def _checker(reference: str) -> object:
     module, _, function = reference.partition(":")
     return getattr(importlib.import_module(module), function)
+
+
+def _check_once(reference: str, path: Path) -> None:
+    """Run a checkpoint's check, once per file content: a file that passed is remembered by
+    its sha256 (with the checker and mosaic-spec's version) in the cache, so that the next
+    ``mosaic validate`` neither imports the loader (torch: 2.4 s of a 5 s validate) nor
+    reads the file again. A file that fails is checked again every time."""
+    from mosaic_spec.scene.meshes import cache_dir, write_atomically
+
+    try:
+        version = importlib.metadata.version("mosaic-spec")
+    except importlib.metadata.PackageNotFoundError:
+        version = "source"
+    digest = hashlib.sha256(f"{reference}\0{version}\0".encode())
+    try:
+        digest.update(path.read_bytes())
+    except OSError:
+        digest = None  # type: ignore[assignment]
+    marker = cache_dir() / "checkpoints" / f"{digest.hexdigest()}.ok" if digest else None
+    if marker is not None and marker.is_file():
+        return
+    _checker(reference)(path)  # type: ignore[operator]
+    if marker is not None:
+        write_atomically(marker, b"")
 
 
 def checkpoint_issues(loaded: LoadedTask, *, load: bool = True) -> list[Issue]:
@@ -57,8 +84,7 @@ def checkpoint_issues(loaded: LoadedTask, *, load: bool = True) -> list[Issue]:
                 path = loaded.resolve(relative, key_path=key_path, what="checkpoint",
                                       must_exist=not (load and declared.check_checkpoint))
                 if load and declared.check_checkpoint:
-                    check = _checker(declared.check_checkpoint)
-                    check(path)  # type: ignore[operator]
+                    _check_once(declared.check_checkpoint, path)
             except SpecError as error:
                 help_ = f"; {declared.checkpoint_help}" if declared.checkpoint_help else ""
                 issues.extend(dataclasses.replace(i, message=i.message + help_)
