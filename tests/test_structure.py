@@ -19,7 +19,7 @@ PACKAGE = REPO / "mosaic_spec"
 
 # The data flow, upstream first. A module may import its own layer and the layers
 # before it, never one after it. Shared value types (errors, reasons, state,
-# trajectory, geometry, verification) and the registry come first: skills and
+# trajectory, geometry, verification), the cache folder and the registry come first: skills and
 # planners register into the registry, which imports them only by name when asked.
 # `results` (the planner boundary's values) sits below skills and planners; `sdk` (the
 # face for skill authors) below the built-in skills and the learning pipelines, which
@@ -28,7 +28,7 @@ PACKAGE = REPO / "mosaic_spec"
 # the runtime, the bench and the viewers, and the command line is a shell over it.
 LAYERS = [
     {"_lazy", "errors", "reasons", "geometry", "state", "trajectory", "verification",
-     "registry", "profiling"},
+     "registry", "profiling", "cache"},
     {"spec"},
     {"results"},
     {"scene"},

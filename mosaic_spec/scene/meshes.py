@@ -17,12 +17,12 @@ else ``~/.cache/mosaic-spec``.
 from __future__ import annotations
 
 import hashlib
-import os
 import xml.etree.ElementTree as ET
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from mosaic_spec.cache import CACHE_ENV, cache_dir, write_atomically
 from mosaic_spec.errors import Location, SceneError
 
 __all__ = [
@@ -34,9 +34,6 @@ __all__ = [
     "write_atomically",
 ]
 
-CACHE_ENV = "MOSAIC_SPEC_CACHE_DIR"
-"""Environment variable naming the cache folder (tests point it at a temporary folder)."""
-
 DRAKE_MESH_SUFFIXES = (".obj", ".gltf", ".vtk")
 """Mesh formats Drake's geometry reads itself; the others are converted."""
 
@@ -45,24 +42,6 @@ _CONVERTER_VERSION = b"mosaic-spec-obj-1"
 
 UriResolver = Callable[[str], Path]
 """Turns a mesh reference as a model writes it (relative, ``package://``) into a path."""
-
-
-def cache_dir() -> Path:
-    """The user cache folder of converted meshes and rewritten models (created on use)."""
-    named = os.environ.get(CACHE_ENV)
-    if named:
-        return Path(named).expanduser()
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    base = Path(xdg).expanduser() if xdg else Path.home() / ".cache"
-    return base / "mosaic-spec"
-
-
-def write_atomically(path: Path, data: bytes) -> None:
-    """Write via a temporary name and rename, so parallel workers never read half a file."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    tmp.write_bytes(data)
-    tmp.replace(path)
 
 
 # The formats worth naming in a message (trimesh reads a few more, such as .dxf and .xyz).

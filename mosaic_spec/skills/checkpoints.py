@@ -36,7 +36,7 @@ def _check_once(reference: str, path: Path) -> None:
     its sha256 (with the checker and mosaic-spec's version) in the cache, so that the next
     ``mosaic validate`` neither imports the loader (torch: 2.4 s of a 5 s validate) nor
     reads the file again. A file that fails is checked again every time."""
-    from mosaic_spec.scene.meshes import cache_dir, write_atomically
+    from mosaic_spec.cache import cache_dir, write_atomically
 
     try:
         version = importlib.metadata.version("mosaic-spec")
