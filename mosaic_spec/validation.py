@@ -43,6 +43,7 @@ class ValidationReport:
         path: The file.
         kind: "task" or "library".
         issues: Every problem found, located where possible.
+        warnings: Values whose unit is likely wrong (they do not fail the file).
         timings: Seconds spent per stage ("load", "compile", "checks").
     """
 
@@ -50,6 +51,7 @@ class ValidationReport:
     kind: str
     issues: list[Issue] = field(default_factory=list)
     timings: dict[str, float] = field(default_factory=dict)
+    warnings: list[Issue] = field(default_factory=list)
 
     @property
     def ok(self) -> bool:
@@ -60,6 +62,7 @@ class ValidationReport:
         """JSON-ready dict."""
         return {"path": str(self.path), "kind": self.kind, "ok": self.ok,
                 "issues": [i.to_json() for i in self.issues],
+                "warnings": [i.to_json() for i in self.warnings],
                 "timings_s": {k: round(v, 4) for k, v in self.timings.items()}}
 
 
@@ -324,6 +327,9 @@ def validate_file(path: Path, *, variables: Mapping[str, str] | None = None,
         report.issues = list(exc.issues) or [_issue_of(exc, path)]
         return report
     report.timings["load"] = time.perf_counter() - t0
+    from mosaic_spec.spec.plausibility import plausibility_warnings
+
+    report.warnings = plausibility_warnings(loaded)
     try:
         report.issues = validate_task(loaded, scene_checks=scene_checks, timings=report.timings)
     except MosaicError as exc:

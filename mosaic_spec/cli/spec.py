@@ -77,6 +77,12 @@ def render_reports(reports: list[Any], output: OutputFormat) -> None:
         print_json({"ok": all(r.ok for r in reports), "files": [r.to_json() for r in reports]})
         return
     for report in reports:
+        for warning in report.warnings:
+            say(str(warning) if output is OutputFormat.text else github_annotation(
+                warning.message, warning.location.file if warning.location else str(report.path),
+                warning.location.line if warning.location else None,
+                warning.location.column if warning.location else None, level="warning"),
+                error=True)
         if report.ok and output is OutputFormat.text:
             say(f"ok       {report.path} ({report.kind})")
         for issue in report.issues:
