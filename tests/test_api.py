@@ -146,7 +146,8 @@ def test_a_plan_is_solved_saved_read_back_replayed_and_explained(family: Path,
     assert "pick -> transport" in repr(plan)
 
     explanation = plan.explain()
-    assert sum(len(c) for c in explanation.by_kind.values()) == plan.stats.evaluations
+    traced = sum(len(c) for c in explanation.by_kind.values())
+    assert traced + explanation.untraced == plan.stats.evaluations == explanation.evaluations
     assert str(explanation).startswith("plate_off_the_edge, planner mosaic, seed 0: solved")
 
     trajectory = plan.trajectory()
