@@ -22,11 +22,13 @@ from jinja2.sandbox import ImmutableSandboxedEnvironment
 
 from mosaic_spec.errors import Issue, Location, SpecError
 from mosaic_spec.spec._yaml import parse_value
+from mosaic_spec.spec._yaml_files import BYTES_ENV, max_bytes
 
 _log = logging.getLogger(__name__)
 
 MAX_RENDERED_CHARS = 10_000_000
-"""Largest rendered task, characters; a generated clutter task with 50 objects is ~20 kB."""
+"""The most characters a template may render to, whatever the YAML byte cap; the rendered
+text is then held to that cap (``MOSAIC_MAX_YAML_BYTES``, 256 KiB), as a file is."""
 
 _MAX_SEQUENCE = 1_000_000
 _MAX_EXPONENT = 1_000
@@ -167,13 +169,14 @@ def render_template(source: str, file: str, variables: Mapping[str, str]) -> tup
         template = environment.from_string(tree)
         parts: list[str] = []
         size = 0
+        limit = min(MAX_RENDERED_CHARS, max_bytes())
         for part in template.generate(context):
             size += len(part)
-            if size > MAX_RENDERED_CHARS:
+            if size > limit:
                 raise SpecError.single(
                     "template_error",
-                    f"the template renders to more than {MAX_RENDERED_CHARS} characters; "
-                    "a task is far smaller, so check the loops",
+                    f"the template renders to more than {limit} characters; a task is far "
+                    f"smaller, so check the loops (set {BYTES_ENV} to raise the cap)",
                     Location(file),
                 )
             parts.append(part)

@@ -30,9 +30,10 @@ from mosaic_spec.spec._yaml import KeyPath, parse_yaml
 __all__ = ["BYTES_ENV", "MAX_BYTES", "YamlFile", "decode_text", "max_bytes", "read_capped",
            "read_text", "read_yaml_file"]
 
-MAX_BYTES = 1 << 20
-"""Largest YAML file read by default, bytes (1 MiB): the largest shipped task is 3 kB, and
-PyYAML composes a 1 MiB file in about a second on this machine."""
+MAX_BYTES = 256 << 10
+"""Largest YAML file read by default, bytes (256 KiB): the largest shipped task is 3 kB, a
+generated 50-object clutter task 20 kB. Measured: PyYAML (pure Python) composes 1.1 MB of
+small mappings in 18 s on this machine, so 256 KiB stays under 5 s."""
 
 BYTES_ENV = "MOSAIC_MAX_YAML_BYTES"
 """The environment variable that raises :data:`MAX_BYTES`."""
