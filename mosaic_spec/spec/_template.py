@@ -13,6 +13,8 @@ from __future__ import annotations
 import difflib
 import logging
 import re
+import sys
+import time
 from collections.abc import Mapping
 from typing import Any
 
@@ -29,6 +31,10 @@ _log = logging.getLogger(__name__)
 MAX_RENDERED_CHARS = 10_000_000
 """The most characters a template may render to, whatever the YAML byte cap; the rendered
 text is then held to that cap (``MOSAIC_MAX_YAML_BYTES``, 256 KiB), as a file is."""
+
+MAX_RENDER_S = 5.0
+"""Longest a template may render, seconds: loops that write nothing (nested ranges) are
+held to it, as the character cap holds loops that write."""
 
 _MAX_SEQUENCE = 1_000_000
 _MAX_EXPONENT = 1_000
@@ -68,6 +74,25 @@ class _Environment(ImmutableSandboxedEnvironment):
                     f"repeating a sequence {count} times makes more than {_MAX_SEQUENCE} items"
                 )
         return left * right
+
+
+def _deadline_tracer(file: str, deadline: float, compiled: list[Any]) -> Any:
+    """A trace function that stops a template's own frames once ``deadline`` has passed
+    (only the template's code is traced, so the cost stays in the template); the line is
+    the template's, through ``compiled[0]`` (the Jinja template, once built)."""
+
+    def local(frame: Any, event: str, arg: Any) -> Any:
+        if time.monotonic() > deadline:
+            line = compiled[0].get_corresponding_lineno(frame.f_lineno) if compiled else 0
+            raise SpecError.single(
+                "template_error", f"the template ran longer than {MAX_RENDER_S:g} s; a task "
+                "renders in milliseconds, so check the loops", Location(file, line, 1))
+        return local
+
+    def tracer(frame: Any, event: str, arg: Any) -> Any:
+        return local if frame.f_code.co_filename == _TEMPLATE_FILENAME else None
+
+    return tracer
 
 
 def _unsafe_names(template: nodes.Template) -> list[tuple[str, int]]:
@@ -165,8 +190,12 @@ def render_template(source: str, file: str, variables: Mapping[str, str]) -> tup
         _log.warning("%s does not use the --set variable(s) %s", file, ", ".join(unused))
 
     context = {name: parse_value(value) for name, value in variables.items()}
+    previous = sys.gettrace()
+    compiled: list[Any] = []
+    sys.settrace(_deadline_tracer(file, time.monotonic() + MAX_RENDER_S, compiled))
     try:
         template = environment.from_string(tree)
+        compiled.append(template)
         parts: list[str] = []
         size = 0
         limit = min(MAX_RENDERED_CHARS, max_bytes())
@@ -210,5 +239,7 @@ def render_template(source: str, file: str, variables: Mapping[str, str]) -> tup
         if missing:
             message += f" (it names {', '.join(missing)}, which no --set gives)"
         raise SpecError.single("template_error", message, Location(file, line, 1)) from error
+    finally:
+        sys.settrace(previous)
     text = "".join(parts)
     return text, _lines_may_differ(source, text)

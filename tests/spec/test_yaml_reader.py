@@ -164,3 +164,19 @@ def test_directives_file_scalars_are_yaml_1_2_as_drake_reads_them(tmp_path: Path
     frame = data["directives"][0]["add_frame"]
     assert frame["name"] == "yes"
     assert frame["X_PF"]["translation"] == [0.001, 0, 0.5]
+
+
+def test_a_template_whose_loops_write_nothing_stops_at_its_deadline(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch):
+    from mosaic_spec.spec import _template
+
+    monkeypatch.setattr(_template, "MAX_RENDER_S", 0.5)
+    (tmp_path / ".mosaic-root").write_text("")
+    family = tmp_path / "family.yaml.j2"
+    family.write_text("name: t\n{% for i in range(100000) %}{% for j in range(100000) %}"
+                      "{% endfor %}{% endfor %}\n")
+    start = time.perf_counter()
+    line = _only(validate_file(family))
+    assert time.perf_counter() - start < 5
+    assert line.startswith(f"{family}:2:") and "ran longer than 0.5 s" in line, line
+    assert sys.gettrace() is None or "coverage" in repr(sys.gettrace())
