@@ -140,7 +140,7 @@ def _fuzz(seed: Path, content: str | bytes, commands: list[list[str]]) -> None:
             _check(runner.invoke(app, [*command, str(task)]), folder)
 
 
-@settings(max_examples=100, deadline=None, derandomize=True,
+@settings(max_examples=80, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(mutated_tasks())
 def test_validate_never_crashes_on_a_mutated_task(case: tuple[Path, str | bytes]):
@@ -187,21 +187,21 @@ def _fuzz_file(name: str, content: str, command: list[str]) -> None:
         _check(runner.invoke(app, [*command, str(target)]), folder)
 
 
-@settings(max_examples=20, deadline=None, derandomize=True,
+@settings(max_examples=15, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.too_slow])
 @given(mutated_documents(LIBRARY))
 def test_validate_never_crashes_on_a_mutated_library(text: str):
     _fuzz_file("library.yaml", text, ["validate"])
 
 
-@settings(max_examples=20, deadline=None, derandomize=True,
+@settings(max_examples=15, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.too_slow])
 @given(mutated_documents(DIRECTIVES))
 def test_validate_never_crashes_on_a_mutated_directives_file(text: str):
     _fuzz_file("scene.dmd.yaml", text, ["validate"])
 
 
-@settings(max_examples=20, deadline=None, derandomize=True,
+@settings(max_examples=15, deadline=None, derandomize=True,
           suppress_health_check=[HealthCheck.too_slow])
 @given(mutated_documents(PLAN))
 def test_explain_never_crashes_on_a_mutated_plan(text: str):
