@@ -146,8 +146,9 @@ def test_a_plan_is_solved_saved_read_back_replayed_and_explained(family: Path,
     assert "pick -> transport" in repr(plan)
 
     explanation = plan.explain()
-    traced = sum(len(c) for c in explanation.by_kind.values())
-    assert traced + explanation.untraced == plan.stats.evaluations == explanation.evaluations
+    assert len(plan.trace) + explanation.untraced == plan.stats.evaluations
+    assert explanation.evaluations == plan.stats.evaluations
+    assert sum(len(c) for c in explanation.by_kind.values()) <= len(plan.trace)
     assert str(explanation).startswith("plate_off_the_edge, planner mosaic, seed 0: solved")
 
     trajectory = plan.trajectory()
