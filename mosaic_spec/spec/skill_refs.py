@@ -19,9 +19,9 @@ from __future__ import annotations
 
 import difflib
 import logging
-from collections.abc import Iterator, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Literal, TypeVar
+from typing import Any, TypeVar
 
 from pydantic import BaseModel, ValidationError
 
@@ -39,6 +39,8 @@ from mosaic_spec.spec.goal_objects import (
     support_of,
 )
 from mosaic_spec.spec.loader import LoadedTask
+from mosaic_spec.spec.scene_markers import Kind, Rule, SceneRef, library_params, scene_refs
+from mosaic_spec.spec.skill_use import skill_use, unfit_reason
 from mosaic_spec.spec.task_geometry import TaskGeometry
 
 __all__ = [
@@ -69,9 +71,6 @@ def skill_key_path(skill: str, *keys: str) -> tuple[str, ...]:
     "checkpoint")`` is ``skills.push.params.checkpoint`` (the one place that spells it)."""
     return ("skills", "skills", skill, *keys)
 
-Kind = Literal["object", "fixture", "region"]
-Rule = Literal["goal_object", "support", "goal_region", "goal_objects", "unfit_goal_objects"]
-
 _RULE_WORDS = {
     "goal_object": "the object the goal puts in a region (when it puts several there, each "
                    "that the skill fits, chosen per call)",
@@ -82,25 +81,6 @@ _RULE_WORDS = {
 }
 
 _PER_CALL_WORDS = "chosen per call: the objects the goal puts in regions that the skill fits"
-
-
-@dataclass(frozen=True)
-class SceneRef:
-    """Marks a ``Params`` field whose value names scene things (one name or a list).
-
-    Attributes:
-        kind: What the names must be: an object, a fixture or a region of the scene.
-        resolve: How a value left out (None) is filled from the task, if it may be left out.
-        shape: The shape the named objects must have (``cylinder``), if any.
-        movable: Whether the named objects must be ``movable: true``.
-        of: The field naming the object that ``support`` and ``goal_region`` are about.
-    """
-
-    kind: Kind
-    resolve: Rule | None = None
-    shape: str | None = None
-    movable: bool = False
-    of: str = "object"
 
 
 @dataclass(frozen=True)
@@ -128,22 +108,10 @@ class _PerCall:
     objects: tuple[str, ...]
 
 
-def scene_refs(model: type[BaseModel]) -> dict[str, SceneRef]:
-    """The fields of a ``Params`` model that name scene things, with their markers."""
-    out = {}
-    for name, info in model.model_fields.items():
-        for meta in info.metadata:
-            if isinstance(meta, SceneRef):
-                out[name] = meta
-    return out
-
-
 def _goal_object(params: BaseModel, geometry: TaskGeometry) -> tuple[Any, str] | _PerCall | str:
     """``goal_object``: of the objects the goal places, those the skill fits (one: that one;
     more: each call chooses); or why there is none (the skill is then left out of the
     task, :mod:`mosaic_spec.spec.skill_use`)."""
-    from mosaic_spec.spec.skill_use import unfit_reason
-
     placed = placed_objects(geometry.task)
     if not placed:
         return "the goal puts no object in a region"
@@ -329,7 +297,6 @@ def skill_param_issues(loaded: LoadedTask, geometry: TaskGeometry, skill: str,
     its objects, or it is disabled): then it is left out of the task, not an error, since a
     shared library serves tasks it was not written for (:mod:`mosaic_spec.spec.skill_use`).
     """
-    from mosaic_spec.spec.skill_use import skill_use
 
     base: tuple[str | int, ...] = skill_key_path(skill, "params")
     where = f"skills.{skill}.params"
@@ -398,20 +365,6 @@ def validate_library_params(loaded: LoadedTask, geometry: TaskGeometry) -> list[
         issues += skill_param_issues(loaded, geometry, name, model, spec.params,
                                      enabled=spec.enabled)
     return issues
-
-
-def library_params(loaded: LoadedTask) -> Iterator[tuple[str, Any, BaseModel]]:
-    """Every skill of a task's library whose type is registered and whose params validate:
-    its name, its library entry and its params (``mosaic validate`` reports the others)."""
-    from mosaic_spec.registry import SKILLS
-
-    for name, spec in loaded.task.library().skills.items():
-        try:
-            model: Any = SKILLS.declaration(spec.type).params
-            params = model.model_validate(spec.params)
-        except (MosaicError, ValidationError):
-            continue
-        yield name, spec, params
 
 
 def library_resolutions(loaded: LoadedTask, geometry: TaskGeometry

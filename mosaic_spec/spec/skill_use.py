@@ -28,6 +28,7 @@ from mosaic_spec.errors import Issue
 from mosaic_spec.spec import conditions as c
 from mosaic_spec.spec.goal_objects import object_fit, placed_objects
 from mosaic_spec.spec.loader import LoadedTask
+from mosaic_spec.spec.scene_markers import library_params, scene_refs
 from mosaic_spec.spec.task_geometry import TaskGeometry
 
 __all__ = ["GoalPart", "SkillUse", "goal_parts", "goal_service_issues", "library_use",
@@ -68,8 +69,6 @@ class GoalPart:
 def unfit_reason(params: BaseModel, geometry: TaskGeometry, obj: str) -> str | None:
     """Why a skill cannot act on ``obj``: its fit test, or the shape or ``movable`` its
     object field asks for; None when it can."""
-    from mosaic_spec.spec.skill_refs import scene_refs
-
     spec = geometry.task.scene.objects.get(obj)
     if spec is None:  # a body the directives add, before Drake has read them
         return f"'{obj}' is not an object of the scene as written"
@@ -85,8 +84,6 @@ def unfit_reason(params: BaseModel, geometry: TaskGeometry, obj: str) -> str | N
 
 def _object_field(params: BaseModel) -> str | None:
     """The params field that names the one object a call acts on, if the model has one."""
-    from mosaic_spec.spec.skill_refs import scene_refs
-
     return next((name for name, ref in scene_refs(type(params)).items()
                  if ref.kind == "object" and ref.resolve == "goal_object"), None)
 
@@ -127,8 +124,6 @@ def skill_use(name: str, params: BaseModel, geometry: TaskGeometry,
 def library_use(loaded: LoadedTask, geometry: TaskGeometry) -> dict[str, SkillUse]:
     """:func:`skill_use` of every skill of a task's library whose type is registered and
     whose params validate (the others are reported by ``mosaic validate``)."""
-    from mosaic_spec.spec.skill_refs import library_params
-
     return {name: skill_use(name, params, geometry, enabled=spec.enabled)
             for name, spec, params in library_params(loaded)}
 
