@@ -7,6 +7,7 @@ planning plants of :func:`build_planning_plant` share it.
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -34,6 +35,8 @@ from mosaic_spec.scene._directives import (
     DirectiveObject,
     directive_bodies,
 )
+from mosaic_spec.scene._pairs import PrunedPairs
+from mosaic_spec.scene._pairs import prune_pairs as prune_unreachable
 from mosaic_spec.scene._robot_geometry import filter_self_collisions
 from mosaic_spec.scene._robot_plant import add_robot, quiet_drake
 from mosaic_spec.scene.robots import RobotModel
@@ -95,14 +98,21 @@ class PlantParts:
     geometry_owner: dict[GeometryId, str] = field(default_factory=dict)
     # The bodies of the task's directives that are objects and fixtures (scene._directives).
     directive_bodies: DirectiveBodies | None = None
-    # Planning plants only: the frame each object is welded to (the world's or, for the held
-    # object, the tool's), whose pose in its parent is a parameter of the context.
+    # Planning plants, and sleeping objects of a simulation plant: the frame each such object
+    # is welded to (the world's or, for the held object, the tool's), whose pose in its parent
+    # is a parameter of the context.
     object_frames: dict[str, FixedOffsetFrame] = field(default_factory=dict)
+    # Simulation plants only: the objects welded to a frame on the world instead of free
+    # (sleeping; see mosaic_spec.sim.rollout), without support spheres.
+    sleeping: frozenset[str] = frozenset()
+    # The contact pairs that cannot happen, filtered (None when not asked to).
+    pruned: PrunedPairs | None = None
 
 
 
 def populate_plant(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGeometry, *,
-                   planning: bool = False, held: str | None = None) -> PlantParts:
+                   planning: bool = False, held: str | None = None,
+                   sleeping: Collection[str] = (), prune_pairs: bool = True) -> PlantParts:
     """Add the task's plant and scene graph to a builder; the plant is finalised.
 
     Args:
@@ -113,6 +123,13 @@ def populate_plant(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGe
             that the plant's positions are the robot's joints only; the frames' poses are
             parameters of the context (see :func:`build_planning_plant`).
         held: With ``planning``, the object whose frame hangs from the tool frame.
+        sleeping: Without ``planning``, objects of ``scene.objects`` welded to a frame on
+            the world whose pose is a parameter of the context (set by
+            ``CompiledScene.write_state``), without support spheres: Drake drops them from
+            the velocities, and their contacts with the fixtures and with each other are
+            filtered (one welded group). Objects of the directives stay free.
+        prune_pairs: Filter the contact pairs that cannot happen (``_pairs.prune_pairs``);
+            False only to count them (``tests/perf/bench_physics.py``).
     """
     task = loaded.task
     physics = task.scene.physics
@@ -148,6 +165,8 @@ def populate_plant(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGe
 
     object_bodies: dict[str, RigidBody] = {}
     frames: dict[str, FixedOffsetFrame] = {}
+    asleep = frozenset() if planning else frozenset(
+        n for n in sleeping if not isinstance(task.scene.objects.get(n), DirectiveObject | None))
     for name, obj in task.scene.objects.items():
         if isinstance(obj, DirectiveObject):
             continue  # its body comes from the directive below
@@ -155,12 +174,20 @@ def populate_plant(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGe
         rb = plant.AddRigidBody(name, instance, spatial_inertia(obj))
         register_body(plant, rb, RigidTransform(), name, obj, physics, loaded, owner,
                       ("scene", "objects", name))
-        for k, (X_BG, sphere) in enumerate(support_spheres(obj)):
+        # A sleeping body rests on nothing: its contacts with the fixtures are filtered.
+        for k, (X_BG, sphere) in enumerate(() if name in asleep else support_spheres(obj)):
             gid = plant.RegisterCollisionGeometry(rb, X_BG, sphere, f"{name}::support{k}",
                                                   proximity(obj.friction, physics))
             owner[gid] = name
         object_bodies[name] = rb
-        _place(plant, robot, robot_instance, rb, name, geometry, planning, held, frames)
+        if name in asleep:
+            frame = plant.AddFrame(FixedOffsetFrame(
+                f"{name}_sleeping_pose", plant.world_frame(),
+                pose_to_rigid_transform(geometry.X_WO_start[name])))
+            plant.WeldFrames(frame, rb.body_frame(), RigidTransform())
+            frames[name] = frame
+        else:
+            _place(plant, robot, robot_instance, rb, name, geometry, planning, held, frames)
 
     bodies = _add_directives(plant, parser, loaded) if task.scene.directives else None
     if bodies is not None:
@@ -175,7 +202,7 @@ def populate_plant(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGe
     plant.Finalize()
 
     parts = PlantParts(plant, scene_graph, robot, robot_instance, object_bodies, owner,
-                       directive_bodies=bodies, object_frames=frames)
+                       directive_bodies=bodies, object_frames=frames, sleeping=asleep)
     for body_index in plant.GetBodyIndices(robot_instance):
         for gid in plant.GetCollisionGeometriesForBody(plant.get_body(body_index)):
             owner[gid] = "robot"
@@ -185,6 +212,8 @@ def populate_plant(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGe
     if robot.description is not None:
         filter_self_collisions(plant, scene_graph, robot_instance,
                                robot.description.ignore_collisions_within_joints)
+    if prune_pairs:
+        parts.pruned = prune_unreachable(plant, scene_graph, robot_instance, world_geoms)
     return parts
 
 

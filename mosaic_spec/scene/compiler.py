@@ -9,6 +9,7 @@ that share the same construction code.
 from __future__ import annotations
 
 import logging
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -20,6 +21,7 @@ from pydrake.systems.framework import Context, Diagram, DiagramBuilder
 from pydrake.systems.primitives import TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
+from mosaic_spec.geometry import FloatArray
 from mosaic_spec.scene._directives import lift_directive_bodies
 from mosaic_spec.scene._plant import (
     HeldObject,
@@ -65,6 +67,22 @@ class CompiledScene:
     desired_state_source: TrajectorySource
     feedforward_source: TrajectorySource
     visualizer: MeshcatVisualizer | None = None
+    # The task as given to compile_scene, before the directives' bodies were lifted into it
+    # (what another plant of the same task is built from: with_sleeping).
+    source: LoadedTask | None = None
+
+    @property
+    def sleeping(self) -> frozenset[str]:
+        """Objects welded at a per-context pose instead of free (see :meth:`with_sleeping`)."""
+        return self.parts.sleeping
+
+    def with_sleeping(self, names: Collection[str]) -> CompiledScene:
+        """The same task compiled with ``names`` asleep: each welded to a frame on the world
+        whose pose :meth:`write_state` sets from the state, so one such scene serves every
+        pose of them. Objects that come from directives stay free."""
+        source = self.source or self.loaded
+        geometry = None if source.task.scene.directives else self.geometry
+        return compile_scene(source, geometry, sleeping=names)
 
     @property
     def plant(self) -> MultibodyPlant:
@@ -142,22 +160,32 @@ class CompiledScene:
             q[plant.GetJointByName(name, self.parts.robot_instance).position_start()] = value
         plant.SetPositions(ctx, q)
         plant.SetVelocities(ctx, np.zeros(plant.num_velocities()))
+        frames = self.parts.object_frames
         for name, rb in self.parts.object_bodies.items():
-            if name in state.X_WO and rb.is_floating_base_body():
+            if name not in state.X_WO:
+                continue
+            if rb.is_floating_base_body():
                 plant.SetFreeBodyPose(ctx, rb, pose_to_rigid_transform(state.X_WO[name]))
+            elif name in self.parts.sleeping:
+                frames[name].SetPoseInParentFrame(ctx, pose_to_rigid_transform(state.X_WO[name]))
 
-    def read_state(self, root: Context, grasped: str | None = None) -> WorldState:
+    def read_state(self, root: Context, grasped: str | None = None,
+                   poses: Mapping[str, FloatArray] | None = None) -> WorldState:
         """Read a world state from a diagram context.
 
         Args:
             root: A diagram context.
             grasped: What the caller knows to be held; the rollout decides this from contacts.
+            poses: Poses known already, taken as they are (a sleeping object's, which keeps
+                the bits it was written with).
         """
         plant, ctx = self.plant, self.plant_context(root)
         q = plant.GetPositions(ctx)[self.robot_position_indices]
-        poses = {name: rigid_transform_to_pose(plant.EvalBodyPoseInWorld(ctx, rb))
-                 for name, rb in self.parts.object_bodies.items()}
-        return WorldState(q[: self.n_arm], q[self.n_arm:], poses, grasped)
+        known = poses or {}
+        X_WO = {name: known[name] if name in known
+                else rigid_transform_to_pose(plant.EvalBodyPoseInWorld(ctx, rb))
+                for name, rb in self.parts.object_bodies.items()}
+        return WorldState(q[: self.n_arm], q[self.n_arm:], X_WO, grasped)
 
     def X_WT(self, root: Context) -> RigidTransform:
         """Pose of the tool (tcp) frame in the world."""
@@ -179,7 +207,8 @@ def _geometry_before_directives(loaded: LoadedTask) -> TaskGeometry:
 
 
 def compile_scene(loaded: LoadedTask, geometry: TaskGeometry | None = None, *,
-                  meshcat: Meshcat | None = None) -> CompiledScene:
+                  meshcat: Meshcat | None = None, sleeping: Collection[str] = ()
+                  ) -> CompiledScene:
     """Compile a loaded task into a simulation diagram.
 
     Args:
@@ -187,13 +216,16 @@ def compile_scene(loaded: LoadedTask, geometry: TaskGeometry | None = None, *,
         geometry: Its resolved geometry, if already computed.
         meshcat: Add a Meshcat visualizer publishing to this instance (for rendering only;
             simulations for planning leave it out).
+        sleeping: Objects welded at a pose set per context instead of free
+            (:meth:`CompiledScene.with_sleeping`).
 
     Raises:
         SceneError: If Drake rejects a model or a directive.
     """
+    source = loaded
     geometry = geometry or _geometry_before_directives(loaded)
     builder = DiagramBuilder()
-    parts = populate_plant(builder, loaded, geometry)
+    parts = populate_plant(builder, loaded, geometry, sleeping=sleeping)
     if parts.directive_bodies is not None:
         # Bodies of the directives become objects and fixtures: goals, regions, skills and
         # the scene checks read them from the task and its geometry, so both are extended.
@@ -217,4 +249,5 @@ def compile_scene(loaded: LoadedTask, geometry: TaskGeometry | None = None, *,
             builder, parts.scene_graph, meshcat, MeshcatVisualizerParams(role=Role.kIllustration))
     diagram = builder.Build()
     diagram.set_name(f"mosaic_{loaded.task.name}")
-    return CompiledScene(loaded, geometry, diagram, parts, desired, feedforward, visualizer)
+    return CompiledScene(loaded, geometry, diagram, parts, desired, feedforward, visualizer,
+                         source)

@@ -13,7 +13,7 @@ import math
 import time
 from collections.abc import Callable, Collection
 from dataclasses import dataclass, field
-from typing import cast
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 from pydrake.multibody.plant import ContactResults
@@ -28,9 +28,16 @@ from mosaic_spec.scene.compiler import CompiledScene
 from mosaic_spec.state import WorldState
 from mosaic_spec.trajectory import JointTrajectory
 
+if TYPE_CHECKING:
+    from mosaic_spec.sim.sleeping import SleepPlanner
+
 __all__ = ["ContactRules", "Rollout", "Simulation", "StepFn", "command_polynomial"]
 
 _log = logging.getLogger(__name__)
+
+# The fastest anything awake is taken to move when the wake monitor asks for the pairs near
+# a sleeper (the nearest point's own speed then decides): 3 m/s, past the arm's joint limits.
+_MAX_SPEED_M_S = 3.0
 
 
 @dataclass(frozen=True)
@@ -72,6 +79,12 @@ class Rollout:
         max_contact_force: Peak normal force per contact pair, N.
         command: What was commanded, when the command was assembled during the rollout
             (closed loop); None for :meth:`Simulation.run`, whose command is its input.
+        asleep: Objects that slept through the rollout (welded where they lay;
+            :mod:`~mosaic_spec.sim.sleeping`).
+        woken: Objects woken during earlier runs of the same rollout, in order: each
+            woken one made the rollout run again from its start with that body free.
+        resimulated_s: Simulated seconds of those earlier runs (their wall time is in
+            ``wall_time_s``).
     """
 
     ok: bool
@@ -83,6 +96,9 @@ class Rollout:
     wall_time_s: float
     max_contact_force: dict[tuple[str, str], float] = field(default_factory=dict)
     command: JointTrajectory | None = None
+    asleep: tuple[str, ...] = ()
+    woken: tuple[str, ...] = ()
+    resimulated_s: float = 0.0
 
     @property
     def end(self) -> WorldState:
@@ -129,37 +145,97 @@ class _Log:
                        self.times[-1], wall_time_s, self.peak)
 
 
+class _Engine:
+    """One compiled scene (the free one, or one with some objects asleep) and its simulator."""
+
+    def __init__(self, scene: CompiledScene) -> None:
+        self.scene = scene
+        self.simulator = Simulator(scene.diagram)
+        self.scratch = scene.plant.CreateDefaultContext()
+        plant = scene.plant
+        inst = scene.parts.robot_instance
+        self.jaw_bodies = {
+            plant.GetJointByName(j, inst).child_body().index() for j in scene.robot.gripper_joints
+        }
+        self.body_owner: dict[BodyIndex, str] = {
+            rb.index(): name for name, rb in scene.parts.object_bodies.items()
+        }
+        self.asleep = scene.sleeping
+        self.asleep_geoms = {g: o for g, o in scene.parts.geometry_owner.items()
+                             if o in self.asleep}
+        inspector = scene.scene_graph.model_inspector()
+        self.geometry_body = {g: plant.GetBodyFromFrameId(inspector.GetFrameId(g))
+                              for g in scene.parts.geometry_owner}
+
+
 class Simulation:
     """Simulates commanded robot trajectories on a compiled scene.
+
+    Objects that a rollout does not act on sleep unless ``sleeping`` is False: they are
+    welded where they lie, in a plant of their own (one per set of sleepers, kept for
+    later rollouts), and woken, with the rollout run again, when anything comes near
+    them (:mod:`~mosaic_spec.sim.sleeping`).
 
     Args:
         scene: The compiled scene; its diagram is reused for every rollout.
         sample_period_s: How often monitors run and states are recorded.
+        sleeping: Let objects sleep (per rollout, ``run(..., sleeping=...)`` decides).
+        wake_margin_m: A sleeper is woken when anything awake comes this close, plus the
+            distance it covers in one sample period at its speed then.
+        max_plants: Plants with sleepers kept at once (the least recently used goes).
     """
 
-    def __init__(self, scene: CompiledScene, sample_period_s: float = 0.05) -> None:
+    def __init__(self, scene: CompiledScene, sample_period_s: float = 0.05, *,
+                 sleeping: bool = True, wake_margin_m: float = 0.02,
+                 max_plants: int = 8) -> None:
         self.scene = scene
         self.sample_period_s = sample_period_s
-        self._simulator = Simulator(scene.diagram)
-        self._scratch = scene.plant.CreateDefaultContext()
-        plant = scene.plant
-        inst = scene.parts.robot_instance
-        self._jaw_bodies = {
-            plant.GetJointByName(j, inst).child_body().index() for j in scene.robot.gripper_joints
-        }
-        self._robot_bodies = set(plant.GetBodyIndices(inst))
-        self._body_owner: dict[BodyIndex, str] = {
-            rb.index(): name for name, rb in scene.parts.object_bodies.items()
-        }
+        self.sleeping = sleeping
+        self.wake_margin_m = wake_margin_m
+        self.max_plants = max_plants
+        self._free = _Engine(scene)
+        self._engine = self._free
+        self._engines: dict[frozenset[str], _Engine] = {}
         self._floor_z = min((f.z for f in scene.geometry.top_faces.values()), default=0.0) - 0.05
         self._immovable = tuple(n for n, o in scene.loaded.task.scene.objects.items()
                                 if not o.movable)
+        self._woken: list[str] = []
+        self._sleep: SleepPlanner | None = None
+
+    @property
+    def _simulator(self) -> Simulator:
+        """The simulator of the plant in use (the free one between rollouts)."""
+        return self._engine.simulator
+
+    @property
+    def sleep_planner(self) -> SleepPlanner:
+        """Who may sleep in a rollout (built on first use)."""
+        if self._sleep is None:
+            from mosaic_spec.sim.sleeping import SleepPlanner
+
+            self._sleep = SleepPlanner(self.scene, self._probe)
+        return self._sleep
+
+    def _use(self, asleep: frozenset[str]) -> _Engine:
+        """The engine with exactly ``asleep`` asleep, built and kept on first use."""
+        if not asleep:
+            self._engine = self._free
+            return self._free
+        engine = self._engines.pop(asleep, None)
+        if engine is None:
+            with phase("plants"):
+                engine = _Engine(self.scene.with_sleeping(asleep))
+            while len(self._engines) >= self.max_plants:
+                self._engines.pop(next(iter(self._engines)))
+        self._engines[asleep] = engine  # most recently used last
+        self._engine = engine
+        return engine
 
     # -- commands -------------------------------------------------------------------------
 
     def _feedforward(self, poly: PiecewisePolynomial, duration: float) -> PiecewisePolynomial:
         """Gravity compensation -B^T g(q_d) along the command, in actuator order."""
-        plant, ctx, scene = self.scene.plant, self._scratch, self.scene
+        scene, plant, ctx = self._engine.scene, self._free.scene.plant, self._free.scratch
         times = np.linspace(0.0, duration, max(2, int(duration / 0.02) + 1))
         q_full = plant.GetPositions(ctx)
         B = plant.MakeActuationMatrix()
@@ -173,7 +249,7 @@ class Simulation:
         return PiecewisePolynomial.FirstOrderHold(times, np.array(values).T)
 
     def _set_command(self, traj: JointTrajectory) -> PiecewisePolynomial:
-        scene = self.scene
+        scene = self._engine.scene
         t0 = float(traj.t[0])
         knots = JointTrajectory(traj.t - t0, traj.q, traj.n_arm)
         poly = command_polynomial(knots)
@@ -190,13 +266,14 @@ class Simulation:
         that the desired velocity is zero once the segment runs out (a first-order hold
         keeps its last slope beyond its end).
         """
-        scene = self.scene
+        scene = self._engine.scene
         times = np.append(traj.t - traj.t[0] + t0, t0 + traj.duration + 1e-3)
         knots = np.vstack([traj.q, traj.q[-1]])
         order = scene.actuator_order
         scene.desired_state_source.UpdateTrajectory(
             PiecewisePolynomial.FirstOrderHold(times, knots[:, order].T))
-        plant, ctx = scene.plant, self._scratch
+        # Gravity torques of the robot's joints: the same in every plant of the scene.
+        plant, ctx = self._free.scene.plant, self._free.scratch
         q_full = plant.GetPositions(ctx)
         B_T = np.asarray(plant.MakeActuationMatrix()).T
         torques = []
@@ -214,8 +291,9 @@ class Simulation:
     def _scan(self, results: ContactResults) -> tuple[list[tuple[str, str, float]], str | None]:
         """Every contact as (owner, owner, normal force in N), and the held object, in one
         pass over the contact results (two passes were a tenth of a rollout's monitors)."""
-        owner = self.scene.parts.geometry_owner
-        jaws, body_owner = self._jaw_bodies, self._body_owner
+        engine = self._engine
+        owner = engine.scene.parts.geometry_owner
+        jaws, body_owner = engine.jaw_bodies, engine.body_owner
         contacts = []
         touching: dict[str, set[BodyIndex]] = {}
         for i in range(results.num_point_pair_contacts()):
@@ -267,24 +345,127 @@ class Simulation:
                 return Reason.OBJECT_DROPPED, f"object '{name}' fell to z = {X[2]:.2f} m"
         return None
 
+    def _wake(self, results: ContactResults | None) -> list[str]:
+        """Sleepers that something touches, or that something awake will reach within the
+        wake margin before the next sample (at the speed of its nearest point now)."""
+        engine = self._engine
+        if not engine.asleep:
+            return []
+        woken: set[str] = set()
+        if results is not None:
+            for i in range(results.num_point_pair_contacts()):
+                pair = results.point_pair_contact_info(i).point_pair()
+                for gid in (pair.id_A, pair.id_B):
+                    if gid in engine.asleep_geoms:
+                        woken.add(engine.asleep_geoms[gid])
+        scene = engine.scene
+        context = engine.simulator.get_context()
+        plant, plant_ctx = scene.plant, scene.plant.GetMyContextFromRoot(context)
+        query = scene.scene_graph.get_query_output_port().Eval(
+            scene.scene_graph.GetMyContextFromRoot(context))
+        reach = self.wake_margin_m + _MAX_SPEED_M_S * self.sample_period_s
+        for pair in query.ComputeSignedDistancePairwiseClosestPoints(reach):
+            sleeper = engine.asleep_geoms.get(pair.id_A)
+            other, p_OC = pair.id_B, pair.p_BCb
+            if sleeper is None:
+                sleeper, other, p_OC = engine.asleep_geoms.get(pair.id_B), pair.id_A, pair.p_ACa
+            if sleeper is None or sleeper in woken or other in engine.asleep_geoms:
+                continue
+            body = engine.geometry_body.get(other)
+            speed = 0.0
+            if body is not None:
+                p_W = query.GetPoseInWorld(other).multiply(p_OC)
+                V = plant.EvalBodySpatialVelocityInWorld(plant_ctx, body)
+                r = p_W - plant.EvalBodyPoseInWorld(plant_ctx, body).translation()
+                speed = float(np.linalg.norm(V.translational() + np.cross(V.rotational(), r)))
+            if pair.distance < self.wake_margin_m + speed * self.sample_period_s:
+                woken.add(sleeper)
+        return sorted(woken)
+
+    def _probe(self, start: WorldState, duration_s: float) -> dict[str, float]:
+        """The free model from ``start``, the robot held: each object's fastest point speed."""
+        saved = self._engine
+        self._use(frozenset())
+        scene, sim = self.scene, self._free.simulator
+        q = np.concatenate([start.q_arm, start.q_gripper])
+        self._set_command(JointTrajectory(np.array([0.0, 2 * duration_s]), np.vstack([q, q]),
+                                          len(start.q_arm)))
+        context = sim.get_mutable_context()
+        context.SetTime(0.0)
+        scene.write_state(context, start)
+        sim.Initialize()
+        speeds: dict[str, float] = {}
+        try:
+            with phase("simulation"):
+                sim.AdvanceTo(duration_s)
+        except RuntimeError:
+            self._engine = saved
+            return speeds
+        plant, ctx = scene.plant, scene.plant_context(context)
+        radius = self.sleep_planner.radius
+        for name, rb in scene.parts.object_bodies.items():
+            if name in start.X_WO and rb.is_floating_base_body():
+                V = plant.EvalBodySpatialVelocityInWorld(ctx, rb)
+                speeds[name] = (float(np.linalg.norm(V.translational()))
+                                + float(np.linalg.norm(V.rotational())) * radius(name))
+        self._engine = saved
+        return speeds
+
+    def _asleep_for(self, start: WorldState, rules: ContactRules, sleeping: bool | None,
+                    commands: list[FloatArray]) -> frozenset[str]:
+        if not (self.sleeping if sleeping is None else sleeping):
+            return frozenset()
+        with phase("monitors"):
+            return self.sleep_planner.choose(start, rules.robot_may_touch, commands)
+
+    def _samples(self, traj: JointTrajectory) -> FloatArray:
+        """The command's joints every 0.1 s and at its knots."""
+        poly = command_polynomial(JointTrajectory(traj.t - traj.t[0], traj.q, traj.n_arm))
+        times = np.union1d(np.arange(0.0, traj.duration, 0.1), traj.t - traj.t[0])
+        return np.array([poly.value(t).ravel() for t in times])
+
     # -- the service ----------------------------------------------------------------------
 
     def run(self, start: WorldState, traj: JointTrajectory, *,
             rules: ContactRules = ContactRules(), settle_s: float = 0.2,
-            wall_time_limit_s: float = 60.0) -> Rollout:
+            wall_time_limit_s: float = 60.0, sleeping: bool | None = None) -> Rollout:
         """Simulate ``traj`` from ``start`` (then hold its last command for ``settle_s``).
 
         Args:
             start: The world at t = 0. The robot starts at rest at ``start``'s joints.
             traj: The commanded trajectory; its first knot should match ``start``'s joints.
-            rules: Which contacts are tolerated.
+            rules: Which contacts are tolerated. The objects the robot may touch (and the
+                held one) are what the rollout acts on: they never sleep.
             settle_s: Extra simulated time holding the final command, so objects come to rest.
-            wall_time_limit_s: Stop with ``Reason.TIMEOUT`` beyond this wall time.
+            wall_time_limit_s: Stop with ``Reason.TIMEOUT`` beyond this wall time (of each
+                run, when a woken object makes it run again).
+            sleeping: Let the objects the rollout does not act on sleep (the
+                simulation's ``sleeping`` by default); False keeps every object free.
 
         Returns:
             The rollout; ``ok`` is False when a monitor fired, with the reason and message.
         """
-        scene, sim = self.scene, self._simulator
+        wall_start = time.perf_counter()
+        asleep = self._asleep_for(start, rules, sleeping, [self._samples(traj)])
+        woken: list[str] = []
+        resimulated = 0.0
+        while True:
+            rollout = self._run_once(self._use(asleep), start, traj, rules, settle_s,
+                                     wall_time_limit_s)
+            if not self._woken:
+                break
+            woken += self._woken
+            resimulated += rollout.sim_time_s
+            asleep = asleep - set(self._woken)
+        self._engine = self._free
+        rollout.wall_time_s = time.perf_counter() - wall_start
+        rollout.asleep, rollout.woken = tuple(sorted(asleep)), tuple(woken)
+        rollout.resimulated_s = resimulated
+        return rollout
+
+    def _run_once(self, engine: _Engine, start: WorldState, traj: JointTrajectory,
+                  rules: ContactRules, settle_s: float, wall_time_limit_s: float) -> Rollout:
+        scene, sim = engine.scene, engine.simulator
         wall_start = time.perf_counter()
         self._set_command(traj)
         context = sim.get_mutable_context()
@@ -294,16 +475,25 @@ class Simulation:
         t_end = traj.duration + settle_s
         log = _Log(start)
         failure: tuple[Reason, str] | None = None
+        self._woken = self._start_awake()
         t = 0.0
-        while t < t_end - 1e-9 and failure is None:
+        while t < t_end - 1e-9 and failure is None and not self._woken:
             t = min(t_end, t + self.sample_period_s)
             failure = self._step_to(t, rules, log, wall_start, wall_time_limit_s, t_end)
         return log.rollout(failure, time.perf_counter() - wall_start)
 
+    def _start_awake(self) -> list[str]:
+        """Sleepers already too near something awake at t = 0 (before any step)."""
+        if not self._engine.asleep:
+            return []
+        with phase("monitors"):
+            return self._wake(None)
+
     def run_closed_loop(self, start: WorldState, first_command: JointTrajectory,
                         step_fn: StepFn, *, rules: ContactRules = ContactRules(),
                         max_time_s: float = 60.0, settle_s: float = 0.2,
-                        wall_time_limit_s: float = 120.0) -> Rollout:
+                        wall_time_limit_s: float = 120.0,
+                        restart: Callable[[], StepFn] | None = None) -> Rollout:
         """Simulate a command that a controller extends segment by segment, without a reset.
 
         The context is set from ``start`` once; after that the simulation only moves
@@ -325,12 +515,40 @@ class Simulation:
                 ``Reason.TIMEOUT`` (controllers should stop themselves well before).
             settle_s: Time holding the last command after ``step_fn`` returned None.
             wall_time_limit_s: Stop with ``Reason.TIMEOUT`` beyond this wall time.
+            restart: A controller as new, from the same start (its state and its random
+                generator as they were before ``step_fn`` was first called). Only with it
+                may objects sleep: a woken one makes the rollout run again from the start,
+                with ``restart()`` as the controller. Without it every object is free.
 
         Returns:
             The rollout, with ``command`` set to every segment joined at the times they
             took over (first-order-hold knots, absolute times).
         """
-        scene, sim = self.scene, self._simulator
+        wall_start = time.perf_counter()
+        asleep = (frozenset() if restart is None else
+                  self._asleep_for(start, rules, None, [self._samples(first_command)]))
+        woken: list[str] = []
+        resimulated = 0.0
+        while True:
+            rollout = self._closed_loop_once(self._use(asleep), start, first_command, step_fn,
+                                             rules, max_time_s, settle_s, wall_time_limit_s)
+            if not self._woken or restart is None:
+                break
+            woken += self._woken
+            resimulated += rollout.sim_time_s
+            asleep = asleep - set(self._woken)
+            step_fn = restart()
+        self._engine = self._free
+        rollout.wall_time_s = time.perf_counter() - wall_start
+        rollout.asleep, rollout.woken = tuple(sorted(asleep)), tuple(woken)
+        rollout.resimulated_s = resimulated
+        return rollout
+
+    def _closed_loop_once(self, engine: _Engine, start: WorldState,
+                          first_command: JointTrajectory, step_fn: StepFn,
+                          rules: ContactRules, max_time_s: float, settle_s: float,
+                          wall_time_limit_s: float) -> Rollout:
+        scene, sim = engine.scene, engine.simulator
         wall_start = time.perf_counter()
         context = sim.get_mutable_context()
         context.SetTime(0.0)
@@ -344,7 +562,8 @@ class Simulation:
         t = 0.0
         failure: tuple[Reason, str] | None = None
         stopping = False
-        while segment is not None and failure is None:
+        self._woken = self._start_awake()
+        while segment is not None and failure is None and not self._woken:
             t0 = t
             rel = segment.t - segment.t[0]
             keep = slice(1, None) if knots_t else slice(None)
@@ -355,10 +574,10 @@ class Simulation:
                 failure = (Reason.TIMEOUT, f"the controller ran past the simulated budget of "
                                            f"{max_time_s:.1f} s")
                 break
-            while t < t_end - 1e-9 and failure is None:
+            while t < t_end - 1e-9 and failure is None and not self._woken:
                 t = min(t_end, t + self.sample_period_s)
                 failure = self._step_to(t, rules, log, wall_start, wall_time_limit_s, t_end)
-            if failure is not None or stopping:
+            if failure is not None or stopping or self._woken:
                 break
             segment = step_fn(t, log.states[-1])
             if segment is None:
@@ -375,7 +594,8 @@ class Simulation:
 
     def _step_to(self, t: float, rules: ContactRules, log: _Log, wall_start: float,
                  wall_time_limit_s: float, t_end: float) -> tuple[Reason, str] | None:
-        """Advance to ``t``, record the state and run every monitor; the failure, if any."""
+        """Advance to ``t``, record the state and run every monitor; the failure, if any.
+        A sleeper to wake is put in ``self._woken`` instead (no state is recorded)."""
         try:
             with phase("simulation"):
                 self._simulator.AdvanceTo(t)
@@ -387,7 +607,8 @@ class Simulation:
     def _monitor(self, t: float, rules: ContactRules, log: _Log, wall_start: float,
                  wall_time_limit_s: float, t_end: float) -> tuple[Reason, str] | None:
         """Record the state at ``t`` and run every monitor; the failure, if any."""
-        scene, sim = self.scene, self._simulator
+        engine = self._engine
+        scene, sim = engine.scene, engine.simulator
         context = sim.get_mutable_context()
         plant_ctx = scene.plant_context(context)
         q = scene.plant.GetPositions(plant_ctx)
@@ -395,8 +616,13 @@ class Simulation:
             return Reason.SIM_DIVERGED, f"non-finite positions at t = {t:.2f} s"
         results = cast(ContactResults,
                        scene.plant.get_contact_results_output_port().Eval(plant_ctx))
+        if engine.asleep:
+            self._woken = self._wake(results)
+            if self._woken:
+                return None
         contacts, held = self._scan(results)
-        state = scene.read_state(context, grasped=held)
+        state = scene.read_state(context, grasped=held,
+                                 poses={n: log.start.X_WO[n] for n in engine.asleep})
         log.times.append(t)
         log.states.append(state)
         failure = self._check(rules, contacts, state, log.start, log.peak)
@@ -408,8 +634,9 @@ class Simulation:
 
     def hold(self, start: WorldState, duration_s: float,
              rules: ContactRules = ContactRules(force_threshold_n=float("inf"))) -> Rollout:
-        """Simulate the robot holding ``start``'s joints (used to check objects are at rest)."""
+        """Simulate the robot holding ``start``'s joints (used to check objects are at rest),
+        every object free."""
         q = np.concatenate([start.q_arm, start.q_gripper])
         traj = JointTrajectory(np.array([0.0, duration_s]), np.vstack([q, q]),
                                len(start.q_arm))
-        return self.run(start, traj, rules=rules, settle_s=0.0)
+        return self.run(start, traj, rules=rules, settle_s=0.0, sleeping=False)

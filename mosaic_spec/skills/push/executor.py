@@ -214,12 +214,23 @@ class PushExecutor:
             first = JointTrajectory(np.array([0.0, 0.3]), np.vstack([q_full, q_full]),
                                     len(q_pre))
             q_last = q_pre
-        loop = _Loop(self, world, target, controller, rng, q_last, pre, yaw)
-        controller.reset(rng)
+        # A fresh loop and controller from the same generator state: what the simulation
+        # restarts with when it wakes a sleeping object (Simulation.run_closed_loop).
+        rng_state, loops = rng.bit_generator.state, []
+
+        def fresh() -> Any:
+            rng.bit_generator.state = rng_state
+            loops.append(_Loop(self, world, target, controller, rng, q_last, pre, yaw))
+            controller.reset(rng)
+            return loops[-1].step
+
+        step = fresh()
         solve = time.perf_counter() - t_start
         rollout = self.context.sim.run_closed_loop(
-            start, first, loop.step, rules=rules or ContactRules(robot_may_touch=(obj,)),
-            max_time_s=first.duration + st.max_ticks * st.control_period_s * 3 + 30.0)
+            start, first, step, rules=rules or ContactRules(robot_may_touch=(obj,)),
+            max_time_s=first.duration + st.max_ticks * st.control_period_s * 3 + 30.0,
+            restart=fresh)
+        loop = loops[-1]
         return PushOutcome(start, target, rollout, loop.reason, loop.message,
                            np.array(loop.observations).reshape(-1, OBS_DIM),
                            np.array(loop.actions).reshape(-1, 2), loop.reapproaches,
