@@ -7,6 +7,7 @@ planning plants of :func:`build_planning_plant` share it.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Collection
 from dataclasses import dataclass, field
 
@@ -51,6 +52,20 @@ __all__ = [
     "pose_to_rigid_transform",
     "rigid_transform_to_pose",
 ]
+
+
+PHYSICS_ENV = "MOSAIC_PHYSICS"
+"""``MOSAIC_PHYSICS=cenic`` (or ``cenic:ACCURACY``) builds simulation plants continuous and
+integrates them with Drake's CENIC instead of the discrete step: an experiment of issue 23
+(docs/performance.md), not a setting of the spec."""
+
+
+def continuous_physics() -> float | None:
+    """The CENIC accuracy that ``MOSAIC_PHYSICS`` asks for, or None for the discrete step."""
+    value = os.environ.get(PHYSICS_ENV, "")
+    if not value.startswith("cenic"):
+        return None
+    return float(value.split(":", 1)[1]) if ":" in value else 1e-3
 
 
 def pose_to_rigid_transform(X: FloatArray) -> RigidTransform:
@@ -134,7 +149,7 @@ def populate_plant(builder: DiagramBuilder, loaded: LoadedTask, geometry: TaskGe
     task = loaded.task
     physics = task.scene.physics
     plant_config = MultibodyPlantConfig(
-        time_step=physics.time_step_s,
+        time_step=0.0 if continuous_physics() and not planning else physics.time_step_s,
         contact_model=physics.contact_model,
         discrete_contact_approximation="lagged",
     )

@@ -21,9 +21,11 @@ def replay_chain(sim: Simulation, start: WorldState, parts: Sequence[JointTrajec
     """Simulate ``parts`` back to back from ``start``, open loop.
 
     The robot may touch every object (each skill checked its own contacts when it
-    was planned) but no fixture. Each part's first knot replaces the previous
-    part's last one, so the small tracking error between a skill's commanded end
-    and the measured start of the next is bridged by the PD controller.
+    was planned) but no fixture, and every object is free: no body sleeps
+    (:mod:`~mosaic_spec.sim.sleeping`), so the check is the free model's. Each part's
+    first knot replaces the previous part's last one, so the small tracking error
+    between a skill's commanded end and the measured start of the next is bridged by
+    the PD controller.
 
     Args:
         sim: A simulation on a freshly compiled scene of the task.
@@ -35,4 +37,4 @@ def replay_chain(sim: Simulation, start: WorldState, parts: Sequence[JointTrajec
     command = concatenate(parts)
     rules = ContactRules(robot_may_touch=tuple(start.X_WO))
     return sim.run(start, command, rules=rules, settle_s=settle_s,
-                   wall_time_limit_s=wall_time_limit_s)
+                   wall_time_limit_s=wall_time_limit_s, sleeping=False)

@@ -11,11 +11,12 @@ from __future__ import annotations
 import logging
 import math
 import time
-from collections.abc import Callable, Collection
+from collections.abc import Callable, Collection, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, cast
 
 import numpy as np
+from pydrake.geometry import GeometryId
 from pydrake.multibody.plant import ContactResults
 from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.analysis import Simulator
@@ -34,10 +35,6 @@ if TYPE_CHECKING:
 __all__ = ["ContactRules", "Rollout", "Simulation", "StepFn", "command_polynomial"]
 
 _log = logging.getLogger(__name__)
-
-# The fastest anything awake is taken to move when the wake monitor asks for the pairs near
-# a sleeper (the nearest point's own speed then decides): 3 m/s, past the arm's joint limits.
-_MAX_SPEED_M_S = 3.0
 
 
 @dataclass(frozen=True)
@@ -151,6 +148,14 @@ class _Engine:
     def __init__(self, scene: CompiledScene) -> None:
         self.scene = scene
         self.simulator = Simulator(scene.diagram)
+        if scene.plant.time_step() == 0.0:
+            from pydrake.systems.analysis import ApplySimulatorConfig, SimulatorConfig
+
+            from mosaic_spec.scene._plant import continuous_physics
+
+            ApplySimulatorConfig(SimulatorConfig(
+                integration_scheme="cenic", max_step_size=0.05,
+                accuracy=continuous_physics() or 1e-3, use_error_control=True), self.simulator)
         self.scratch = scene.plant.CreateDefaultContext()
         plant = scene.plant
         inst = scene.parts.robot_instance
@@ -163,9 +168,16 @@ class _Engine:
         self.asleep = scene.sleeping
         self.asleep_geoms = {g: o for g, o in scene.parts.geometry_owner.items()
                              if o in self.asleep}
-        inspector = scene.scene_graph.model_inspector()
-        self.geometry_body = {g: plant.GetBodyFromFrameId(inspector.GetFrameId(g))
-                              for g in scene.parts.geometry_owner}
+        self.object_body = {name: int(rb.index())
+                            for name, rb in scene.parts.object_bodies.items()}
+        self.awake_objects = tuple(n for n in scene.parts.object_bodies if n not in self.asleep)
+        self.body_geoms: dict[int, list[GeometryId]] = {}
+        for b in range(plant.num_bodies()):
+            geoms = plant.GetCollisionGeometriesForBody(plant.get_body(BodyIndex(b)))
+            if geoms:
+                self.body_geoms[b] = list(geoms)
+        self.sleeper_geoms = {name: self.body_geoms.get(self.object_body[name], [])
+                              for name in self.asleep}
 
 
 class Simulation:
@@ -345,12 +357,15 @@ class Simulation:
                 return Reason.OBJECT_DROPPED, f"object '{name}' fell to z = {X[2]:.2f} m"
         return None
 
-    def _wake(self, results: ContactResults | None) -> list[str]:
+    def _wake(self, results: ContactResults | None, start: WorldState) -> list[str]:
         """Sleepers that something touches, or that something awake will reach within the
-        wake margin before the next sample (at the speed of its nearest point now)."""
+        wake margin before the next sample, at the speed it has now.
+
+        Bounding spheres first (the robot's, as the sleep planner has them, and each free
+        object's about its origin); a sleeper within reach of one is then measured against
+        that body's geometry. A sphere's speed bound is its body's speed plus the body's
+        turn rate times the sphere's farthest point from the body origin."""
         engine = self._engine
-        if not engine.asleep:
-            return []
         woken: set[str] = set()
         if results is not None:
             for i in range(results.num_point_pair_contacts()):
@@ -358,29 +373,59 @@ class Simulation:
                 for gid in (pair.id_A, pair.id_B):
                     if gid in engine.asleep_geoms:
                         woken.add(engine.asleep_geoms[gid])
-        scene = engine.scene
+        scene, planner = engine.scene, self.sleep_planner
         context = engine.simulator.get_context()
         plant, plant_ctx = scene.plant, scene.plant.GetMyContextFromRoot(context)
-        query = scene.scene_graph.get_query_output_port().Eval(
-            scene.scene_graph.GetMyContextFromRoot(context))
-        reach = self.wake_margin_m + _MAX_SPEED_M_S * self.sample_period_s
-        for pair in query.ComputeSignedDistancePairwiseClosestPoints(reach):
-            sleeper = engine.asleep_geoms.get(pair.id_A)
-            other, p_OC = pair.id_B, pair.p_BCb
-            if sleeper is None:
-                sleeper, other, p_OC = engine.asleep_geoms.get(pair.id_B), pair.id_A, pair.p_ACa
-            if sleeper is None or sleeper in woken or other in engine.asleep_geoms:
+        poses = plant.get_body_poses_output_port().Eval(plant_ctx)
+        velocities = plant.get_body_spatial_velocities_output_port().Eval(plant_ctx)
+        bodies = list(planner.robot_body)
+        centres = [planner.robot_centres(poses)]
+        radii = [planner.robot_radius]
+        for name in engine.awake_objects:
+            b = engine.object_body[name]
+            bodies.append(b)
+            centres.append(poses[b].translation()[None, :])
+            radii.append(np.array([planner.radius(name)]))
+        body = np.array(bodies, dtype=int)
+        centre, radius = np.vstack(centres), np.concatenate(radii)
+        origin = np.array([poses[b].translation() for b in body])
+        v = np.array([velocities[b].translational() for b in body])
+        w = np.array([velocities[b].rotational() for b in body])
+        speed = (np.linalg.norm(v, axis=1) + np.linalg.norm(w, axis=1)
+                 * (np.linalg.norm(centre - origin, axis=1) + radius))
+        reach = self.wake_margin_m + speed * self.sample_period_s
+        query = None
+        for name in sorted(engine.asleep - woken):
+            p, r = start.X_WO[name][:3], planner.radius(name)
+            gap = np.linalg.norm(centre - p, axis=1) - radius - r
+            near = np.nonzero(gap < reach)[0]
+            if near.size == 0:
                 continue
-            body = engine.geometry_body.get(other)
-            speed = 0.0
-            if body is not None:
-                p_W = query.GetPoseInWorld(other).multiply(p_OC)
-                V = plant.EvalBodySpatialVelocityInWorld(plant_ctx, body)
-                r = p_W - plant.EvalBodyPoseInWorld(plant_ctx, body).translation()
-                speed = float(np.linalg.norm(V.translational() + np.cross(V.rotational(), r)))
-            if pair.distance < self.wake_margin_m + speed * self.sample_period_s:
-                woken.add(sleeper)
+            if query is None:
+                query = scene.scene_graph.get_query_output_port().Eval(
+                    scene.scene_graph.GetMyContextFromRoot(context))
+            for b in sorted({int(body[i]) for i in near}):
+                threshold = float(reach[near][body[near] == b].max())
+                if self._nearer(query, engine.body_geoms.get(b, ()),
+                                engine.sleeper_geoms[name], threshold):
+                    woken.add(name)
+                    break
         return sorted(woken)
+
+    @staticmethod
+    def _nearer(query: object, mine: Sequence[object], theirs: Sequence[object],
+                threshold: float) -> bool:
+        """Whether any geometry of ``mine`` is within ``threshold`` of one of ``theirs``
+        (a pair Drake cannot measure counts as near)."""
+        for a in mine:
+            for b in theirs:
+                try:
+                    d = query.ComputeSignedDistancePairClosestPoints(a, b).distance  # type: ignore[attr-defined]
+                except RuntimeError:
+                    return True
+                if d < threshold:
+                    return True
+        return False
 
     def _probe(self, start: WorldState, duration_s: float) -> dict[str, float]:
         """The free model from ``start``, the robot held: each object's fastest point speed."""
@@ -475,19 +520,19 @@ class Simulation:
         t_end = traj.duration + settle_s
         log = _Log(start)
         failure: tuple[Reason, str] | None = None
-        self._woken = self._start_awake()
+        self._woken = self._start_awake(start)
         t = 0.0
         while t < t_end - 1e-9 and failure is None and not self._woken:
             t = min(t_end, t + self.sample_period_s)
             failure = self._step_to(t, rules, log, wall_start, wall_time_limit_s, t_end)
         return log.rollout(failure, time.perf_counter() - wall_start)
 
-    def _start_awake(self) -> list[str]:
+    def _start_awake(self, start: WorldState) -> list[str]:
         """Sleepers already too near something awake at t = 0 (before any step)."""
         if not self._engine.asleep:
             return []
         with phase("monitors"):
-            return self._wake(None)
+            return self._wake(None, start)
 
     def run_closed_loop(self, start: WorldState, first_command: JointTrajectory,
                         step_fn: StepFn, *, rules: ContactRules = ContactRules(),
@@ -562,7 +607,7 @@ class Simulation:
         t = 0.0
         failure: tuple[Reason, str] | None = None
         stopping = False
-        self._woken = self._start_awake()
+        self._woken = self._start_awake(start)
         while segment is not None and failure is None and not self._woken:
             t0 = t
             rel = segment.t - segment.t[0]
@@ -617,7 +662,7 @@ class Simulation:
         results = cast(ContactResults,
                        scene.plant.get_contact_results_output_port().Eval(plant_ctx))
         if engine.asleep:
-            self._woken = self._wake(results)
+            self._woken = self._wake(results, log.start)
             if self._woken:
                 return None
         contacts, held = self._scan(results)

@@ -132,6 +132,11 @@ class SleepPlanner:
         for b in plant.GetBodyIndices(inst):
             for centre, r in _bounding(scene, plant.get_body(b)):
                 self._robot.append((b, centre, r))
+        # The same as arrays: body index (into the plant's body list), centre in the body
+        # frame, radius.
+        self.robot_body = np.array([int(b) for b, _, _ in self._robot], dtype=int)
+        self.robot_centre = np.array([c for _, c, _ in self._robot]).reshape(-1, 3)
+        self.robot_radius = np.array([r for _, _, r in self._robot])
         self._tcp = plant.GetFrameByName(scene.robot.tcp_frame, inst)
         self._at_rest: dict[tuple, bool] = {}
         self.probes = 0
@@ -148,19 +153,25 @@ class SleepPlanner:
         scene, plant, ctx = self.scene, self.scene.plant, self._context
         idx = scene.robot_position_indices
         q = plant.GetPositions(ctx)
-        bodies = sorted({b for b, _, _ in self._robot})
+        port = plant.get_body_poses_output_port()
         centres, radii = [], []
         for row in np.atleast_2d(q_samples):
             q[idx] = row
             plant.SetPositions(ctx, q)
-            poses = {b: plant.get_body(b).EvalPoseInWorld(ctx) for b in bodies}
-            for b, c, r in self._robot:
-                centres.append(poses[b].multiply(c))
-                radii.append(r)
+            poses = port.Eval(ctx)
+            centres.append(self.robot_centres(poses))
+            radii.append(self.robot_radius)
             if carried_radius > 0:
-                centres.append(self._tcp.CalcPoseInWorld(ctx).translation())
-                radii.append(carried_radius)
-        return np.array(centres).reshape(-1, 3), np.array(radii)
+                centres.append(self._tcp.CalcPoseInWorld(ctx).translation()[None, :])
+                radii.append(np.array([carried_radius]))
+        return np.vstack(centres), np.concatenate(radii)
+
+    def robot_centres(self, poses: Sequence[object]) -> FloatArray:
+        """World centres of the robot's bounding spheres, given every body's pose."""
+        out = np.empty_like(self.robot_centre)
+        for i, (b, c) in enumerate(zip(self.robot_body, self.robot_centre, strict=True)):
+            out[i] = poses[b].multiply(c)
+        return out
 
     # -- choosing ---------------------------------------------------------------------------
 

@@ -1,0 +1,151 @@
+"""Verdicts of the same skill calls with every object free and with sleeping bodies.
+
+    python tests/perf/compare_sleeping.py tasks/plate_transport.yaml ... [--samples 5] [--seed 0]
+
+For each task, the calls of ``mosaic skills bench`` (generators from their own islands,
+connectors between the start, the generators' ends and starts, and the goal) are drawn
+once; each call is then run twice in the same process with the same seed: first with every
+object free (``Simulation.sleeping = False``), then with sleeping bodies. Connectors start
+from the free runs' generator ends, so both runs of a call get the same input. Prints, per
+task, how many verdicts agree (success or failure, and the failure's reason), the calls
+that differ with both messages and what slept and woke, the largest end-state difference
+of the calls both passed, the simulated seconds per wall second of each mode, and how
+often a sleeper was woken (each wake re-runs the rollout).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import time
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+
+@dataclass
+class _Trace:
+    """What the rollouts of one call did about sleeping."""
+
+    asleep: set[str] = field(default_factory=set)
+    woken: list[str] = field(default_factory=list)
+    resimulated_s: float = 0.0
+
+
+def _traced(sim) -> list[_Trace]:
+    """Record the sleepers of every rollout of ``sim`` into the last trace of the list."""
+    traces: list[_Trace] = [_Trace()]
+    for name in ("run", "run_closed_loop"):
+        original = getattr(sim, name)
+
+        def wrapped(*a, _original=original, **k):
+            rollout = _original(*a, **k)
+            traces[-1].asleep |= set(rollout.asleep)
+            traces[-1].woken += list(rollout.woken)
+            traces[-1].resimulated_s += rollout.resimulated_s
+            return rollout
+        setattr(sim, name, wrapped)
+    return traces
+
+
+def _verdict(result) -> str:
+    return "ok" if result.ok else str(result.reason)
+
+
+def _compare(path: str, samples: int, seed: int) -> dict:
+    from mosaic_spec.runtime.task import TaskRef, open_task
+    from mosaic_spec.sdk import Connector, Generator
+    from mosaic_spec.state import state_distance
+
+    task = open_task(TaskRef.of(path))
+    sim = task.context.sim
+    traces = _traced(sim)
+    rng = np.random.default_rng(seed)
+    rows = []
+    wall = {"free": 0.0, "sleeping": 0.0}
+    simulated = {"free": 0.0, "sleeping": 0.0}
+
+    def both(label: str, fn: Callable[[np.random.Generator], object], call_seed: int):
+        out = {}
+        for mode in ("free", "sleeping"):
+            sim.sleeping = mode == "sleeping"
+            traces.append(_Trace())
+            t0 = time.perf_counter()
+            result = fn(np.random.default_rng(call_seed))
+            wall[mode] += time.perf_counter() - t0
+            simulated[mode] += result.simulated_s
+            out[mode] = (result, traces[-1])
+        rows.append((label, out))
+        return out["free"][0]
+
+    starts, ends = [], [task.start]
+    for name, skill in task.skills.items():
+        if not (isinstance(skill, Generator) and skill.is_generator):
+            continue
+        for _ in range(samples):
+            theta = skill.sample_theta(rng)
+            s = int(rng.integers(2**31))
+            result = both(f"{name} generator", lambda r, sk=skill, th=theta: sk.generate(
+                None, th, r), s)
+            if result.ok and result.end is not None:
+                starts.append(result.start)
+                ends.append(result.end)
+    targets = [*starts, task.goal]
+    for name, skill in task.skills.items():
+        if not (isinstance(skill, Connector) and skill.is_connector):
+            continue
+        pairs = [(s, t) for s in ends for t in targets if skill.precheck(s, t) is None]
+        for _ in range(samples if pairs else 0):
+            source, target = pairs[int(rng.integers(len(pairs)))]
+            theta = skill.sample_theta(rng)
+            s = int(rng.integers(2**31))
+            both(f"{name} connector", lambda r, sk=skill, so=source, ta=target, th=theta:
+                 sk.connect(so, ta, th, r), s)
+    agree = sum(_verdict(o["free"][0]) == _verdict(o["sleeping"][0]) for _, o in rows)
+    ends_diff = [state_distance(o["free"][0].end, o["sleeping"][0].end) for _, o in rows
+                 if o["free"][0].ok and o["sleeping"][0].ok]
+    slept = sum(bool(o["sleeping"][1].asleep) for _, o in rows)
+    woken = Counter(w for _, o in rows for w in o["sleeping"][1].woken)
+    return {"task": path, "rows": rows, "agree": agree, "ends": ends_diff, "slept": slept,
+            "woken": woken, "wall": wall, "simulated": simulated,
+            "resimulated": sum(o["sleeping"][1].resimulated_s for _, o in rows)}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("tasks", nargs="+")
+    parser.add_argument("--samples", type=int, default=5, help="calls per skill and role")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+    print(f"1-minute load {os.getloadavg()[0]:.2f} at the start")
+    total = agreed = 0
+    for path in args.tasks:
+        out = _compare(path, args.samples, args.seed)
+        rows = out["rows"]
+        total += len(rows)
+        agreed += out["agree"]
+        wall, sim = out["wall"], out["simulated"]
+        ends = out["ends"]
+        print(f"\n{path}: {out['agree']} of {len(rows)} verdicts agree; "
+              f"{out['slept']} calls had sleepers; woken: "
+              f"{dict(out['woken']) or 'none'} ({out['resimulated']:.1f} s simulated again)")
+        print(f"  end states of the calls both passed: largest state_distance "
+              f"{max(ends, default=0.0):.4f}, median {float(np.median(ends)) if ends else 0:.4f}")
+        print(f"  simulated s per wall s (whole calls): free {sim['free'] / wall['free']:.2f}, "
+              f"sleeping {sim['sleeping'] / wall['sleeping']:.2f}; wall {wall['free']:.0f} s "
+              f"against {wall['sleeping']:.0f} s")
+        for label, o in rows:
+            (f, _), (s, trace) = o["free"], o["sleeping"]
+            mark = "" if _verdict(f) == _verdict(s) else "   DIFFERS"
+            print(f"    {label:22s} free {_verdict(f):15s} sleeping {_verdict(s):15s} "
+                  f"asleep {sorted(trace.asleep)} woken {trace.woken}{mark}")
+            if mark:
+                print(f"      free: {f.message}\n      sleeping: {s.message}")
+    print(f"\nall tasks: {agreed} of {total} verdicts agree "
+          f"(1-minute load {os.getloadavg()[0]:.2f} at the end)")
+
+
+if __name__ == "__main__":
+    main()
