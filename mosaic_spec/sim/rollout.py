@@ -178,6 +178,25 @@ class _Engine:
                 self.body_geoms[b] = list(geoms)
         self.sleeper_geoms = {name: self.body_geoms.get(self.object_body[name], [])
                               for name in self.asleep}
+        self._moving: tuple[list[int], np.ndarray, np.ndarray] | None = None
+        self.sphere_centres = np.zeros((0, 3))
+
+    def moving_bodies(self, planner: SleepPlanner) -> tuple[list[int], np.ndarray, np.ndarray]:
+        """The bounding spheres of what is awake: the bodies they are on, each sphere's index
+        into them, and its radius (centres in ``sphere_centres``, body frames)."""
+        if self._moving is None:
+            bodies = [int(b) for b in planner.robot_body]
+            centres = [planner.robot_centre]
+            radii = [planner.robot_radius]
+            for name in self.awake_objects:
+                bodies.append(self.object_body[name])
+                centres.append(np.zeros((1, 3)))
+                radii.append(np.array([planner.radius(name)]))
+            slot = sorted(set(bodies))
+            self._moving = (slot, np.array([slot.index(b) for b in bodies]),
+                            np.concatenate(radii))
+            self.sphere_centres = np.vstack(centres)
+        return self._moving
 
 
 class Simulation:
@@ -378,22 +397,17 @@ class Simulation:
         plant, plant_ctx = scene.plant, scene.plant.GetMyContextFromRoot(context)
         poses = plant.get_body_poses_output_port().Eval(plant_ctx)
         velocities = plant.get_body_spatial_velocities_output_port().Eval(plant_ctx)
-        bodies = list(planner.robot_body)
-        centres = [planner.robot_centres(poses)]
-        radii = [planner.robot_radius]
-        for name in engine.awake_objects:
-            b = engine.object_body[name]
-            bodies.append(b)
-            centres.append(poses[b].translation()[None, :])
-            radii.append(np.array([planner.radius(name)]))
-        body = np.array(bodies, dtype=int)
-        centre, radius = np.vstack(centres), np.concatenate(radii)
-        origin = np.array([poses[b].translation() for b in body])
-        v = np.array([velocities[b].translational() for b in body])
-        w = np.array([velocities[b].rotational() for b in body])
-        speed = (np.linalg.norm(v, axis=1) + np.linalg.norm(w, axis=1)
-                 * (np.linalg.norm(centre - origin, axis=1) + radius))
+        slot, k, radius = engine.moving_bodies(planner)  # k: each sphere's body, in slot
+        R = np.array([poses[b].rotation().matrix() for b in slot])
+        origins = np.array([poses[b].translation() for b in slot])
+        V = [velocities[b] for b in slot]
+        v = np.linalg.norm(np.array([x.translational() for x in V]), axis=1)
+        w = np.linalg.norm(np.array([x.rotational() for x in V]), axis=1)
+        local = engine.sphere_centres
+        centre = np.einsum("kij,kj->ki", R[k], local) + origins[k]
+        speed = v[k] + w[k] * (np.linalg.norm(local, axis=1) + radius)
         reach = self.wake_margin_m + speed * self.sample_period_s
+        body = np.asarray(slot)[k]
         query = None
         for name in sorted(engine.asleep - woken):
             p, r = start.X_WO[name][:3], planner.radius(name)

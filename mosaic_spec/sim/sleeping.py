@@ -137,6 +137,8 @@ class SleepPlanner:
         self.robot_body = np.array([int(b) for b, _, _ in self._robot], dtype=int)
         self.robot_centre = np.array([c for _, c, _ in self._robot]).reshape(-1, 3)
         self.robot_radius = np.array([r for _, _, r in self._robot])
+        self._robot_bodies = sorted(set(self.robot_body.tolist()))
+        self._robot_slot = np.array([self._robot_bodies.index(b) for b in self.robot_body])
         self._tcp = plant.GetFrameByName(scene.robot.tcp_frame, inst)
         self._at_rest: dict[tuple, bool] = {}
         self.probes = 0
@@ -168,10 +170,11 @@ class SleepPlanner:
 
     def robot_centres(self, poses: Sequence[object]) -> FloatArray:
         """World centres of the robot's bounding spheres, given every body's pose."""
-        out = np.empty_like(self.robot_centre)
-        for i, (b, c) in enumerate(zip(self.robot_body, self.robot_centre, strict=True)):
-            out[i] = poses[b].multiply(c)
-        return out
+        bodies = self._robot_bodies
+        R = np.array([poses[b].rotation().matrix() for b in bodies])
+        p = np.array([poses[b].translation() for b in bodies])
+        k = self._robot_slot
+        return np.einsum("kij,kj->ki", R[k], self.robot_centre) + p[k]
 
     # -- choosing ---------------------------------------------------------------------------
 
