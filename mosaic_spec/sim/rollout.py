@@ -11,12 +11,10 @@ from __future__ import annotations
 import logging
 import math
 import time
-from collections.abc import Callable, Collection, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Callable
 from typing import TYPE_CHECKING, cast
 
 import numpy as np
-from pydrake.geometry import GeometryId
 from pydrake.multibody.plant import ContactResults
 from pydrake.multibody.tree import BodyIndex
 from pydrake.systems.analysis import Simulator
@@ -26,6 +24,14 @@ from mosaic_spec.geometry import FloatArray
 from mosaic_spec.profiling import phase
 from mosaic_spec.reasons import Reason
 from mosaic_spec.scene.compiler import CompiledScene
+from mosaic_spec.sim._engine import Engine
+from mosaic_spec.sim._records import (
+    ContactRules,
+    Rollout,
+    RolloutLog,
+    StepFn,
+    command_polynomial,
+)
 from mosaic_spec.state import WorldState
 from mosaic_spec.trajectory import JointTrajectory
 
@@ -36,167 +42,9 @@ __all__ = ["ContactRules", "Rollout", "Simulation", "StepFn", "command_polynomia
 
 _log = logging.getLogger(__name__)
 
-
-@dataclass(frozen=True)
-class ContactRules:
-    """Which contacts a rollout tolerates.
-
-    Attributes:
-        robot_may_touch: Objects the robot may touch (the one it pushes or grasps).
-        robot_may_touch_fixtures: Fixtures the robot may touch (rarely any).
-        force_threshold_n: Contacts with a normal force below this are ignored as grazing.
-        objects_must_stay: Objects that must not move more than ``stay_tolerance_m``.
-        stay_tolerance_m: Allowed displacement of those objects, metres.
-        immovable_tolerance_m: Allowed displacement of every object marked ``movable: false``,
-            metres; beyond it the rollout fails as ``disturbed`` whatever the skill or goal.
-            1 cm, as for the objects that must stay: objects settle by at most 5 mm on their
-            pads at the start (the scene check's rest tolerance).
-    """
-
-    robot_may_touch: Collection[str] = ()
-    robot_may_touch_fixtures: Collection[str] = ()
-    force_threshold_n: float = 2.0
-    objects_must_stay: Collection[str] = ()
-    stay_tolerance_m: float = 0.01
-    immovable_tolerance_m: float = 0.01
-
-
-@dataclass
-class Rollout:
-    """What a simulated trajectory did.
-
-    Attributes:
-        ok: Whether no monitor fired.
-        reason: Why not, if not ok.
-        message: Human-readable detail with the numbers (which pair, how much).
-        times: Sample times, seconds, shape (M,).
-        states: World states at the sample times.
-        sim_time_s: Simulated seconds.
-        wall_time_s: Wall-clock seconds spent simulating.
-        max_contact_force: Peak normal force per contact pair, N.
-        command: What was commanded, when the command was assembled during the rollout
-            (closed loop); None for :meth:`Simulation.run`, whose command is its input.
-        asleep: Objects that slept through the rollout (welded where they lay;
-            :mod:`~mosaic_spec.sim.sleeping`).
-        woken: Objects woken during earlier runs of the same rollout, in order: each
-            woken one made the rollout run again from its start with that body free.
-        resimulated_s: Simulated seconds of those earlier runs (their wall time is in
-            ``wall_time_s``).
-    """
-
-    ok: bool
-    reason: Reason | None
-    message: str
-    times: FloatArray
-    states: list[WorldState]
-    sim_time_s: float
-    wall_time_s: float
-    max_contact_force: dict[tuple[str, str], float] = field(default_factory=dict)
-    command: JointTrajectory | None = None
-    asleep: tuple[str, ...] = ()
-    woken: tuple[str, ...] = ()
-    resimulated_s: float = 0.0
-
-    @property
-    def end(self) -> WorldState:
-        """The last sampled state."""
-        return self.states[-1]
-
-    @property
-    def real_time_factor(self) -> float:
-        """Simulated seconds per wall second."""
-        return self.sim_time_s / max(self.wall_time_s, 1e-9)
-
-
-def command_polynomial(traj: JointTrajectory) -> PiecewisePolynomial:
-    """Shape-preserving cubic through the knots, with zero end velocities.
-
-    Shape-preserving interpolation does not overshoot during holds (a plain cubic
-    spline through repeated knots does), which matters while jaws squeeze a plate.
-    """
-    if len(traj.t) == 2:
-        return PiecewisePolynomial.FirstOrderHold(traj.t, traj.q.T)
-    return PiecewisePolynomial.CubicShapePreserving(traj.t, traj.q.T,
-                                                    zero_end_point_derivatives=True)
-
-
-StepFn = Callable[[float, WorldState], JointTrajectory | None]
-"""A closed-loop controller: ``(t, state) -> next command segment``, or None to stop."""
-
-
-@dataclass
-class _Log:
-    """States recorded during one rollout and the peak force per contact pair."""
-
-    start: WorldState
-    times: list[float] = field(default_factory=lambda: [0.0])
-    states: list[WorldState] = field(default_factory=list)
-    peak: dict[tuple[str, str], float] = field(default_factory=dict)
-
-    def __post_init__(self) -> None:
-        self.states.append(self.start)
-
-    def rollout(self, failure: tuple[Reason, str] | None, wall_time_s: float) -> Rollout:
-        reason, message = (None, "") if failure is None else failure
-        return Rollout(failure is None, reason, message, np.asarray(self.times), self.states,
-                       self.times[-1], wall_time_s, self.peak)
-
-
-class _Engine:
-    """One compiled scene (the free one, or one with some objects asleep) and its simulator."""
-
-    def __init__(self, scene: CompiledScene) -> None:
-        self.scene = scene
-        self.simulator = Simulator(scene.diagram)
-        if scene.plant.time_step() == 0.0:
-            from pydrake.systems.analysis import ApplySimulatorConfig, SimulatorConfig
-
-            from mosaic_spec.scene._plant import continuous_physics
-
-            ApplySimulatorConfig(SimulatorConfig(
-                integration_scheme="cenic", max_step_size=0.05,
-                accuracy=continuous_physics() or 1e-3, use_error_control=True), self.simulator)
-        self.scratch = scene.plant.CreateDefaultContext()
-        plant = scene.plant
-        inst = scene.parts.robot_instance
-        self.jaw_bodies = {
-            plant.GetJointByName(j, inst).child_body().index() for j in scene.robot.gripper_joints
-        }
-        self.body_owner: dict[BodyIndex, str] = {
-            rb.index(): name for name, rb in scene.parts.object_bodies.items()
-        }
-        self.asleep = scene.sleeping
-        self.asleep_geoms = {g: o for g, o in scene.parts.geometry_owner.items()
-                             if o in self.asleep}
-        self.object_body = {name: int(rb.index())
-                            for name, rb in scene.parts.object_bodies.items()}
-        self.awake_objects = tuple(n for n in scene.parts.object_bodies if n not in self.asleep)
-        self.body_geoms: dict[int, list[GeometryId]] = {}
-        for b in range(plant.num_bodies()):
-            geoms = plant.GetCollisionGeometriesForBody(plant.get_body(BodyIndex(b)))
-            if geoms:
-                self.body_geoms[b] = list(geoms)
-        self.sleeper_geoms = {name: self.body_geoms.get(self.object_body[name], [])
-                              for name in self.asleep}
-        self._moving: tuple[list[int], np.ndarray, np.ndarray] | None = None
-        self.sphere_centres = np.zeros((0, 3))
-
-    def moving_bodies(self, planner: SleepPlanner) -> tuple[list[int], np.ndarray, np.ndarray]:
-        """The bounding spheres of what is awake: the bodies they are on, each sphere's index
-        into them, and its radius (centres in ``sphere_centres``, body frames)."""
-        if self._moving is None:
-            bodies = [int(b) for b in planner.robot_body]
-            centres = [planner.robot_centre]
-            radii = [planner.robot_radius]
-            for name in self.awake_objects:
-                bodies.append(self.object_body[name])
-                centres.append(np.zeros((1, 3)))
-                radii.append(np.array([planner.radius(name)]))
-            slot = sorted(set(bodies))
-            self._moving = (slot, np.array([slot.index(b) for b in bodies]),
-                            np.concatenate(radii))
-            self.sphere_centres = np.vstack(centres)
-        return self._moving
+# The default rules: the robot may touch nothing; and none of its contacts count.
+_ANY_OBJECT_NO = ContactRules()
+_NO_CONTACT_COUNTS = ContactRules(force_threshold_n=float("inf"))
 
 
 class Simulation:
@@ -224,9 +72,9 @@ class Simulation:
         self.sleeping = sleeping
         self.wake_margin_m = wake_margin_m
         self.max_plants = max_plants
-        self._free = _Engine(scene)
+        self._free = Engine(scene)
         self._engine = self._free
-        self._engines: dict[frozenset[str], _Engine] = {}
+        self._engines: dict[frozenset[str], Engine] = {}
         self._floor_z = min((f.z for f in scene.geometry.top_faces.values()), default=0.0) - 0.05
         self._immovable = tuple(n for n, o in scene.loaded.task.scene.objects.items()
                                 if not o.movable)
@@ -247,7 +95,7 @@ class Simulation:
             self._sleep = SleepPlanner(self.scene, self._probe)
         return self._sleep
 
-    def _use(self, asleep: frozenset[str]) -> _Engine:
+    def _use(self, asleep: frozenset[str]) -> Engine:
         """The engine with exactly ``asleep`` asleep, built and kept on first use."""
         if not asleep:
             self._engine = self._free
@@ -255,7 +103,7 @@ class Simulation:
         engine = self._engines.pop(asleep, None)
         if engine is None:
             with phase("plants"):
-                engine = _Engine(self.scene.with_sleeping(asleep))
+                engine = Engine(self.scene.with_sleeping(asleep))
             while len(self._engines) >= self.max_plants:
                 self._engines.pop(next(iter(self._engines)))
         self._engines[asleep] = engine  # most recently used last
@@ -264,58 +112,11 @@ class Simulation:
 
     # -- commands -------------------------------------------------------------------------
 
-    def _feedforward(self, poly: PiecewisePolynomial, duration: float) -> PiecewisePolynomial:
-        """Gravity compensation -B^T g(q_d) along the command, in actuator order."""
-        scene, plant, ctx = self._engine.scene, self._free.scene.plant, self._free.scratch
-        times = np.linspace(0.0, duration, max(2, int(duration / 0.02) + 1))
-        q_full = plant.GetPositions(ctx)
-        B = plant.MakeActuationMatrix()
-        values = []
-        for t in times:
-            q_full[scene.robot_position_indices] = poly.value(t).ravel()
-            plant.SetPositions(ctx, q_full)
-            tau_g = plant.CalcGravityGeneralizedForces(ctx)
-            u = -B.T @ tau_g
-            values.append(u)
-        return PiecewisePolynomial.FirstOrderHold(times, np.array(values).T)
-
     def _set_command(self, traj: JointTrajectory) -> PiecewisePolynomial:
-        scene = self._engine.scene
-        t0 = float(traj.t[0])
-        knots = JointTrajectory(traj.t - t0, traj.q, traj.n_arm)
-        poly = command_polynomial(knots)
-        order = scene.actuator_order
-        reordered = command_polynomial(JointTrajectory(knots.t, knots.q[:, order], traj.n_arm))
-        scene.desired_state_source.UpdateTrajectory(reordered)
-        scene.feedforward_source.UpdateTrajectory(self._feedforward(poly, knots.duration))
-        return poly
+        return self._engine.set_command(traj, self._free)
 
     def _set_segment(self, traj: JointTrajectory, t0: float) -> None:
-        """Command ``traj`` (times relative to its first knot) from absolute time ``t0`` on.
-
-        First-order hold between knots, plus a final knot that holds the end still, so
-        that the desired velocity is zero once the segment runs out (a first-order hold
-        keeps its last slope beyond its end).
-        """
-        scene = self._engine.scene
-        times = np.append(traj.t - traj.t[0] + t0, t0 + traj.duration + 1e-3)
-        knots = np.vstack([traj.q, traj.q[-1]])
-        order = scene.actuator_order
-        scene.desired_state_source.UpdateTrajectory(
-            PiecewisePolynomial.FirstOrderHold(times, knots[:, order].T))
-        # Gravity torques of the robot's joints: the same in every plant of the scene.
-        plant, ctx = self._free.scene.plant, self._free.scratch
-        q_full = plant.GetPositions(ctx)
-        B_T = np.asarray(plant.MakeActuationMatrix()).T
-        torques = []
-        for q in knots:
-            q_full[scene.robot_position_indices] = q
-            plant.SetPositions(ctx, q_full)
-            torques.append(-(B_T @ np.asarray(plant.CalcGravityGeneralizedForces(ctx))))
-        scene.feedforward_source.UpdateTrajectory(
-            PiecewisePolynomial.FirstOrderHold(times, np.array(torques).T))
-        # The sources' outputs are cached against time: mark them stale at t0.
-        self._simulator.get_mutable_context().SetTime(t0)
+        self._engine.set_segment(traj, t0, self._free)
 
     # -- monitors -------------------------------------------------------------------------
 
@@ -376,71 +177,6 @@ class Simulation:
                 return Reason.OBJECT_DROPPED, f"object '{name}' fell to z = {X[2]:.2f} m"
         return None
 
-    def _wake(self, results: ContactResults | None, start: WorldState) -> list[str]:
-        """Sleepers that something touches, or that something awake will reach within the
-        wake margin before the next sample, at the speed it has now.
-
-        Bounding spheres first (the robot's, as the sleep planner has them, and each free
-        object's about its origin); a sleeper within reach of one is then measured against
-        that body's geometry. A sphere's speed bound is its body's speed plus the body's
-        turn rate times the sphere's farthest point from the body origin."""
-        engine = self._engine
-        woken: set[str] = set()
-        if results is not None:
-            for i in range(results.num_point_pair_contacts()):
-                pair = results.point_pair_contact_info(i).point_pair()
-                for gid in (pair.id_A, pair.id_B):
-                    if gid in engine.asleep_geoms:
-                        woken.add(engine.asleep_geoms[gid])
-        scene, planner = engine.scene, self.sleep_planner
-        context = engine.simulator.get_context()
-        plant, plant_ctx = scene.plant, scene.plant.GetMyContextFromRoot(context)
-        poses = plant.get_body_poses_output_port().Eval(plant_ctx)
-        velocities = plant.get_body_spatial_velocities_output_port().Eval(plant_ctx)
-        slot, k, radius = engine.moving_bodies(planner)  # k: each sphere's body, in slot
-        R = np.array([poses[b].rotation().matrix() for b in slot])
-        origins = np.array([poses[b].translation() for b in slot])
-        V = [velocities[b] for b in slot]
-        v = np.linalg.norm(np.array([x.translational() for x in V]), axis=1)
-        w = np.linalg.norm(np.array([x.rotational() for x in V]), axis=1)
-        local = engine.sphere_centres
-        centre = np.einsum("kij,kj->ki", R[k], local) + origins[k]
-        speed = v[k] + w[k] * (np.linalg.norm(local, axis=1) + radius)
-        reach = self.wake_margin_m + speed * self.sample_period_s
-        body = np.asarray(slot)[k]
-        query = None
-        for name in sorted(engine.asleep - woken):
-            p, r = start.X_WO[name][:3], planner.radius(name)
-            gap = np.linalg.norm(centre - p, axis=1) - radius - r
-            near = np.nonzero(gap < reach)[0]
-            if near.size == 0:
-                continue
-            if query is None:
-                query = scene.scene_graph.get_query_output_port().Eval(
-                    scene.scene_graph.GetMyContextFromRoot(context))
-            for b in sorted({int(body[i]) for i in near}):
-                threshold = float(reach[near][body[near] == b].max())
-                if self._nearer(query, engine.body_geoms.get(b, ()),
-                                engine.sleeper_geoms[name], threshold):
-                    woken.add(name)
-                    break
-        return sorted(woken)
-
-    @staticmethod
-    def _nearer(query: object, mine: Sequence[object], theirs: Sequence[object],
-                threshold: float) -> bool:
-        """Whether any geometry of ``mine`` is within ``threshold`` of one of ``theirs``
-        (a pair Drake cannot measure counts as near)."""
-        for a in mine:
-            for b in theirs:
-                try:
-                    d = query.ComputeSignedDistancePairClosestPoints(a, b).distance  # type: ignore[attr-defined]
-                except RuntimeError:
-                    return True
-                if d < threshold:
-                    return True
-        return False
-
     def _probe(self, start: WorldState, duration_s: float) -> dict[str, float]:
         """The free model from ``start``, the robot held: each object's fastest point speed."""
         saved = self._engine
@@ -486,7 +222,7 @@ class Simulation:
     # -- the service ----------------------------------------------------------------------
 
     def run(self, start: WorldState, traj: JointTrajectory, *,
-            rules: ContactRules = ContactRules(), settle_s: float = 0.2,
+            rules: ContactRules = _ANY_OBJECT_NO, settle_s: float = 0.2,
             wall_time_limit_s: float = 60.0, sleeping: bool | None = None) -> Rollout:
         """Simulate ``traj`` from ``start`` (then hold its last command for ``settle_s``).
 
@@ -522,7 +258,7 @@ class Simulation:
         rollout.resimulated_s = resimulated
         return rollout
 
-    def _run_once(self, engine: _Engine, start: WorldState, traj: JointTrajectory,
+    def _run_once(self, engine: Engine, start: WorldState, traj: JointTrajectory,
                   rules: ContactRules, settle_s: float, wall_time_limit_s: float) -> Rollout:
         scene, sim = engine.scene, engine.simulator
         wall_start = time.perf_counter()
@@ -532,7 +268,7 @@ class Simulation:
         scene.write_state(context, start)
         sim.Initialize()
         t_end = traj.duration + settle_s
-        log = _Log(start)
+        log = RolloutLog(start)
         failure: tuple[Reason, str] | None = None
         self._woken = self._start_awake(start)
         t = 0.0
@@ -546,10 +282,11 @@ class Simulation:
         if not self._engine.asleep:
             return []
         with phase("monitors"):
-            return self._wake(None, start)
+            return self._engine.wake(self.sleep_planner, None, start, self.wake_margin_m,
+                                     self.sample_period_s)
 
     def run_closed_loop(self, start: WorldState, first_command: JointTrajectory,
-                        step_fn: StepFn, *, rules: ContactRules = ContactRules(),
+                        step_fn: StepFn, *, rules: ContactRules = _ANY_OBJECT_NO,
                         max_time_s: float = 60.0, settle_s: float = 0.2,
                         wall_time_limit_s: float = 120.0,
                         restart: Callable[[], StepFn] | None = None) -> Rollout:
@@ -603,7 +340,7 @@ class Simulation:
         rollout.resimulated_s = resimulated
         return rollout
 
-    def _closed_loop_once(self, engine: _Engine, start: WorldState,
+    def _closed_loop_once(self, engine: Engine, start: WorldState,
                           first_command: JointTrajectory, step_fn: StepFn,
                           rules: ContactRules, max_time_s: float, settle_s: float,
                           wall_time_limit_s: float) -> Rollout:
@@ -614,7 +351,7 @@ class Simulation:
         scene.write_state(context, start)
         self._set_segment(first_command, 0.0)
         sim.Initialize()
-        log = _Log(start)
+        log = RolloutLog(start)
         knots_t: list[float] = []
         knots_q: list[FloatArray] = []
         segment: JointTrajectory | None = first_command
@@ -651,7 +388,7 @@ class Simulation:
                                               first_command.n_arm)
         return rollout
 
-    def _step_to(self, t: float, rules: ContactRules, log: _Log, wall_start: float,
+    def _step_to(self, t: float, rules: ContactRules, log: RolloutLog, wall_start: float,
                  wall_time_limit_s: float, t_end: float) -> tuple[Reason, str] | None:
         """Advance to ``t``, record the state and run every monitor; the failure, if any.
         A sleeper to wake is put in ``self._woken`` instead (no state is recorded)."""
@@ -663,7 +400,7 @@ class Simulation:
         with phase("monitors"):
             return self._monitor(t, rules, log, wall_start, wall_time_limit_s, t_end)
 
-    def _monitor(self, t: float, rules: ContactRules, log: _Log, wall_start: float,
+    def _monitor(self, t: float, rules: ContactRules, log: RolloutLog, wall_start: float,
                  wall_time_limit_s: float, t_end: float) -> tuple[Reason, str] | None:
         """Record the state at ``t`` and run every monitor; the failure, if any."""
         engine = self._engine
@@ -676,7 +413,8 @@ class Simulation:
         results = cast(ContactResults,
                        scene.plant.get_contact_results_output_port().Eval(plant_ctx))
         if engine.asleep:
-            self._woken = self._wake(results, log.start)
+            self._woken = engine.wake(self.sleep_planner, results, log.start,
+                                      self.wake_margin_m, self.sample_period_s)
             if self._woken:
                 return None
         contacts, held = self._scan(results)
@@ -692,10 +430,11 @@ class Simulation:
         return failure
 
     def hold(self, start: WorldState, duration_s: float,
-             rules: ContactRules = ContactRules(force_threshold_n=float("inf"))) -> Rollout:
+             rules: ContactRules = _NO_CONTACT_COUNTS) -> Rollout:
         """Simulate the robot holding ``start``'s joints (used to check objects are at rest),
         every object free."""
         q = np.concatenate([start.q_arm, start.q_gripper])
         traj = JointTrajectory(np.array([0.0, duration_s]), np.vstack([q, q]),
                                len(start.q_arm))
         return self.run(start, traj, rules=rules, settle_s=0.0, sleeping=False)
+
