@@ -173,12 +173,17 @@ class Engine:
         reach = margin_m + speed * period_s
         body = np.asarray(slot)[k]
         query = None
-        for name in sorted(engine.asleep - woken):
-            p, r = start.X_WO[name][:3], planner.radius(name)
-            gap = np.linalg.norm(centre - p, axis=1) - radius - r
-            near = np.nonzero(gap < reach)[0]
-            if near.size == 0:
-                continue
+        names = sorted(engine.asleep - woken)
+        if not names:
+            return sorted(woken)
+        points = np.array([start.X_WO[n][:3] for n in names])
+        sizes = np.array([planner.radius(n) for n in names])
+        gaps = (np.linalg.norm(centre[:, None, :] - points[None, :, :], axis=2)
+                - radius[:, None] - sizes[None, :])
+        close = gaps < reach[:, None]
+        for j in np.nonzero(close.any(axis=0))[0]:
+            name = names[j]
+            near = np.nonzero(close[:, j])[0]
             if query is None:
                 query = scene.scene_graph.get_query_output_port().Eval(
                     scene.scene_graph.GetMyContextFromRoot(context))
