@@ -9,15 +9,15 @@ object free (``Simulation.sleeping = False``), then with sleeping bodies. Connec
 from the free runs' generator ends, so both runs of a call get the same input. Prints, per
 task, how many verdicts agree (success or failure, and the failure's reason), the calls
 that differ with both messages and what slept and woke, the largest end-state difference
-of the calls both passed, the simulated seconds per wall second of each mode, and how
-often a sleeper was woken (each wake re-runs the rollout).
+of the calls both passed, and how often a sleeper was woken (each wake re-runs the
+rollout). No timing: the two runs of a call share a process on a machine whose load varies;
+``bench_physics.py`` and ``mosaic skills bench`` measure the cost.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
-import time
 from collections import Counter
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -64,18 +64,13 @@ def _compare(path: str, samples: int, seed: int) -> dict:
     traces = _traced(sim)
     rng = np.random.default_rng(seed)
     rows = []
-    wall = {"free": 0.0, "sleeping": 0.0}
-    simulated = {"free": 0.0, "sleeping": 0.0}
 
     def both(label: str, fn: Callable[[np.random.Generator], object], call_seed: int):
         out = {}
         for mode in ("free", "sleeping"):
             sim.sleeping = mode == "sleeping"
             traces.append(_Trace())
-            t0 = time.perf_counter()
             result = fn(np.random.default_rng(call_seed))
-            wall[mode] += time.perf_counter() - t0
-            simulated[mode] += result.simulated_s
             out[mode] = (result, traces[-1])
         rows.append((label, out))
         return out["free"][0]
@@ -109,7 +104,7 @@ def _compare(path: str, samples: int, seed: int) -> dict:
     slept = sum(bool(o["sleeping"][1].asleep) for _, o in rows)
     woken = Counter(w for _, o in rows for w in o["sleeping"][1].woken)
     return {"task": path, "rows": rows, "agree": agree, "ends": ends_diff, "slept": slept,
-            "woken": woken, "wall": wall, "simulated": simulated,
+            "woken": woken,
             "resimulated": sum(o["sleeping"][1].resimulated_s for _, o in rows)}
 
 
@@ -126,16 +121,12 @@ def main() -> None:
         rows = out["rows"]
         total += len(rows)
         agreed += out["agree"]
-        wall, sim = out["wall"], out["simulated"]
         ends = out["ends"]
         print(f"\n{path}: {out['agree']} of {len(rows)} verdicts agree; "
               f"{out['slept']} calls had sleepers; woken: "
               f"{dict(out['woken']) or 'none'} ({out['resimulated']:.1f} s simulated again)")
         print(f"  end states of the calls both passed: largest state_distance "
               f"{max(ends, default=0.0):.4f}, median {float(np.median(ends)) if ends else 0:.4f}")
-        print(f"  simulated s per wall s (whole calls): free {sim['free'] / wall['free']:.2f}, "
-              f"sleeping {sim['sleeping'] / wall['sleeping']:.2f}; wall {wall['free']:.0f} s "
-              f"against {wall['sleeping']:.0f} s")
         for label, o in rows:
             (f, _), (s, trace) = o["free"], o["sleeping"]
             mark = "" if _verdict(f) == _verdict(s) else "   DIFFERS"
