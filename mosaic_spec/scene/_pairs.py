@@ -16,7 +16,7 @@ description's ``ignore_collisions_within_joints`` more). A grid over the joints 
 links at most two revolute joints apart, with a bound on what half a step can change their
 distance, was tried: on the UR10e it filtered 6 of the 135 self pairs, two of them among the
 eight whose bounding boxes overlap at home (the only ones that cost a narrow-phase test per
-step), and took 20 s per robot model; filtering every self pair saved 7 % of the
+step), and took 20 s per robot model; filtering every self pair saved 8 % of the
 robot-alone step (docs/performance.md). The pairs that cost are links next to each other,
 which no margin filters.
 

@@ -10,7 +10,9 @@ from the free runs' generator ends, so both runs of a call get the same input. P
 task, how many verdicts agree (success or failure, and the failure's reason), the calls
 that differ with both messages and what slept and woke, the largest end-state difference
 of the calls both passed, and how often a sleeper was woken (each wake re-runs the
-rollout). No timing: the two runs of a call share a process on a machine whose load varies;
+rollout). A connector call whose verdicts differ is run free three more times with its
+sleepers moved by 1, 2 and 3 micrometres, to show how the free model's own verdict moves.
+No timing: the two runs of a call share a process on a machine whose load varies;
 ``bench_physics.py`` and ``mosaic skills bench`` measure the cost.
 """
 
@@ -57,7 +59,7 @@ def _verdict(result) -> str:
 def _compare(path: str, samples: int, seed: int) -> dict:
     from mosaic_spec.runtime.task import TaskRef, open_task
     from mosaic_spec.sdk import Connector, Generator
-    from mosaic_spec.state import state_distance
+    from mosaic_spec.state import WorldState, state_distance
 
     task = open_task(TaskRef.of(path))
     sim = task.context.sim
@@ -65,13 +67,25 @@ def _compare(path: str, samples: int, seed: int) -> dict:
     rng = np.random.default_rng(seed)
     rows = []
 
-    def both(label: str, fn: Callable[[np.random.Generator], object], call_seed: int):
+    def both(label: str, fn: Callable[[np.random.Generator], object], call_seed: int,
+             nudged: Callable[[WorldState], Callable] | None = None, source=None):
         out = {}
         for mode in ("free", "sleeping"):
             sim.sleeping = mode == "sleeping"
             traces.append(_Trace())
             result = fn(np.random.default_rng(call_seed))
             out[mode] = (result, traces[-1])
+        if _verdict(out["free"][0]) != _verdict(out["sleeping"][0]) and nudged is not None:
+            # The free model again, with each sleeper a micrometre or three from where it
+            # was: what the free model's own verdict does when nothing near the robot moves.
+            sim.sleeping = False
+            again = []
+            for um in (1, 2, 3):
+                moved = source.with_objects(**{
+                    n: source.X_WO[n] + np.array([um * 1e-6, 0, 0, 0, 0, 0, 0])
+                    for n in out["sleeping"][1].asleep})
+                again.append(_verdict(nudged(moved)(np.random.default_rng(call_seed))))
+            out["nudged"] = again
         rows.append((label, out))
         return out["free"][0]
 
@@ -97,7 +111,9 @@ def _compare(path: str, samples: int, seed: int) -> dict:
             theta = skill.sample_theta(rng)
             s = int(rng.integers(2**31))
             both(f"{name} connector", lambda r, sk=skill, so=source, ta=target, th=theta:
-                 sk.connect(so, ta, th, r), s)
+                 sk.connect(so, ta, th, r), s,
+                 nudged=lambda st, sk=skill, ta=target, th=theta:
+                 lambda r: sk.connect(st, ta, th, r), source=source)
     agree = sum(_verdict(o["free"][0]) == _verdict(o["sleeping"][0]) for _, o in rows)
     ends_diff = [state_distance(o["free"][0].end, o["sleeping"][0].end) for _, o in rows
                  if o["free"][0].ok and o["sleeping"][0].ok]
@@ -134,6 +150,9 @@ def main() -> None:
                   f"asleep {sorted(trace.asleep)} woken {trace.woken}{mark}")
             if mark:
                 print(f"      free: {f.message}\n      sleeping: {s.message}")
+                if "nudged" in o:
+                    print(f"      free again, the sleepers moved by 1, 2, 3 micrometres: "
+                          f"{', '.join(o['nudged'])}")
     print(f"\nall tasks: {agreed} of {total} verdicts agree "
           f"(1-minute load {os.getloadavg()[0]:.2f} at the end)")
 
