@@ -118,7 +118,7 @@ class PlantParts:
     # is a parameter of the context.
     object_frames: dict[str, FixedOffsetFrame] = field(default_factory=dict)
     # Simulation plants only: the objects welded to a frame on the world instead of free
-    # (sleeping; see mosaic_spec.sim.rollout), without support spheres.
+    # (sleeping; see mosaic_spec.sim.sleeping), without support spheres.
     sleeping: frozenset[str] = frozenset()
     # The contact pairs that cannot happen, filtered (None when not asked to).
     pruned: PrunedPairs | None = None
