@@ -11,9 +11,8 @@ from __future__ import annotations
 import logging
 import math
 import time
-from collections.abc import Callable, Collection
-from dataclasses import dataclass, field
-from typing import cast
+from collections.abc import Callable
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 from pydrake.multibody.plant import ContactResults
@@ -25,197 +24,108 @@ from mosaic_spec.geometry import FloatArray
 from mosaic_spec.profiling import phase
 from mosaic_spec.reasons import Reason
 from mosaic_spec.scene.compiler import CompiledScene
+from mosaic_spec.sim._engine import Engine
+from mosaic_spec.sim._records import (
+    ContactRules,
+    Rollout,
+    RolloutLog,
+    StepFn,
+    command_polynomial,
+)
 from mosaic_spec.state import WorldState
 from mosaic_spec.trajectory import JointTrajectory
+
+if TYPE_CHECKING:
+    from mosaic_spec.sim.sleeping import SleepPlanner
 
 __all__ = ["ContactRules", "Rollout", "Simulation", "StepFn", "command_polynomial"]
 
 _log = logging.getLogger(__name__)
 
-
-@dataclass(frozen=True)
-class ContactRules:
-    """Which contacts a rollout tolerates.
-
-    Attributes:
-        robot_may_touch: Objects the robot may touch (the one it pushes or grasps).
-        robot_may_touch_fixtures: Fixtures the robot may touch (rarely any).
-        force_threshold_n: Contacts with a normal force below this are ignored as grazing.
-        objects_must_stay: Objects that must not move more than ``stay_tolerance_m``.
-        stay_tolerance_m: Allowed displacement of those objects, metres.
-        immovable_tolerance_m: Allowed displacement of every object marked ``movable: false``,
-            metres; beyond it the rollout fails as ``disturbed`` whatever the skill or goal.
-            1 cm, as for the objects that must stay: objects settle by at most 5 mm on their
-            pads at the start (the scene check's rest tolerance).
-    """
-
-    robot_may_touch: Collection[str] = ()
-    robot_may_touch_fixtures: Collection[str] = ()
-    force_threshold_n: float = 2.0
-    objects_must_stay: Collection[str] = ()
-    stay_tolerance_m: float = 0.01
-    immovable_tolerance_m: float = 0.01
-
-
-@dataclass
-class Rollout:
-    """What a simulated trajectory did.
-
-    Attributes:
-        ok: Whether no monitor fired.
-        reason: Why not, if not ok.
-        message: Human-readable detail with the numbers (which pair, how much).
-        times: Sample times, seconds, shape (M,).
-        states: World states at the sample times.
-        sim_time_s: Simulated seconds.
-        wall_time_s: Wall-clock seconds spent simulating.
-        max_contact_force: Peak normal force per contact pair, N.
-        command: What was commanded, when the command was assembled during the rollout
-            (closed loop); None for :meth:`Simulation.run`, whose command is its input.
-    """
-
-    ok: bool
-    reason: Reason | None
-    message: str
-    times: FloatArray
-    states: list[WorldState]
-    sim_time_s: float
-    wall_time_s: float
-    max_contact_force: dict[tuple[str, str], float] = field(default_factory=dict)
-    command: JointTrajectory | None = None
-
-    @property
-    def end(self) -> WorldState:
-        """The last sampled state."""
-        return self.states[-1]
-
-    @property
-    def real_time_factor(self) -> float:
-        """Simulated seconds per wall second."""
-        return self.sim_time_s / max(self.wall_time_s, 1e-9)
-
-
-def command_polynomial(traj: JointTrajectory) -> PiecewisePolynomial:
-    """Shape-preserving cubic through the knots, with zero end velocities.
-
-    Shape-preserving interpolation does not overshoot during holds (a plain cubic
-    spline through repeated knots does), which matters while jaws squeeze a plate.
-    """
-    if len(traj.t) == 2:
-        return PiecewisePolynomial.FirstOrderHold(traj.t, traj.q.T)
-    return PiecewisePolynomial.CubicShapePreserving(traj.t, traj.q.T,
-                                                    zero_end_point_derivatives=True)
-
-
-StepFn = Callable[[float, WorldState], JointTrajectory | None]
-"""A closed-loop controller: ``(t, state) -> next command segment``, or None to stop."""
-
-
-@dataclass
-class _Log:
-    """States recorded during one rollout and the peak force per contact pair."""
-
-    start: WorldState
-    times: list[float] = field(default_factory=lambda: [0.0])
-    states: list[WorldState] = field(default_factory=list)
-    peak: dict[tuple[str, str], float] = field(default_factory=dict)
-
-    def __post_init__(self) -> None:
-        self.states.append(self.start)
-
-    def rollout(self, failure: tuple[Reason, str] | None, wall_time_s: float) -> Rollout:
-        reason, message = (None, "") if failure is None else failure
-        return Rollout(failure is None, reason, message, np.asarray(self.times), self.states,
-                       self.times[-1], wall_time_s, self.peak)
+# The default rules: the robot may touch nothing; and none of its contacts count.
+_ANY_OBJECT_NO = ContactRules()
+_NO_CONTACT_COUNTS = ContactRules(force_threshold_n=float("inf"))
 
 
 class Simulation:
     """Simulates commanded robot trajectories on a compiled scene.
 
+    Objects that a rollout does not act on sleep unless ``sleeping`` is False: they are
+    welded where they lie, in a plant of their own (one per set of sleepers, kept for
+    later rollouts), and woken, with the rollout run again, when anything comes near
+    them (:mod:`~mosaic_spec.sim.sleeping`).
+
     Args:
         scene: The compiled scene; its diagram is reused for every rollout.
         sample_period_s: How often monitors run and states are recorded.
+        sleeping: Let objects sleep (per rollout, ``run(..., sleeping=...)`` decides).
+        wake_margin_m: A sleeper is woken when anything awake comes this close, plus the
+            distance it covers in one sample period at its speed then.
+        max_plants: Plants with sleepers kept at once (the least recently used goes).
     """
 
-    def __init__(self, scene: CompiledScene, sample_period_s: float = 0.05) -> None:
+    def __init__(self, scene: CompiledScene, sample_period_s: float = 0.05, *,
+                 sleeping: bool = True, wake_margin_m: float = 0.02,
+                 max_plants: int = 8) -> None:
         self.scene = scene
         self.sample_period_s = sample_period_s
-        self._simulator = Simulator(scene.diagram)
-        self._scratch = scene.plant.CreateDefaultContext()
-        plant = scene.plant
-        inst = scene.parts.robot_instance
-        self._jaw_bodies = {
-            plant.GetJointByName(j, inst).child_body().index() for j in scene.robot.gripper_joints
-        }
-        self._robot_bodies = set(plant.GetBodyIndices(inst))
-        self._body_owner: dict[BodyIndex, str] = {
-            rb.index(): name for name, rb in scene.parts.object_bodies.items()
-        }
+        self.sleeping = sleeping
+        self.wake_margin_m = wake_margin_m
+        self.max_plants = max_plants
+        self._free = Engine(scene)
+        self._engine = self._free
+        self._engines: dict[frozenset[str], Engine] = {}
         self._floor_z = min((f.z for f in scene.geometry.top_faces.values()), default=0.0) - 0.05
         self._immovable = tuple(n for n, o in scene.loaded.task.scene.objects.items()
                                 if not o.movable)
+        self._woken: list[str] = []
+        self._sleep: SleepPlanner | None = None
+
+    @property
+    def _simulator(self) -> Simulator:
+        """The simulator of the plant in use (the free one between rollouts)."""
+        return self._engine.simulator
+
+    @property
+    def sleep_planner(self) -> SleepPlanner:
+        """Who may sleep in a rollout (built on first use)."""
+        if self._sleep is None:
+            from mosaic_spec.sim.sleeping import SleepPlanner
+
+            self._sleep = SleepPlanner(self.scene, self._probe)
+        return self._sleep
+
+    def _use(self, asleep: frozenset[str]) -> Engine:
+        """The engine with exactly ``asleep`` asleep, built and kept on first use."""
+        if not asleep:
+            self._engine = self._free
+            return self._free
+        engine = self._engines.pop(asleep, None)
+        if engine is None:
+            with phase("plants"):
+                engine = Engine(self.scene.with_sleeping(asleep))
+            while len(self._engines) >= self.max_plants:
+                self._engines.pop(next(iter(self._engines)))
+        self._engines[asleep] = engine  # most recently used last
+        self._engine = engine
+        return engine
 
     # -- commands -------------------------------------------------------------------------
 
-    def _feedforward(self, poly: PiecewisePolynomial, duration: float) -> PiecewisePolynomial:
-        """Gravity compensation -B^T g(q_d) along the command, in actuator order."""
-        plant, ctx, scene = self.scene.plant, self._scratch, self.scene
-        times = np.linspace(0.0, duration, max(2, int(duration / 0.02) + 1))
-        q_full = plant.GetPositions(ctx)
-        B = plant.MakeActuationMatrix()
-        values = []
-        for t in times:
-            q_full[scene.robot_position_indices] = poly.value(t).ravel()
-            plant.SetPositions(ctx, q_full)
-            tau_g = plant.CalcGravityGeneralizedForces(ctx)
-            u = -B.T @ tau_g
-            values.append(u)
-        return PiecewisePolynomial.FirstOrderHold(times, np.array(values).T)
-
     def _set_command(self, traj: JointTrajectory) -> PiecewisePolynomial:
-        scene = self.scene
-        t0 = float(traj.t[0])
-        knots = JointTrajectory(traj.t - t0, traj.q, traj.n_arm)
-        poly = command_polynomial(knots)
-        order = scene.actuator_order
-        reordered = command_polynomial(JointTrajectory(knots.t, knots.q[:, order], traj.n_arm))
-        scene.desired_state_source.UpdateTrajectory(reordered)
-        scene.feedforward_source.UpdateTrajectory(self._feedforward(poly, knots.duration))
-        return poly
+        return self._engine.set_command(traj, self._free)
 
     def _set_segment(self, traj: JointTrajectory, t0: float) -> None:
-        """Command ``traj`` (times relative to its first knot) from absolute time ``t0`` on.
-
-        First-order hold between knots, plus a final knot that holds the end still, so
-        that the desired velocity is zero once the segment runs out (a first-order hold
-        keeps its last slope beyond its end).
-        """
-        scene = self.scene
-        times = np.append(traj.t - traj.t[0] + t0, t0 + traj.duration + 1e-3)
-        knots = np.vstack([traj.q, traj.q[-1]])
-        order = scene.actuator_order
-        scene.desired_state_source.UpdateTrajectory(
-            PiecewisePolynomial.FirstOrderHold(times, knots[:, order].T))
-        plant, ctx = scene.plant, self._scratch
-        q_full = plant.GetPositions(ctx)
-        B_T = np.asarray(plant.MakeActuationMatrix()).T
-        torques = []
-        for q in knots:
-            q_full[scene.robot_position_indices] = q
-            plant.SetPositions(ctx, q_full)
-            torques.append(-(B_T @ np.asarray(plant.CalcGravityGeneralizedForces(ctx))))
-        scene.feedforward_source.UpdateTrajectory(
-            PiecewisePolynomial.FirstOrderHold(times, np.array(torques).T))
-        # The sources' outputs are cached against time: mark them stale at t0.
-        self._simulator.get_mutable_context().SetTime(t0)
+        self._engine.set_segment(traj, t0, self._free)
 
     # -- monitors -------------------------------------------------------------------------
 
     def _scan(self, results: ContactResults) -> tuple[list[tuple[str, str, float]], str | None]:
         """Every contact as (owner, owner, normal force in N), and the held object, in one
         pass over the contact results (two passes were a tenth of a rollout's monitors)."""
-        owner = self.scene.parts.geometry_owner
-        jaws, body_owner = self._jaw_bodies, self._body_owner
+        engine = self._engine
+        owner = engine.scene.parts.geometry_owner
+        jaws, body_owner = engine.jaw_bodies, engine.body_owner
         contacts = []
         touching: dict[str, set[BodyIndex]] = {}
         for i in range(results.num_point_pair_contacts()):
@@ -267,24 +177,90 @@ class Simulation:
                 return Reason.OBJECT_DROPPED, f"object '{name}' fell to z = {X[2]:.2f} m"
         return None
 
+    def _probe(self, start: WorldState, duration_s: float) -> dict[str, float]:
+        """The free model from ``start``, the robot held: each object's fastest point speed."""
+        saved = self._engine
+        self._use(frozenset())
+        scene, sim = self.scene, self._free.simulator
+        q = np.concatenate([start.q_arm, start.q_gripper])
+        self._set_command(JointTrajectory(np.array([0.0, 2 * duration_s]), np.vstack([q, q]),
+                                          len(start.q_arm)))
+        context = sim.get_mutable_context()
+        context.SetTime(0.0)
+        scene.write_state(context, start)
+        sim.Initialize()
+        speeds: dict[str, float] = {}
+        try:
+            with phase("simulation"):
+                sim.AdvanceTo(duration_s)
+        except RuntimeError:
+            self._engine = saved
+            return speeds
+        plant, ctx = scene.plant, scene.plant_context(context)
+        radius = self.sleep_planner.radius
+        for name, rb in scene.parts.object_bodies.items():
+            if name in start.X_WO and rb.is_floating_base_body():
+                V = plant.EvalBodySpatialVelocityInWorld(ctx, rb)
+                speeds[name] = (float(np.linalg.norm(V.translational()))
+                                + float(np.linalg.norm(V.rotational())) * radius(name))
+        self._engine = saved
+        return speeds
+
+    def _asleep_for(self, start: WorldState, rules: ContactRules, sleeping: bool | None,
+                    commands: list[FloatArray]) -> frozenset[str]:
+        if not (self.sleeping if sleeping is None else sleeping):
+            return frozenset()
+        with phase("monitors"):
+            return self.sleep_planner.choose(start, rules.robot_may_touch, commands)
+
+    def _samples(self, traj: JointTrajectory) -> FloatArray:
+        """The command's joints every 0.1 s and at its knots."""
+        poly = command_polynomial(JointTrajectory(traj.t - traj.t[0], traj.q, traj.n_arm))
+        times = np.union1d(np.arange(0.0, traj.duration, 0.1), traj.t - traj.t[0])
+        return np.array([poly.value(t).ravel() for t in times])
+
     # -- the service ----------------------------------------------------------------------
 
     def run(self, start: WorldState, traj: JointTrajectory, *,
-            rules: ContactRules = ContactRules(), settle_s: float = 0.2,
-            wall_time_limit_s: float = 60.0) -> Rollout:
+            rules: ContactRules = _ANY_OBJECT_NO, settle_s: float = 0.2,
+            wall_time_limit_s: float = 60.0, sleeping: bool | None = None) -> Rollout:
         """Simulate ``traj`` from ``start`` (then hold its last command for ``settle_s``).
 
         Args:
             start: The world at t = 0. The robot starts at rest at ``start``'s joints.
             traj: The commanded trajectory; its first knot should match ``start``'s joints.
-            rules: Which contacts are tolerated.
+            rules: Which contacts are tolerated. The objects the robot may touch (and the
+                held one) are what the rollout acts on: they never sleep.
             settle_s: Extra simulated time holding the final command, so objects come to rest.
-            wall_time_limit_s: Stop with ``Reason.TIMEOUT`` beyond this wall time.
+            wall_time_limit_s: Stop with ``Reason.TIMEOUT`` beyond this wall time (of each
+                run, when a woken object makes it run again).
+            sleeping: Let the objects the rollout does not act on sleep (the
+                simulation's ``sleeping`` by default); False keeps every object free.
 
         Returns:
             The rollout; ``ok`` is False when a monitor fired, with the reason and message.
         """
-        scene, sim = self.scene, self._simulator
+        wall_start = time.perf_counter()
+        asleep = self._asleep_for(start, rules, sleeping, [self._samples(traj)])
+        woken: list[str] = []
+        resimulated = 0.0
+        while True:
+            rollout = self._run_once(self._use(asleep), start, traj, rules, settle_s,
+                                     wall_time_limit_s)
+            if not self._woken:
+                break
+            woken += self._woken
+            resimulated += rollout.sim_time_s
+            asleep = asleep - set(self._woken)
+        self._engine = self._free
+        rollout.wall_time_s = time.perf_counter() - wall_start
+        rollout.asleep, rollout.woken = tuple(sorted(asleep)), tuple(woken)
+        rollout.resimulated_s = resimulated
+        return rollout
+
+    def _run_once(self, engine: Engine, start: WorldState, traj: JointTrajectory,
+                  rules: ContactRules, settle_s: float, wall_time_limit_s: float) -> Rollout:
+        scene, sim = engine.scene, engine.simulator
         wall_start = time.perf_counter()
         self._set_command(traj)
         context = sim.get_mutable_context()
@@ -292,18 +268,28 @@ class Simulation:
         scene.write_state(context, start)
         sim.Initialize()
         t_end = traj.duration + settle_s
-        log = _Log(start)
+        log = RolloutLog(start)
         failure: tuple[Reason, str] | None = None
+        self._woken = self._start_awake(start)
         t = 0.0
-        while t < t_end - 1e-9 and failure is None:
+        while t < t_end - 1e-9 and failure is None and not self._woken:
             t = min(t_end, t + self.sample_period_s)
             failure = self._step_to(t, rules, log, wall_start, wall_time_limit_s, t_end)
         return log.rollout(failure, time.perf_counter() - wall_start)
 
+    def _start_awake(self, start: WorldState) -> list[str]:
+        """Sleepers already too near something awake at t = 0 (before any step)."""
+        if not self._engine.asleep:
+            return []
+        with phase("monitors"):
+            return self._engine.wake(self.sleep_planner, None, start, self.wake_margin_m,
+                                     self.sample_period_s)
+
     def run_closed_loop(self, start: WorldState, first_command: JointTrajectory,
-                        step_fn: StepFn, *, rules: ContactRules = ContactRules(),
+                        step_fn: StepFn, *, rules: ContactRules = _ANY_OBJECT_NO,
                         max_time_s: float = 60.0, settle_s: float = 0.2,
-                        wall_time_limit_s: float = 120.0) -> Rollout:
+                        wall_time_limit_s: float = 120.0,
+                        restart: Callable[[], StepFn] | None = None) -> Rollout:
         """Simulate a command that a controller extends segment by segment, without a reset.
 
         The context is set from ``start`` once; after that the simulation only moves
@@ -325,26 +311,55 @@ class Simulation:
                 ``Reason.TIMEOUT`` (controllers should stop themselves well before).
             settle_s: Time holding the last command after ``step_fn`` returned None.
             wall_time_limit_s: Stop with ``Reason.TIMEOUT`` beyond this wall time.
+            restart: A controller as new, from the same start (its state and its random
+                generator as they were before ``step_fn`` was first called). Only with it
+                may objects sleep: a woken one makes the rollout run again from the start,
+                with ``restart()`` as the controller. Without it every object is free.
 
         Returns:
             The rollout, with ``command`` set to every segment joined at the times they
             took over (first-order-hold knots, absolute times).
         """
-        scene, sim = self.scene, self._simulator
+        wall_start = time.perf_counter()
+        asleep = (frozenset() if restart is None else
+                  self._asleep_for(start, rules, None, [self._samples(first_command)]))
+        woken: list[str] = []
+        resimulated = 0.0
+        while True:
+            rollout = self._closed_loop_once(self._use(asleep), start, first_command, step_fn,
+                                             rules, max_time_s, settle_s, wall_time_limit_s)
+            if not self._woken or restart is None:
+                break
+            woken += self._woken
+            resimulated += rollout.sim_time_s
+            asleep = asleep - set(self._woken)
+            step_fn = restart()
+        self._engine = self._free
+        rollout.wall_time_s = time.perf_counter() - wall_start
+        rollout.asleep, rollout.woken = tuple(sorted(asleep)), tuple(woken)
+        rollout.resimulated_s = resimulated
+        return rollout
+
+    def _closed_loop_once(self, engine: Engine, start: WorldState,
+                          first_command: JointTrajectory, step_fn: StepFn,
+                          rules: ContactRules, max_time_s: float, settle_s: float,
+                          wall_time_limit_s: float) -> Rollout:
+        scene, sim = engine.scene, engine.simulator
         wall_start = time.perf_counter()
         context = sim.get_mutable_context()
         context.SetTime(0.0)
         scene.write_state(context, start)
         self._set_segment(first_command, 0.0)
         sim.Initialize()
-        log = _Log(start)
+        log = RolloutLog(start)
         knots_t: list[float] = []
         knots_q: list[FloatArray] = []
         segment: JointTrajectory | None = first_command
         t = 0.0
         failure: tuple[Reason, str] | None = None
         stopping = False
-        while segment is not None and failure is None:
+        self._woken = self._start_awake(start)
+        while segment is not None and failure is None and not self._woken:
             t0 = t
             rel = segment.t - segment.t[0]
             keep = slice(1, None) if knots_t else slice(None)
@@ -355,10 +370,10 @@ class Simulation:
                 failure = (Reason.TIMEOUT, f"the controller ran past the simulated budget of "
                                            f"{max_time_s:.1f} s")
                 break
-            while t < t_end - 1e-9 and failure is None:
+            while t < t_end - 1e-9 and failure is None and not self._woken:
                 t = min(t_end, t + self.sample_period_s)
                 failure = self._step_to(t, rules, log, wall_start, wall_time_limit_s, t_end)
-            if failure is not None or stopping:
+            if failure is not None or stopping or self._woken:
                 break
             segment = step_fn(t, log.states[-1])
             if segment is None:
@@ -373,9 +388,10 @@ class Simulation:
                                               first_command.n_arm)
         return rollout
 
-    def _step_to(self, t: float, rules: ContactRules, log: _Log, wall_start: float,
+    def _step_to(self, t: float, rules: ContactRules, log: RolloutLog, wall_start: float,
                  wall_time_limit_s: float, t_end: float) -> tuple[Reason, str] | None:
-        """Advance to ``t``, record the state and run every monitor; the failure, if any."""
+        """Advance to ``t``, record the state and run every monitor; the failure, if any.
+        A sleeper to wake is put in ``self._woken`` instead (no state is recorded)."""
         try:
             with phase("simulation"):
                 self._simulator.AdvanceTo(t)
@@ -384,10 +400,11 @@ class Simulation:
         with phase("monitors"):
             return self._monitor(t, rules, log, wall_start, wall_time_limit_s, t_end)
 
-    def _monitor(self, t: float, rules: ContactRules, log: _Log, wall_start: float,
+    def _monitor(self, t: float, rules: ContactRules, log: RolloutLog, wall_start: float,
                  wall_time_limit_s: float, t_end: float) -> tuple[Reason, str] | None:
         """Record the state at ``t`` and run every monitor; the failure, if any."""
-        scene, sim = self.scene, self._simulator
+        engine = self._engine
+        scene, sim = engine.scene, engine.simulator
         context = sim.get_mutable_context()
         plant_ctx = scene.plant_context(context)
         q = scene.plant.GetPositions(plant_ctx)
@@ -395,8 +412,14 @@ class Simulation:
             return Reason.SIM_DIVERGED, f"non-finite positions at t = {t:.2f} s"
         results = cast(ContactResults,
                        scene.plant.get_contact_results_output_port().Eval(plant_ctx))
+        if engine.asleep:
+            self._woken = engine.wake(self.sleep_planner, results, log.start,
+                                      self.wake_margin_m, self.sample_period_s)
+            if self._woken:
+                return None
         contacts, held = self._scan(results)
-        state = scene.read_state(context, grasped=held)
+        state = scene.read_state(context, grasped=held,
+                                 poses={n: log.start.X_WO[n] for n in engine.asleep})
         log.times.append(t)
         log.states.append(state)
         failure = self._check(rules, contacts, state, log.start, log.peak)
@@ -407,9 +430,11 @@ class Simulation:
         return failure
 
     def hold(self, start: WorldState, duration_s: float,
-             rules: ContactRules = ContactRules(force_threshold_n=float("inf"))) -> Rollout:
-        """Simulate the robot holding ``start``'s joints (used to check objects are at rest)."""
+             rules: ContactRules = _NO_CONTACT_COUNTS) -> Rollout:
+        """Simulate the robot holding ``start``'s joints (used to check objects are at rest),
+        every object free."""
         q = np.concatenate([start.q_arm, start.q_gripper])
         traj = JointTrajectory(np.array([0.0, duration_s]), np.vstack([q, q]),
                                len(start.q_arm))
-        return self.run(start, traj, rules=rules, settle_s=0.0)
+        return self.run(start, traj, rules=rules, settle_s=0.0, sleeping=False)
+
