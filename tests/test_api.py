@@ -146,7 +146,9 @@ def test_a_plan_is_solved_saved_read_back_replayed_and_explained(family: Path,
     assert "pick -> transport" in repr(plan)
 
     explanation = plan.explain()
-    assert len(plan.trace) + explanation.untraced == plan.stats.evaluations
+    # The search's calls are traced; the shortcut's after it are counted on their own.
+    shortcut = explanation.plan.shortcut_calls
+    assert len(plan.trace) + explanation.untraced + shortcut == plan.stats.evaluations
     assert explanation.evaluations == plan.stats.evaluations
     assert sum(len(c) for c in explanation.by_kind.values()) <= len(plan.trace)
     assert str(explanation).startswith("plate_off_the_edge, planner mosaic, seed 0: solved")

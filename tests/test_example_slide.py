@@ -69,10 +69,14 @@ def test_the_builtin_library_refuses_the_tray(tmp_path: Path):
     checked = mosaic(None, "validate", "--no-scene", str(task))
     assert checked.returncode == 1
     assert "Traceback" not in checked.stderr
-    problems = [line for line in checked.stderr.splitlines() if "needs a cylinder" in line]
-    for skill in ("push", "pick"):
-        assert any(f"skills.{skill}.params.object (left out, so the object the goal puts in "
-                   f"a region): 'tray' is a box" in line for line in problems), checked.stderr
+    # Push and Pick fit no box and are left out; Transport carries only what another skill
+    # has grasped, and Rearrange's jaws do not span the tray: the goal's part is unserved.
+    [problem] = [line for line in checked.stderr.splitlines() if "'tray' in 'corner'" in line]
+    assert "no skill of the library can act on 'tray'" in problem
+    for words in ("push: it fits none", "'tray' is a box; this skill needs a cylinder",
+                  "transport: acts on tray once another skill holds it",
+                  "'tray' is 33 cm wide"):
+        assert words in problem, problem
 
 
 @pytest.mark.slow

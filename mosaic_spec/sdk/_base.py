@@ -24,7 +24,7 @@ from __future__ import annotations
 import abc
 from collections.abc import Mapping
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Generic, TypeVar, get_args
+from typing import TYPE_CHECKING, Any, ClassVar, Generic, TypeVar, get_args
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, ValidationInfo, field_validator
@@ -49,6 +49,11 @@ class SkillParams(BaseModel):
     """Base of every skill's ``Params`` model (the library's ``params:`` block)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, use_attribute_docstrings=True)
+
+    needs_held: ClassVar[bool] = False
+    """Whether the skill starts only where its object is already held (a carry): it serves
+    a part of the goal only beside a skill that can take the object from where it lies,
+    so ``mosaic validate`` does not count it alone."""
 
     @field_validator("*", mode="before")
     @classmethod

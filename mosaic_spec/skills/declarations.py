@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from typing import Annotated, Literal
+from typing import Annotated, ClassVar, Literal
 
 from pydantic import Field
 
@@ -150,6 +150,8 @@ class PushParams(SkillParams):
 
 class TransportParams(SkillParams):
     """Parameters of ``transport``."""
+
+    needs_held: ClassVar[bool] = True  # it carries what another skill has grasped
 
     object: Annotated[str | None, SceneRef("object", resolve="goal_object")] = None
     """The object carried; when omitted, the object the goal puts in a region."""

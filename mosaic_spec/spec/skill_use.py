@@ -49,6 +49,17 @@ class SkillUse:
     skill: str
     objects: tuple[str, ...]
     left_out: str | None = None
+    needs_held: bool = False
+
+    def takes(self, obj: str) -> bool:
+        """Whether it may move ``obj`` from where it lies (not only once it is held)."""
+        return obj in self.objects and not self.needs_held
+
+    def __str__(self) -> str:
+        if self.left_out is not None:
+            return f"{self.skill}: {self.left_out}"
+        held = " once another skill holds it" if self.needs_held else ""
+        return f"{self.skill}: acts on {', '.join(self.objects)}{held}"
 
 
 @dataclass(frozen=True)
@@ -94,9 +105,10 @@ def skill_use(name: str, params: BaseModel, geometry: TaskGeometry,
     if not enabled:
         return SkillUse(name, (), "enabled: false")
     scene_objects = list(geometry.task.scene.objects)
+    held = bool(getattr(params, "needs_held", False))
     field = _object_field(params)
     if field is not None and getattr(params, field) is not None:
-        return SkillUse(name, (getattr(params, field),))  # named: validate checks it
+        return SkillUse(name, (getattr(params, field),), needs_held=held)  # named
     if field is not None:
         # Without the compiled scene, a goal may name bodies its directives add: those are
         # judged by the full check, when the scene knows them.
@@ -109,7 +121,7 @@ def skill_use(name: str, params: BaseModel, geometry: TaskGeometry,
         if not fitting:
             return SkillUse(name, (), "it fits none of the objects the goal puts in "
                                       f"regions: {'; '.join(str(w) for w in why.values())}")
-        return SkillUse(name, fitting)
+        return SkillUse(name, fitting, needs_held=held)
     narrowed = getattr(params, "acts_on", None)
     candidates = [obj for obj in (narrowed(geometry) if narrowed is not None else scene_objects)
                   if obj in scene_objects]
@@ -118,7 +130,7 @@ def skill_use(name: str, params: BaseModel, geometry: TaskGeometry,
     if not fitting:
         reasons = "; ".join(str(w) for w in why.values()) or "it may act on none"
         return SkillUse(name, (), f"it fits no object of the scene: {reasons}")
-    return SkillUse(name, fitting)
+    return SkillUse(name, fitting, needs_held=held)
 
 
 def library_use(loaded: LoadedTask, geometry: TaskGeometry) -> dict[str, SkillUse]:
@@ -166,10 +178,9 @@ def goal_service_issues(loaded: LoadedTask, geometry: TaskGeometry,
             continue  # the goal's own check names it
         if part_holds_at_start(geometry, part):
             continue
-        if any(part.object in use.objects for use in uses.values()):
+        if any(use.takes(part.object) for use in uses.values()):
             continue
-        why = [f"{use.skill}: {use.left_out or 'acts on ' + ', '.join(use.objects)}"
-               for use in uses.values()]
+        why = [str(use) for use in uses.values()]
         issues.append(Issue(
             "goal_part_unserved",
             f"the goal puts '{part.object}' in '{part.region}', but no skill of the library "
@@ -177,7 +188,7 @@ def goal_service_issues(loaded: LoadedTask, geometry: TaskGeometry,
             "add a skill that fits it, or name it in a skill's params",
             loaded.locate(part.key_path), part.key_path))
     if not issues and uses and all(use.left_out is not None for use in uses.values()):
-        unused = "; ".join(f"{use.skill}: {use.left_out}" for use in uses.values())
+        unused = "; ".join(str(use) for use in uses.values())
         issues.append(Issue("library_unused", "no skill of the library has anything to do "
                             f"in this task ({unused}); add a skill that fits its objects",
                             loaded.locate(("skills",)), ("skills",)))

@@ -166,3 +166,14 @@ def test_a_library_with_nothing_to_do_is_refused_in_one_line(tmp_path: Path) -> 
     report = validate_file(_task(tmp_path, goal, only_plates), scene_checks=False)
     assert [i.code for i in report.issues] == ["library_unused"]
     assert "slide: the goal puts no object in a region" in report.issues[0].message
+
+
+def test_a_carry_alone_does_not_serve_an_object_nothing_can_grasp(tmp_path: Path) -> None:
+    carry_only = """\
+        slide: {type: push, roles: [generator, connector], params: {policy: scripted}}
+        carry: {type: transport, roles: [connector]}
+    """
+    report = validate_file(_task(tmp_path, skills=carry_only), scene_checks=False)
+    [issue] = report.issues
+    assert issue.code == "goal_part_unserved"
+    assert "carry: acts on cube once another skill holds it" in issue.message
