@@ -90,6 +90,9 @@ def _build_wheel(tmp_path: Path) -> Path:
     return next((tmp_path / "dist").glob("mosaic_spec-*.whl"))
 
 
+# Long (22 s): the wheel is built and installed again; the default run keeps the example
+# library's install and solve below.
+@pytest.mark.long
 def test_the_wheel_installs_and_solves_a_task_naming_its_library(tmp_path: Path):
     wheel = _build_wheel(tmp_path)
     names = set(zipfile.ZipFile(wheel).namelist())

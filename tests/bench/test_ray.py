@@ -53,7 +53,9 @@ def test_a_ray_sweep_gives_the_local_outcome_of_every_trial(tmp_path: Path, loca
     assert ray.is_initialized()
 
 
+# Long (28 s): the default run keeps Ray through the sweep of fake trials above.
 @pytest.mark.slow
+@pytest.mark.long
 def test_a_ray_sweep_of_a_real_task_matches_a_local_process_pool(tmp_path: Path, local_ray):
     ref = TaskRef.of(REPO / "tests" / "data" / "plate_at_edge.yaml")
 

@@ -9,7 +9,7 @@ pick are left out), and k objects of mixed shapes (cans of 3.5-4 cm radius, 5 cm
 that must all go into one 26 x 40 cm bin area marked on the desk's far side. Each k is
 solved with the shipped library, by ``mosaic solve`` in a process of its own, and each
 plan is re-simulated by ``mosaic verify`` in a fresh process; a plan counts only if that
-replay reaches the goal. Results are appended to ``OUT/raw.jsonl`` (one line per solve, a
+replay reaches the goal. Results are appended to ``OUT/solves.jsonl`` (one line per solve, a
 rerun skips what is there), and the table is printed: per k, solved and verified, the
 median calls, wall seconds and plan steps, and calls per object.
 """
@@ -69,8 +69,8 @@ planner: {{algorithm: mosaic, time_limit_s: 120, seed: 0}}
 
 def rows_of(out: Path, ks: list[int], seeds: list[int], time_limit: float
             ) -> list[dict[str, object]]:
-    """Solve every (k, seed) not yet in ``out/raw.jsonl``; every row of this limit."""
-    raw = out / "raw.jsonl"
+    """Solve every (k, seed) not yet in ``out/solves.jsonl``; every row of this limit."""
+    raw = out / "solves.jsonl"
     rows = [json.loads(line) for line in raw.read_text().splitlines()] if raw.exists() else []
     done = {(r["k"], r["seed"], r["time_limit_s"]) for r in rows}
     (out / ".mosaic-root").touch()

@@ -5,7 +5,7 @@
 
 Each (task, seed) runs ``mosaic solve TASK --seed S --time-limit T --out PLAN --quiet`` in
 a process of its own, then ``mosaic verify PLAN`` in another: a plan counts only if that
-fresh replay reaches the goal. One line per solve is appended to ``DIR/raw.jsonl`` (a
+fresh replay reaches the goal. One line per solve is appended to ``DIR/solves.jsonl`` (a
 rerun skips the (task, seed, limit, planner) already there, so a sweep resumes), and the
 table is printed: per task, verified of tried, the median planning wall time, calls and
 plan steps (as the search found them), and calls per plan step.
@@ -37,7 +37,7 @@ def _relative(task: Path) -> str:
 
 def solve_one(task: Path, seed: int, time_limit: float, plan: Path,
               planner: str | None = None) -> dict[str, object]:
-    """Solve and verify one (task, seed) in fresh processes; the row for raw.jsonl."""
+    """Solve and verify one (task, seed) in fresh processes; the row for solves.jsonl."""
     command = [_mosaic(), "solve", str(task), "--seed", str(seed), "--time-limit",
                str(time_limit), "--out", str(plan), "--quiet", "--allow-outside"]
     if planner is not None:
@@ -91,9 +91,9 @@ def table(rows: Sequence[dict[str, object]], key: str = "task") -> str:
 
 def sweep(jobs: Sequence[tuple[Path, int]], time_limit: float, out: Path,
           planner: str | None = None) -> list[dict[str, object]]:
-    """Run every (task, seed) not yet in ``out/raw.jsonl``; every row of this limit."""
+    """Run every (task, seed) not yet in ``out/solves.jsonl``; every row of this limit."""
     out.mkdir(parents=True, exist_ok=True)
-    raw = out / "raw.jsonl"
+    raw = out / "solves.jsonl"
     rows = [json.loads(line) for line in raw.read_text().splitlines()] if raw.exists() else []
     label = planner or "task's"
     done = {(r["task"], r["seed"], r["time_limit_s"], r.get("planner")) for r in rows}
