@@ -20,11 +20,12 @@ from mosaic_spec.planners.mosaic.graph import MosaicGraph
 from mosaic_spec.planners.mosaic.oracle import OracleConfig
 from mosaic_spec.planners.mosaic.planner import Mosaic, MosaicOptions
 from mosaic_spec.reasons import Reason
-from mosaic_spec.results import SkillResult, ThetaRange, split_skill_name
+from mosaic_spec.results import SkillResult, split_skill_name
 from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState
 
 from .fakes import FakeEvaluator, fail, ok
+from .test_multi_object import Carry
 
 Q = np.zeros(1)
 
@@ -50,15 +51,8 @@ def goal_of(k: int) -> CompiledCondition:
 
 
 @dataclass
-class Skill:
-    name: str
-    roles: tuple[str, ...]
-
-    def sample_theta(self, rng: np.random.Generator) -> dict[str, float]:
-        return {"h": float(rng.uniform())}
-
-    def theta_space(self) -> dict[str, ThetaRange]:
-        return {"h": ThetaRange(0.0, 1.0)}
+class Skill(Carry):
+    """The two-object world's carry (its theta), over k objects and a generator."""
 
     def precheck(self, start: WorldState, target: object) -> tuple[Reason, str] | None:
         obj = split_skill_name(self.name)[1]
