@@ -16,7 +16,7 @@ from typer.testing import CliRunner
 
 from mosaic_spec.cli import app
 
-from .conftest import REPO
+from ..conftest import REPO
 
 BROKEN = REPO / "tests" / "scene" / "broken"
 runner = CliRunner()

@@ -12,7 +12,7 @@ from typer.testing import CliRunner
 
 from mosaic_spec.cli import app
 
-from .conftest import REPO
+from ..conftest import REPO
 
 runner = CliRunner()
 

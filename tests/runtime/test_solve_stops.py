@@ -28,7 +28,7 @@ from mosaic_spec.sdk import (
 )
 from mosaic_spec.state import WorldState
 
-from .conftest import REPO
+from ..conftest import REPO
 
 pytestmark = pytest.mark.slow
 runner = CliRunner()

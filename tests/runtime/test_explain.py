@@ -18,8 +18,8 @@ from mosaic_spec.planners.mosaic import Mosaic, MosaicOptions
 from mosaic_spec.planners.trace import Spend
 from mosaic_spec.runtime.plan_file import plan_file_from
 
-from .conftest import REPO, TASKS
-from .planners.fakes import FakeEvaluator
+from ..conftest import REPO, TASKS
+from ..planners.fakes import FakeEvaluator
 
 runner = CliRunner()
 

@@ -14,7 +14,7 @@ from typer.testing import CliRunner
 
 from mosaic_spec.cli import app
 
-from .conftest import TASKS
+from ..conftest import TASKS
 
 pytestmark = [pytest.mark.slow, pytest.mark.long]
 

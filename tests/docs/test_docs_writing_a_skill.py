@@ -7,7 +7,7 @@ from __future__ import annotations
 import re
 from collections import defaultdict
 
-from .conftest import REPO
+from ..conftest import REPO
 
 DOC = REPO / "docs" / "writing-a-skill.md"
 EXAMPLE = REPO / "examples" / "mosaic-slide"

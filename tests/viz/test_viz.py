@@ -13,7 +13,7 @@ from mosaic_spec.scene.compiler import compile_scene
 from mosaic_spec.spec.loader import load_task
 from mosaic_spec.viz.meshcat import render_start_html
 
-from .conftest import TASKS
+from ..conftest import TASKS
 
 
 def _commands(html: str) -> list[dict]:

@@ -17,7 +17,7 @@ from typer.testing import CliRunner
 
 from mosaic_spec.cli import app
 
-from .conftest import REPO, TASKS
+from ..conftest import REPO, TASKS
 
 runner = CliRunner()
 FAMILY = """\

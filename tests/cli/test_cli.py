@@ -13,7 +13,7 @@ from typer.testing import CliRunner
 
 from mosaic_spec.cli import app
 
-from .conftest import REPO, TASKS
+from ..conftest import REPO, TASKS
 
 BROKEN = sorted(
     p for d in (REPO / "tests" / "spec" / "broken", REPO / "tests" / "scene" / "broken")

@@ -14,7 +14,7 @@ from typer.testing import CliRunner
 from mosaic_spec.cli import app
 from mosaic_spec.scene.meshes import CACHE_ENV
 
-from .conftest import REPO
+from ..conftest import REPO
 
 runner = CliRunner()
 DOC = (REPO / "docs" / "robots.md").read_text()

@@ -11,7 +11,7 @@ from mosaic_spec.planners.base import PlanResult
 from mosaic_spec.runtime.solve import SolveSettings, make_executor, solve
 from mosaic_spec.runtime.task import TaskRef
 
-from .conftest import REPO, TASKS
+from ..conftest import REPO, TASKS
 
 pytestmark = pytest.mark.slow
 

@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 from mosaic_spec.cli import app
 from mosaic_spec.profiling import PHASES
 
-from .conftest import REPO
+from ..conftest import REPO
 
 runner = CliRunner()
 

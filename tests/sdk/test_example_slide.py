@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from .conftest import REPO
+from ..conftest import REPO
 
 EXAMPLE = REPO / "examples" / "mosaic-slide"
 TASK = EXAMPLE / "mosaic_slide" / "tasks" / "tray_to_corner.yaml"

@@ -13,7 +13,7 @@ import pytest
 
 import mosaic_spec as ms
 
-from .conftest import REPO
+from ..conftest import REPO
 
 TUTORIAL = REPO / "docs" / "tutorial.ipynb"
 
