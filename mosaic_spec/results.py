@@ -8,6 +8,7 @@ planner reads one, and neither imports the other. ``Theta`` and its declared spa
 
 from __future__ import annotations
 
+import functools
 import traceback
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal
@@ -23,8 +24,8 @@ from mosaic_spec.trajectory import JointTrajectory
 if TYPE_CHECKING:
     from mosaic_spec.sim.rollout import Rollout
 
-__all__ = ["Role", "SkillCrash", "SkillResult", "Target", "Theta", "ThetaRange", "ThetaSpace",
-           "bound_skill_name", "split_skill_name"]
+__all__ = ["Role", "SkillCrash", "SkillId", "SkillResult", "Target", "Theta", "ThetaRange",
+           "ThetaSpace"]
 
 Role = Literal["generator", "connector"]
 Theta = dict[str, float]
@@ -52,20 +53,44 @@ Target = WorldState | CompiledCondition
 """What a connector must reach: a state (matched on objects and grasp) or a condition."""
 
 
-def bound_skill_name(skill: str, obj: str) -> str:
-    """The name a planner knows a library skill by when each call chooses its object:
-    ``transport[can]`` is ``transport`` acting on ``can`` (an arm of the oracle, a skill of
-    the problem)."""
-    return f"{skill}[{obj}]"
+@functools.total_ordering
+@dataclass(frozen=True)
+class SkillId:
+    """Who a planner calls: a library skill, and the object it acts on when each call of the
+    skill chooses its object (``transport[can]`` is ``transport`` acting on ``can``; an arm
+    of the oracle, a key of the problem's skills).
 
+    Built once, where the runtime builds the skills
+    (:func:`~mosaic_spec.runtime.task.build_skills`);
+    its text is read back only at a file's boundary (:meth:`parse`). ``str()`` gives the
+    spelling plan files, traces and reports use, and ids sort as their spelling does.
 
-def split_skill_name(name: str) -> tuple[str, str | None]:
-    """The library skill and the object of a name :func:`bound_skill_name` made; a plain
-    name is its own skill, with no object of its own (``("pick", None)``)."""
-    if name.endswith("]") and "[" in name:
-        skill, _, obj = name[:-1].partition("[")
-        return skill, obj
-    return name, None
+    Attributes:
+        skill: The skill's name in the library.
+        object: The object this instance acts on; None for a skill that names its object
+            in its params, or has none.
+    """
+
+    skill: str
+    object: str | None = None
+
+    def __str__(self) -> str:
+        return self.skill if self.object is None else f"{self.skill}[{self.object}]"
+
+    def __format__(self, spec: str) -> str:
+        return format(str(self), spec)
+
+    def __lt__(self, other: SkillId) -> bool:
+        return str(self) < str(other)
+
+    @classmethod
+    def parse(cls, text: str) -> SkillId:
+        """The id a spelling names (a plan file's or a trace's ``skill``): ``transport[can]``
+        is ``SkillId("transport", "can")``, a plain name its own skill with no object."""
+        if text.endswith("]") and "[" in text:
+            skill, _, obj = text[:-1].partition("[")
+            return cls(skill, obj)
+        return cls(text)
 
 
 @dataclass(frozen=True)

@@ -124,7 +124,7 @@ def bench_skills(task: CompiledTask, samples: int, seed: int = 0,
         row = rows.setdefault((name, role), SkillBenchRow(name, role))
         row.crash, row.traceback_file = error.message, str(file)
 
-    for name, skill in task.skills.items():
+    for name, skill in ((str(key), skill) for key, skill in task.skills.items()):
         if not (isinstance(skill, Generator) and skill.is_generator):
             continue
         try:
@@ -137,7 +137,7 @@ def bench_skills(task: CompiledTask, samples: int, seed: int = 0,
         except _Crashed as error:
             crashed(name, "generator", error)
     targets: list[Target] = [*starts, task.goal]
-    for name, skill in task.skills.items():
+    for name, skill in ((str(key), skill) for key, skill in task.skills.items()):
         if not (isinstance(skill, Connector) and skill.is_connector):
             continue
         try:

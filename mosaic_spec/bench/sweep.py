@@ -105,7 +105,8 @@ def plan_hash(result: PlanResult) -> str | None:
     """A short hash of a solved plan's skills, roles and parameters (None when unsolved)."""
     if not result.solved:
         return None
-    items = [[s.skill, s.role, sorted((k, round(float(v), 9)) for k, v in s.result.theta.items())]
+    items = [[str(s.skill), s.role,
+              sorted((k, round(float(v), 9)) for k, v in s.result.theta.items())]
              for s in result.steps]
     return hashlib.sha256(json.dumps(items).encode()).hexdigest()[:16]
 
@@ -129,7 +130,7 @@ def trial_record(spec: TrialSpec, result: PlanResult, trial_wall_s: float) -> di
         # Before the shortcut (None: the shortcut did not run).
         "plan_length_found": result.steps_found if result.solved else None,
         "shortcut_calls": result.shortcut_calls,
-        "plan": [s.skill for s in result.steps] if result.solved else None,
+        "plan": [str(s.skill) for s in result.steps] if result.solved else None,
         "plan_hash": plan_hash(result),
         "cost": round(float(result.cost), 6) if result.solved else None,
         "message": result.message,

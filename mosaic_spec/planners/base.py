@@ -30,7 +30,7 @@ from pydantic import BaseModel, ConfigDict
 from mosaic_spec.planners.stats import Stats
 from mosaic_spec.planners.trace import TracedCall
 from mosaic_spec.reasons import Reason
-from mosaic_spec.results import Role, SkillResult, Target, Theta, ThetaSpace
+from mosaic_spec.results import Role, SkillId, SkillResult, Target, Theta, ThetaSpace
 from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState
 from mosaic_spec.verification import Verification
@@ -102,8 +102,9 @@ class Problem(Protocol):
         ...
 
     @property
-    def skills(self) -> Mapping[str, PlannerSkill]:
-        """The library's enabled skills, by name, in library order."""
+    def skills(self) -> Mapping[SkillId, PlannerSkill]:
+        """The library's enabled skills, by id (a skill, or one instance of it per object),
+        in library order."""
         ...
 
 
@@ -112,7 +113,7 @@ class SkillCall:
     """One skill invocation, as data.
 
     Attributes:
-        skill: Name of the skill in the library.
+        skill: The skill called (``transport[can]``: the instance acting on ``can``).
         role: "generator" or "connector".
         start: The state to start from (None: a generator chooses).
         target: A connector's target state; None means the task's goal.
@@ -120,7 +121,7 @@ class SkillCall:
         seed: Seed of the call's own random generator.
     """
 
-    skill: str
+    skill: SkillId
     role: Literal["generator", "connector"]
     start: WorldState | None
     target: WorldState | None
@@ -133,14 +134,14 @@ class PlanStep:
     """One skill trajectory of a plan.
 
     Attributes:
-        skill: The skill's name as the planner knows it (``transport[can]``).
+        skill: The skill as the planner knows it (``transport[can]``).
         role: "generator" or "connector".
         result: The call's result: its trajectory, start and end.
         target: A connector's target world state; None when it was aimed at the goal (or
             for a generator). A shortcut re-aims a re-run connector from it.
     """
 
-    skill: str
+    skill: SkillId
     role: str
     result: SkillResult
     target: WorldState | None = None

@@ -54,7 +54,7 @@ from mosaic_spec.planners.base import (
 )
 from mosaic_spec.planners.budget import Clock, finish, finish_stopped
 from mosaic_spec.registry import PLANNERS
-from mosaic_spec.results import SkillResult, Target
+from mosaic_spec.results import SkillId, SkillResult, Target
 from mosaic_spec.state import WorldState
 
 __all__ = ["Cem", "CemOptions"]
@@ -91,14 +91,14 @@ class CemOptions(PlannerOptions):
 
 @dataclass(frozen=True)
 class _Action:
-    skill: str
+    skill: SkillId
     mode: str  # "generator", "goal", "subgoal"
 
 
 @dataclass(frozen=True)
 class _Subgoal:
     state: WorldState
-    skill: str
+    skill: SkillId
     theta: dict[str, float]
 
 
@@ -136,7 +136,7 @@ class _Distribution:
 
     actions: np.ndarray  # (horizon, n_actions)
     subgoals: np.ndarray  # (horizon, n_subgoals), empty columns when there are none
-    theta: list[dict[str, tuple[dict[str, float], dict[str, float]]]]  # mean, std by skill
+    theta: list[dict[SkillId, tuple[dict[str, float], dict[str, float]]]]  # mean, std by skill
 
 
 @PLANNERS.register("cem")
@@ -185,7 +185,7 @@ class _Cem:
         space = skill.theta_space()
         return {key: (r.low, r.high, r.integer) for key, r in sorted(space.items())}
 
-    def _theta(self, skill: str, fit: dict[str, tuple[dict[str, float], dict[str, float]]]
+    def _theta(self, skill: SkillId, fit: dict[SkillId, tuple[dict[str, float], dict[str, float]]]
                ) -> dict[str, float]:
         if skill not in fit:
             return dict(self.problem.skills[skill].sample_theta(self.rng))
@@ -388,7 +388,7 @@ class _Cem:
                 if self.progress is not None:
                     self.progress(Progress(self.clock.elapsed(), len(self.pool), 0,
                                            self.evaluator.stats.evaluations, {},
-                                           [s.skill for s in committed]))
+                                           [str(s.skill) for s in committed]))
             if best is None:
                 stalls += 1
                 continue

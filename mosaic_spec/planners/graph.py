@@ -1,7 +1,10 @@
 """The skill graph every planner grows: exact skill results between the start and the goal.
 
 Nodes are generator results ("islands of competence") plus the start state; each
-node has the world it starts from and the world it ends in. Edges are connector
+node has the world it starts from and the world it ends in, and a :class:`NodeKind`.
+An island is a generator's proposal, a target for connectors; a re-run is that generator
+run again from the state a connector reached; a waypoint is where a connection towards
+a goal of several parts achieved one. Edges are connector
 results from one node's end to another node's start, or to the goal. Edges are
 exact: a connector starts from its source's end, and a target node is re-run
 from the state the connector actually reached before the edge is added (the
@@ -23,12 +26,13 @@ import heapq
 import itertools
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
+from enum import StrEnum
 from typing import Any
 
 import numpy as np
 
 from mosaic_spec.planners.base import PlanStep
-from mosaic_spec.results import SkillResult
+from mosaic_spec.results import SkillId, SkillResult
 from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState, state_distance
 
@@ -38,6 +42,7 @@ __all__ = [
     "START",
     "GraphEdge",
     "GraphNode",
+    "NodeKind",
     "SkillGraph",
     "makes_progress",
     "moved_objects",
@@ -97,31 +102,44 @@ def makes_progress(goal: CompiledCondition, start: WorldState, end: WorldState) 
     return kept and sum(after) > sum(before)
 
 
+class NodeKind(StrEnum):
+    """What a node of the graph is."""
+
+    START = "start"
+    """The task's start state."""
+    ISLAND = "island"
+    """A generator's proposal (from a start it chose, or one the planner gave it): a target
+    for connectors."""
+    RERUN = "rerun"
+    """An island's generator re-run from the state a connection into the island reached
+    (the node that ``validates`` it); the connection's edge leads into it, and it is no
+    target of its own."""
+    WAYPOINT = "waypoint"
+    """Where a connection towards a goal of several parts achieved one of them: no
+    trajectory of its own (the connector's edge leads into it), a source for more."""
+
+
 @dataclass
 class GraphNode:
-    """A node: the start state, or a generator result.
+    """A node: the start state, a generator result, or a waypoint.
 
     Attributes:
         key: ``START`` or the graph's prefix and a counter (``"n0"``, ``"n1"``, ...).
-        skill: The generator's name (None for the start).
+        skill: The generator (None for the start and for waypoints).
         start: World the trajectory starts from.
         end: World it ends in.
-        result: The generator's result (None for the start).
-        island: Whether the generator chose its own start (``start=None``), so that the
-            node is a target for connectors; a node re-run from a reached state is not.
-        validates: Key of the island this node re-runs from a reached state, if any.
-        waypoint: Whether the node is where a connector towards the goal achieved a part
-            of it (no trajectory of its own: the connector's edge leads into it).
+        kind: What the node is.
+        result: The generator's result (None for the start and for waypoints).
+        validates: For a re-run, the key of the island it re-runs.
     """
 
     key: str
-    skill: str | None
+    skill: SkillId | None
     start: WorldState
     end: WorldState
+    kind: NodeKind
     result: SkillResult | None = None
-    island: bool = False
     validates: str | None = None
-    waypoint: bool = False
 
 
 @dataclass
@@ -130,7 +148,7 @@ class GraphEdge:
 
     source: str
     target: str
-    skill: str | None
+    skill: SkillId | None
     result: SkillResult | None
 
     @property
@@ -152,16 +170,18 @@ class SkillGraph:
     """
 
     def __init__(self, start: WorldState, key_prefix: str = "n") -> None:
-        self.nodes: dict[str, GraphNode] = {START: GraphNode(START, None, start, start)}
+        self.nodes: dict[str, GraphNode] = {
+            START: GraphNode(START, None, start, start, NodeKind.START)}
         self.out_edges: dict[str, list[GraphEdge]] = {START: []}
         self._prefix = key_prefix
         self._counter = itertools.count()
 
     # -- growth ---------------------------------------------------------------------------
 
-    def add_node(self, result: SkillResult, *, island: bool,
+    def add_node(self, skill: SkillId, result: SkillResult, *,
                  validates: str | None = None) -> str:
-        """Add a successful generator result; join it to every node whose end it starts in.
+        """Add a successful result of generator ``skill``, an island, or the re-run of the
+        island ``validates``; join it to every node whose end it starts in.
 
         Raises:
             ValueError: If the result failed (a planner bug: only successes become nodes).
@@ -170,8 +190,8 @@ class SkillGraph:
             raise ValueError(f"only successful results become nodes ({result.skill}: "
                              f"{result.message})")
         key = f"{self._prefix}{next(self._counter)}"
-        node = GraphNode(key, result.skill, result.start, result.end, result, island,
-                         validates)
+        kind = NodeKind.ISLAND if validates is None else NodeKind.RERUN
+        node = GraphNode(key, skill, result.start, result.end, kind, result, validates)
         self.nodes[key] = node
         self.out_edges[key] = []
         for other in list(self.nodes.values()):
@@ -179,12 +199,13 @@ class SkillGraph:
                 self.out_edges[other.key].append(GraphEdge(other.key, key, None, None))
         return key
 
-    def add_edge(self, source: str, target: str, result: SkillResult) -> None:
-        """Add a successful connector result from ``source``'s end to ``target`` or GOAL."""
-        self.out_edges[source].append(GraphEdge(source, target, result.skill, result))
+    def add_edge(self, source: str, target: str, skill: SkillId, result: SkillResult) -> None:
+        """Add a successful result of connector ``skill`` from ``source``'s end to ``target``
+        or GOAL."""
+        self.out_edges[source].append(GraphEdge(source, target, skill, result))
 
-    def reach_goal(self, source: str, result: SkillResult, goal: CompiledCondition
-                   ) -> str | None:
+    def reach_goal(self, source: str, skill: SkillId, result: SkillResult,
+                   goal: CompiledCondition) -> str | None:
         """Fold a successful connection from ``source`` towards the goal: an edge to
         ``GOAL`` where the goal holds at its end, a waypoint where it achieved a part of
         the goal without undoing another (:func:`makes_progress`).
@@ -196,14 +217,14 @@ class SkillGraph:
         if result.end is None:
             return None
         if goal.holds(result.end):
-            self.add_edge(source, GOAL, result)
+            self.add_edge(source, GOAL, skill, result)
             return GOAL
         if not makes_progress(goal, self.nodes[source].end, result.end):
             return None
         key = f"{self._prefix}{next(self._counter)}"
-        self.nodes[key] = GraphNode(key, None, result.end, result.end, waypoint=True)
+        self.nodes[key] = GraphNode(key, None, result.end, result.end, NodeKind.WAYPOINT)
         self.out_edges[key] = []
-        self.add_edge(source, key, result)
+        self.add_edge(source, key, skill, result)
         return key
 
     def join_goal(self, key: str) -> None:
@@ -252,12 +273,13 @@ class SkillGraph:
         return sum(1 for e in self.edges() if e.result is not None)
 
     def islands(self) -> list[GraphNode]:
-        """Generator nodes proposed with ``start=None``: connector targets."""
-        return [n for n in self.nodes.values() if n.island]
+        """The islands (:attr:`NodeKind.ISLAND`), connector targets, in node order."""
+        return [n for n in self.nodes.values() if n.kind is NodeKind.ISLAND]
 
     def generator_nodes(self) -> Iterator[GraphNode]:
-        """Every node a generator made (not the start, not a waypoint)."""
-        return (n for n in self.nodes.values() if n.key != START and not n.waypoint)
+        """Every node a generator made: islands and re-runs, in node order."""
+        return (n for n in self.nodes.values()
+                if n.kind in (NodeKind.ISLAND, NodeKind.RERUN))
 
     def reachable(self) -> list[str]:
         """Keys of nodes reachable from the start (the start included), in node order."""
@@ -342,12 +364,12 @@ class SkillGraph:
         links: list[GraphLink] = []
         for edge in chain:
             node = self.nodes.get(edge.target)
-            if edge.result is not None:
-                steps.append(PlanStep(edge.skill or "", "connector", edge.result,
+            if edge.result is not None and edge.skill is not None:
+                steps.append(PlanStep(edge.skill, "connector", edge.result,
                                       self._aimed_at(edge.source, node)))
                 links.append(edge)
-            if node is not None and node.result is not None:
-                steps.append(PlanStep(node.skill or "", "generator", node.result))
+            if node is not None and node.result is not None and node.skill is not None:
+                steps.append(PlanStep(node.skill, "generator", node.result))
                 links.append(node)
         return steps, links
 
@@ -363,7 +385,7 @@ class SkillGraph:
         """The world state a connector from ``source`` into ``node`` aims at (for the
         shortcut's re-runs): :meth:`aimed_start` of the island the node re-validates; None
         for the goal or a waypoint of it."""
-        if node is None or node.waypoint:
+        if node is None or node.kind is NodeKind.WAYPOINT:
             return None
         island = node.validates if node.validates is not None else node.key
         if island not in self.nodes or source not in self.nodes:
@@ -373,11 +395,16 @@ class SkillGraph:
     def to_json(self) -> dict[str, Any]:
         """A JSON summary (nodes and edges), as plan files store it."""
         return {
-            "nodes": [{"key": n.key, "skill": n.skill, "validates": n.validates,
-                       "island": n.island,
+            "nodes": [{"key": n.key, "skill": _spelt(n.skill), "validates": n.validates,
+                       "island": n.kind is NodeKind.ISLAND,
                        "cost": None if n.result is None else n.result.cost,
-                       **({"waypoint": True} if n.waypoint else {})}
+                       **({"waypoint": True} if n.kind is NodeKind.WAYPOINT else {})}
                       for n in self.nodes.values()],
-            "edges": [{"source": e.source, "target": e.target, "skill": e.skill,
+            "edges": [{"source": e.source, "target": e.target, "skill": _spelt(e.skill),
                        "cost": e.cost} for e in self.edges()],
         }
+
+
+def _spelt(skill: SkillId | None) -> str | None:
+    """A skill's spelling in a plan file's graph (``transport[can]``), None for none."""
+    return None if skill is None else str(skill)

@@ -47,7 +47,7 @@ from mosaic_spec.planners.base import (
 from mosaic_spec.planners.budget import Clock, finish, finish_stopped
 from mosaic_spec.planners.graph import same_state
 from mosaic_spec.registry import PLANNERS
-from mosaic_spec.results import SkillResult, Target
+from mosaic_spec.results import SkillId, SkillResult, Target
 from mosaic_spec.state import WorldState
 
 __all__ = ["SkillsAsOptions", "SkillsAsOptionsOptions"]
@@ -76,7 +76,7 @@ class _Subgoal:
     """A proposed island: where its generator starts, and how to re-run it."""
 
     state: WorldState
-    skill: str
+    skill: SkillId
     theta: dict[str, float]
 
 
@@ -86,7 +86,7 @@ class _Episode:
 
     state: WorldState
     steps: list[PlanStep] = field(default_factory=list)
-    proposals: deque[str] = field(default_factory=deque)  # generators still to propose
+    proposals: deque[SkillId] = field(default_factory=deque)  # generators still to propose
     follow: _Subgoal | None = None  # the generator to run after reaching its subgoal
 
 
@@ -176,7 +176,7 @@ class _Search:
         self.generators = [n for n, s in problem.skills.items() if "generator" in s.roles]
         self.connectors = [n for n, s in problem.skills.items() if "connector" in s.roles]
         self.subgoals: deque[_Subgoal] = deque(maxlen=options.max_subgoals)
-        self.tries: dict[str, list[int]] = {}
+        self.tries: dict[SkillId, list[int]] = {}
 
     def _seed(self) -> int:
         return int(self.rng.integers(2**31 - 1))
@@ -187,7 +187,7 @@ class _Search:
                       for g in self.generators)
         return _Episode(self.problem.start, proposals=queue)
 
-    def _admits(self, skill: str, start: WorldState, target: Target) -> bool:
+    def _admits(self, skill: SkillId, start: WorldState, target: Target) -> bool:
         return self.problem.skills[skill].precheck(start, target) is None
 
     def next_call(self, episode: _Episode) -> _Pending | None:
@@ -206,10 +206,10 @@ class _Search:
         goal = self.problem.goal
         to_goal = [c for c in self.connectors if self._admits(c, s, goal)]
         if to_goal and self.rng.uniform() < self.options.goal_bias:
-            choice: tuple[str, str, _Subgoal | None] = (
+            choice: tuple[SkillId, str, _Subgoal | None] = (
                 to_goal[int(self.rng.integers(len(to_goal)))], "goal", None)
         else:
-            menu: list[tuple[str, str, list[_Subgoal]]] = [
+            menu: list[tuple[SkillId, str, list[_Subgoal]]] = [
                 (g, "generator", []) for g in self.generators]
             menu += [(c, "goal", []) for c in to_goal]
             for c in self.connectors:
@@ -260,4 +260,4 @@ class _Search:
 
     def success_rates(self) -> dict[str, float]:
         """Successes per call of each skill, for the live display."""
-        return {k: v[1] / v[0] for k, v in self.tries.items() if v[0]}
+        return {str(k): v[1] / v[0] for k, v in self.tries.items() if v[0]}

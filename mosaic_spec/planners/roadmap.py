@@ -60,7 +60,7 @@ from mosaic_spec.planners.graph import (
 )
 from mosaic_spec.planners.trace import CallPurpose
 from mosaic_spec.registry import PLANNERS
-from mosaic_spec.results import SkillResult, Target
+from mosaic_spec.results import SkillId, SkillResult, Target
 from mosaic_spec.state import WorldState, state_distance
 
 __all__ = ["Roadmap", "RoadmapOptions"]
@@ -87,7 +87,8 @@ class _Job:
     kind: str  # "island", "connect", "rerun"
     source: str = ""
     target: str = ""
-    edge_result: SkillResult | None = None
+    edge: tuple[SkillId, SkillResult] | None = None
+    """For a re-run: the connector and its result that reached the island."""
 
     def purpose(self) -> CallPurpose:
         """What the job is for, as the trace records it; a roadmap connects only nodes
@@ -153,7 +154,7 @@ class _Builder:
         self.progress, self.online = progress, online
         self.generators = [n for n, s in problem.skills.items() if "generator" in s.roles]
         self.connectors = [n for n, s in problem.skills.items() if "connector" in s.roles]
-        self.tried: Counter[tuple[str, str, str]] = Counter()
+        self.tried: Counter[tuple[str, str, SkillId]] = Counter()
         self.queue: deque[_Job] = deque()
 
     def _seed(self) -> int:
@@ -177,7 +178,7 @@ class _Builder:
             outcome = self._drain()
         return outcome
 
-    def _admits(self, connector: str, source: GraphNode, target: Target) -> bool:
+    def _admits(self, connector: SkillId, source: GraphNode, target: Target) -> bool:
         return self.problem.skills[connector].precheck(source.end, target) is None
 
     def _connections(self) -> list[_Job]:
@@ -188,7 +189,7 @@ class _Builder:
         sources = _distinct([graph.nodes[key] for key in graph.reachable()
                              if not goal.holds(graph.nodes[key].end)], lambda n: n.end)
         islands = _distinct(graph.islands(), lambda n: n.start)
-        wanted: list[tuple[str, str, str]] = []
+        wanted: list[tuple[str, str, SkillId]] = []
         for connector in self.connectors:
             admissible: dict[str, list[tuple[float, str]]] = {s.key: [] for s in sources}
             for source in sources:
@@ -254,16 +255,16 @@ class _Builder:
         if not result.ok or result.end is None:
             return None
         if job.kind == "island":
-            key = graph.add_node(result, island=True)
+            key = graph.add_node(job.call.skill, result)
             self.clock.trace.made_node(result, key)
         elif job.kind == "rerun":
-            assert job.edge_result is not None
-            key = graph.add_node(result, island=False, validates=job.target)
+            assert job.edge is not None
+            key = graph.add_node(job.call.skill, result, validates=job.target)
             self.clock.trace.made_node(result, key)
-            graph.add_edge(job.source, key, job.edge_result)
+            graph.add_edge(job.source, key, *job.edge)
         elif job.target == GOAL:
             # A part of a goal over several objects ends in a waypoint, a new source.
-            graph.reach_goal(job.source, result, goal)
+            graph.reach_goal(job.source, job.call.skill, result, goal)
             return None
         else:
             island = graph.nodes.get(job.target)
@@ -271,7 +272,7 @@ class _Builder:
                 return None  # the island was dropped after a failed replay
             call = SkillCall(island.skill, "generator", result.end, None,
                              dict(island.result.theta), self._seed())
-            return _Job(call, "rerun", job.source, job.target, result)
+            return _Job(call, "rerun", job.source, job.target, (job.call.skill, result))
         if goal.holds(graph.nodes[key].end):
             graph.join_goal(key)
         return None

@@ -216,7 +216,7 @@ def shortcut(evaluator: Evaluator, steps: list[PlanStep], verification: Verifica
         if checked is None:
             return False
         changes.append(Shortening(kind, tuple(i + 1 for i in removed),
-                                  tuple(steps[i].skill for i in removed), _cost(steps),
+                                  tuple(str(steps[i].skill) for i in removed), _cost(steps),
                                   _cost(candidate)))
         steps, verification = candidate, checked
         return True

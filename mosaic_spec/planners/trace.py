@@ -26,7 +26,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict
 
 from mosaic_spec.reasons import Reason
-from mosaic_spec.results import SkillResult, split_skill_name
+from mosaic_spec.results import SkillResult
 from mosaic_spec.state import WorldState
 
 if TYPE_CHECKING:
@@ -160,9 +160,9 @@ class CallTrace:
             other = call.target if call.target is not None else (
                 self.origin if call.start is None else None)
         # A skill whose calls choose their object names it (``transport[can]``).
-        name = split_skill_name(call.skill)[1] or acted_on(result.start, other)
+        name = call.skill.object or acted_on(result.start, other)
         entry = TracedCall(
-            index=len(self.calls), skill=call.skill, role=call.role,
+            index=len(self.calls), skill=str(call.skill), role=call.role,
             purpose=None if purpose is None else purpose.kind, object=name,
             source=None if purpose is None else purpose.source,
             target=None if purpose is None else purpose.target,

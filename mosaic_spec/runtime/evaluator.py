@@ -27,11 +27,11 @@ from mosaic_spec.reasons import Reason
 from mosaic_spec.results import (
     Role,
     SkillCrash,
+    SkillId,
     SkillResult,
     Target,
     Theta,
     ThetaSpace,
-    split_skill_name,
 )
 from mosaic_spec.runtime.executors import Executor, InlineExecutor, Pending
 from mosaic_spec.runtime.task import CompiledTask, TaskRef, open_task
@@ -62,11 +62,11 @@ def run_call(ref: TaskRef, call: SkillCall) -> SkillResult:
         if call.role == "connector" and isinstance(skill, Connector):
             target = task.goal if call.target is None else call.target
             return skill.connect(start, target, call.theta, rng)
-        return SkillResult.failure(call.skill, Reason.INTERNAL,
+        return SkillResult.failure(str(call.skill), Reason.INTERNAL,
                                    f"skill '{call.skill}' has no {call.role} role", start,
                                    call.theta)
     except Exception as exc:  # a bug must come back as data, so that its solve can report it
-        result = SkillResult.failure(call.skill, Reason.INTERNAL,
+        result = SkillResult.failure(str(call.skill), Reason.INTERNAL,
                                      f"{type(exc).__name__}: {exc}", start, call.theta)
         result.crash = SkillCrash.of(exc)
         return result
@@ -176,9 +176,9 @@ class TaskEvaluator:
         for index, result in self.executor.as_completed(_CallRunner(self.ref), list(calls)):
             results[index] = result
         self.stats.evaluation_wall_s += time.perf_counter() - t0
-        done = [r for r in results if r is not None]
-        self._count(done)
-        return done
+        ran = [(call, r) for call, r in zip(calls, results, strict=True) if r is not None]
+        self._count([call for call, _ in ran], [r for _, r in ran])
+        return [r for _, r in ran]
 
     # -- the sliding window -----------------------------------------------------------------
 
@@ -212,7 +212,7 @@ class TaskEvaluator:
         finally:
             self.stats.evaluation_wall_s += time.perf_counter() - t0
         self._window.popleft()
-        self._count([result])
+        self._count([call], [result])
         return call, result
 
     def abandon(self) -> None:
@@ -224,24 +224,25 @@ class TaskEvaluator:
         if running:
             self.executor.stop_running()
 
-    def _count(self, results: Sequence[SkillResult]) -> None:
+    def _count(self, calls: Sequence[SkillCall], results: Sequence[SkillResult]) -> None:
+        """Count results, each of the call at its position (the calls run in order)."""
         for result in results:
             self.stats.record(result)
-        for result in results:
+        for call, result in zip(calls, results, strict=True):
             if result.crash is not None:
-                self._check_crash(result.skill, result.crash)
+                self._check_crash(call.skill, result.crash)
 
-    def _check_crash(self, skill: str, crash: SkillCrash) -> None:
+    def _check_crash(self, skill: SkillId, crash: SkillCrash) -> None:
         """Log a skill's crash the first time; stop the solve when it must not go on."""
-        key = (skill, *crash.signature)
+        key = (str(skill), *crash.signature)
         self.crashes[key] += 1
         count = self.crashes[key]
         if count == 1:
-            _log_crash(skill, crash, "a call")
+            _log_crash(str(skill), crash, "a call")
         if not crash.mistake and count < self.max_same_crash:
             return
-        params = self.task().loaded.task.library().skills[split_skill_name(skill)[0]].params
-        raise _stopped(skill, crash, params, count)
+        params = self.task().loaded.task.library().skills[skill.skill].params
+        raise _stopped(str(skill), crash, params, count)
 
 
 def _log_crash(skill: str, crash: SkillCrash, during: str) -> None:
@@ -322,17 +323,16 @@ class GuardedProblem:
 
     start: WorldState
     goal: CompiledCondition
-    skills: Mapping[str, PlannerSkill]
+    skills: Mapping[SkillId, PlannerSkill]
 
     @classmethod
     def of(cls, task: CompiledTask) -> GuardedProblem:
         """The problem of a compiled task."""
         library = task.loaded.task.library().skills
         return cls(task.start, task.goal,
-                   {name: _GuardedSkill(skill, library[split_skill_name(name)[0]].params,
-                                        str(task.loaded.locate(skill_key_path(
-                                            split_skill_name(name)[0])) or ""))
-                    for name, skill in task.skills.items()})
+                   {key: _GuardedSkill(skill, library[key.skill].params,
+                                       str(task.loaded.locate(skill_key_path(key.skill)) or ""))
+                    for key, skill in task.skills.items()})
 
 
 @dataclass(frozen=True)

@@ -24,7 +24,6 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from mosaic_spec.errors import PlanFileError
 from mosaic_spec.planners.base import PlanResult
 from mosaic_spec.planners.trace import TracedCall, acted_on
-from mosaic_spec.results import split_skill_name
 from mosaic_spec.spec.schema import SCHEMA_BASE_URL
 from mosaic_spec.state import WorldState
 from mosaic_spec.trajectory import JointTrajectory
@@ -167,9 +166,9 @@ def plan_file_from(result: PlanResult, *, task_path: Path, task_name: str, plann
         if r.trajectory is None or r.end is None:
             raise PlanFileError(f"step '{step.skill}' of a plan has no trajectory or end state",
                                 code="incomplete_step")
-        skill, obj = split_skill_name(step.skill)
         steps.append(PlanStepRecord(
-            skill=skill, object=obj or acted_on(r.start, r.end), role=step.role,
+            skill=step.skill.skill, object=step.skill.object or acted_on(r.start, r.end),
+            role=step.role,
             theta=dict(r.theta), cost=float(r.cost),
             trajectory=TrajectoryRecord(**r.trajectory.to_json()),
             start=StateRecord.of(r.start), expected_end=StateRecord.of(r.end)))

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from mosaic_spec.errors import Issue, MosaicError, PluginError, SpecError
+from mosaic_spec.results import SkillId
 from mosaic_spec.sdk._base import check_skill_class
 from mosaic_spec.spec.compile_conditions import CompiledCondition, compile_condition
 from mosaic_spec.spec.loader import LoadedTask, load_task
@@ -69,9 +70,10 @@ class CompiledTask:
         loaded: The loaded task.
         scene: The compiled Drake scene.
         context: The skill services (simulation, motion) on that scene.
-        skills: The library's enabled skills, bound to this scene, by the name the planner
-            knows each by: the library's name, or ``name[object]`` for each object of a
-            skill whose calls choose their object (:func:`build_skills`).
+        skills: The library's enabled skills, bound to this scene, by the id the planner
+            knows each by: the library's name, or the name and an object (``name[object]``)
+            for each object of a skill whose calls choose their object
+            (:func:`build_skills`).
         goal: The compiled goal condition.
         start: The start state.
     """
@@ -80,12 +82,12 @@ class CompiledTask:
     loaded: LoadedTask
     scene: CompiledScene
     context: SkillContext
-    skills: dict[str, Skill]
+    skills: dict[SkillId, Skill]
     goal: CompiledCondition
     start: WorldState
 
 
-def build_skills(loaded: LoadedTask, context: SkillContext) -> dict[str, Skill]:
+def build_skills(loaded: LoadedTask, context: SkillContext) -> dict[SkillId, Skill]:
     """Instantiate every enabled skill of a task's library on a skill context.
 
     The declaration says what a type is: its params are validated against the declared
@@ -102,7 +104,7 @@ def build_skills(loaded: LoadedTask, context: SkillContext) -> dict[str, Skill]:
     from mosaic_spec.registry import SKILLS
     from mosaic_spec.results import SkillCrash
 
-    skills: dict[str, Skill] = {}
+    skills: dict[SkillId, Skill] = {}
     for name, spec in loaded.task.library().skills.items():
         if not spec.enabled:
             continue
@@ -139,20 +141,20 @@ def build_skills(loaded: LoadedTask, context: SkillContext) -> dict[str, Skill]:
 
 
 def _instances(name: str, cls: type[Skill], context: SkillContext, params: Any,
-               roles: tuple[Role, ...]) -> dict[str, Skill]:
-    """The instances of one library skill, by the name the planner knows each by: the skill
+               roles: tuple[Role, ...]) -> dict[SkillId, Skill]:
+    """The instances of one library skill, by the id the planner knows each by: the skill
     itself, or, when its params leave the object to each call (the goal puts several
-    objects in regions that it fits), one per object, ``name[object]``, each with its
-    object named and the rest of its params resolved for it."""
-    from mosaic_spec.results import bound_skill_name
+    objects in regions that it fits), one per object, ``SkillId(name, object)``, each with
+    its object named and the rest of its params resolved for it. This is where every
+    :class:`~mosaic_spec.results.SkillId` of a solve is made."""
     from mosaic_spec.spec.skill_refs import object_choices
 
     choices = object_choices(params, context.scene.geometry)
     if not choices:
-        return {name: cls(name, context, params, roles)}
+        return {SkillId(name): cls(SkillId(name), context, params, roles)}
     (field, objects), *_ = choices.items()  # the shipped models have one object field
-    return {bound_skill_name(name, obj): cls(bound_skill_name(name, obj), context,
-                                             params.model_copy(update={field: obj}), roles)
+    return {SkillId(name, obj): cls(SkillId(name, obj), context,
+                                    params.model_copy(update={field: obj}), roles)
             for obj in objects}
 
 

@@ -31,7 +31,7 @@ from pydantic import BaseModel, ConfigDict, ValidationInfo, field_validator
 
 from mosaic_spec.errors import PluginError
 from mosaic_spec.reasons import Reason
-from mosaic_spec.results import Role, Target, Theta, ThetaSpace, split_skill_name
+from mosaic_spec.results import Role, SkillId, Target, Theta, ThetaSpace
 from mosaic_spec.spec.skill_refs import resolve_params, skill_key_path
 from mosaic_spec.state import WorldState
 
@@ -107,7 +107,8 @@ class Skill(abc.ABC, Generic[ParamsT]):
     ``class MySkill(Connector[MyParams])``, and ``self.p`` is typed as it.
 
     Args:
-        name: The skill's name in the library.
+        name: The skill's name in the library, or the id of the instance acting on one
+            object (``SkillId("transport", "can")``, named ``transport[can]``).
         context: The scene services.
         params: The validated ``params:`` block. Every scene name it leaves out (a
             ``SceneRef`` with a ``resolve`` rule) is filled in from the task here, so the
@@ -115,11 +116,12 @@ class Skill(abc.ABC, Generic[ParamsT]):
         roles: The roles the library offers it in (a subset of :func:`roles_of`).
     """
 
-    def __init__(self, name: str, context: SkillContext, params: ParamsT,
+    def __init__(self, name: str | SkillId, context: SkillContext, params: ParamsT,
                  roles: tuple[Role, ...]) -> None:
-        self.name = name
+        self.skill_id = name if isinstance(name, SkillId) else SkillId(name)
+        self.name = str(self.skill_id)
         self.context = context
-        self.params: ParamsT = resolve_params(params, context.scene.geometry, name)[0]
+        self.params: ParamsT = resolve_params(params, context.scene.geometry, self.name)[0]
         self.roles = roles
 
     @property
@@ -131,7 +133,7 @@ class Skill(abc.ABC, Generic[ParamsT]):
     def library_name(self) -> str:
         """The skill's name in the library (``transport`` for ``transport[can]``, the
         instance acting on ``can``)."""
-        return split_skill_name(self.name)[0]
+        return self.skill_id.skill
 
     def params_file(self, key: str, what: str = "file") -> Path:
         """The file a params key names (e.g. a checkpoint), resolved as the library names

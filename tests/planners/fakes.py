@@ -16,7 +16,7 @@ import numpy as np
 from mosaic_spec.planners.base import SkillCall, Verification
 from mosaic_spec.planners.stats import Stats
 from mosaic_spec.reasons import Reason
-from mosaic_spec.results import SkillResult, ThetaRange, ThetaSpace
+from mosaic_spec.results import SkillId, SkillResult, ThetaRange, ThetaSpace
 from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState
 from mosaic_spec.trajectory import JointTrajectory
@@ -64,21 +64,21 @@ class FakeSkill:
 
 def run(call: SkillCall, start_state: WorldState) -> SkillResult:
     x = float(call.theta["x"])
-    if call.skill == "pick":
+    if call.skill == SkillId("pick"):
         s = call.start or state(x)
         px = s.position("plate")[0]
         if px < 1.0 or s.grasped:
             return fail("pick", s, Reason.NOT_APPLICABLE, call.theta)
         return ok("pick", s, state(px, grasped=True), call.theta)
     assert call.start is not None
-    if call.skill == "push":
+    if call.skill == SkillId("push"):
         target = call.target
         assert target is not None
         tx = target.position("plate")[0]
         if tx > 1.2:
             return fail("push", call.start, Reason.TARGET_MISSED, call.theta)
         return ok("push", call.start, state(tx), call.theta)
-    if call.skill == "transport":
+    if call.skill == SkillId("transport"):
         if call.start.grasped is None:
             return fail("transport", call.start, Reason.NOT_APPLICABLE, call.theta)
         if call.target is not None:
@@ -89,10 +89,10 @@ def run(call: SkillCall, start_state: WorldState) -> SkillResult:
 
 @dataclass
 class FakeProblem:
-    skills: dict[str, FakeSkill] = field(default_factory=lambda: {
-        "push": FakeSkill("push", ("connector",)),
-        "pick": FakeSkill("pick", ("generator",)),
-        "transport": FakeSkill("transport", ("connector",)),
+    skills: dict[SkillId, FakeSkill] = field(default_factory=lambda: {
+        SkillId("push"): FakeSkill("push", ("connector",)),
+        SkillId("pick"): FakeSkill("pick", ("generator",)),
+        SkillId("transport"): FakeSkill("transport", ("connector",)),
     })
     start: WorldState = field(default_factory=lambda: state(0.0))
     goal: CompiledCondition = field(default_factory=lambda: CompiledCondition(

@@ -12,6 +12,7 @@ from pydantic import ValidationError
 from mosaic_spec.planners.base import Budget, Verification
 from mosaic_spec.planners.graph import SkillGraph, same_state
 from mosaic_spec.registry import PLANNERS
+from mosaic_spec.results import SkillId
 
 from .fakes import FakeEvaluator, FakeProblem, state
 
@@ -47,7 +48,7 @@ def test_every_planner_of_table_1_is_registered():
 def test_baselines_solve_the_push_first_world_with_an_exact_verified_chain(name, seed):
     result, evaluator = solve(name, seed)
     assert result.solved, result.message
-    assert [s.skill for s in result.steps] == ["push", "pick", "transport"]
+    assert [str(s.skill) for s in result.steps] == ["push", "pick", "transport"]
     assert result.verification is not None and result.verification.ok
     assert evaluator.stats.verifications >= 1
     # Exact chaining: each step starts where the previous one ended, the first at the start.
@@ -145,7 +146,7 @@ def test_cem_keeps_parameters_inside_the_skills_ranges():
 
 def test_options_reports_a_library_with_nothing_applicable():
     world = FakeProblem()
-    del world.skills["pick"]  # no generator, and transport cannot start without a grasp
+    del world.skills[SkillId("pick")]  # no generator, and transport cannot start without a grasp
     result, evaluator = solve("options", evaluator=FakeEvaluator(problem=world))
     assert not result.solved and result.message == "no option is applicable at the start"
     assert evaluator.calls == []

@@ -20,7 +20,7 @@ from mosaic_spec.planners.mosaic.graph import MosaicGraph
 from mosaic_spec.planners.mosaic.oracle import OracleConfig
 from mosaic_spec.planners.mosaic.planner import Mosaic, MosaicOptions
 from mosaic_spec.reasons import Reason
-from mosaic_spec.results import SkillResult, split_skill_name
+from mosaic_spec.results import SkillId, SkillResult
 from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState
 
@@ -28,6 +28,7 @@ from .fakes import FakeEvaluator, fail, ok
 from .test_multi_object import Carry
 
 Q = np.zeros(1)
+NUDGE, CARRY_O0, CARRY_O1 = SkillId("nudge"), SkillId("carry", "o0"), SkillId("carry", "o1")
 
 
 def names(k: int) -> tuple[str, ...]:
@@ -55,7 +56,7 @@ class Skill(Carry):
     """The two-object world's carry (its theta), over k objects and a generator."""
 
     def precheck(self, start: WorldState, target: object) -> tuple[Reason, str] | None:
-        obj = split_skill_name(self.name)[1]
+        obj = self.id.object
         if obj is not None and (isinstance(target, WorldState)
                                 or start.position(obj)[0] >= 5.0):
             return Reason.NOT_APPLICABLE, "carries an object not there yet to the goal"
@@ -65,29 +66,29 @@ class Skill(Carry):
 @dataclass
 class KProblem:
     k: int
-    skills: dict[str, Skill] = field(default_factory=dict)
+    skills: dict[SkillId, Skill] = field(default_factory=dict)
     start: WorldState = field(init=False)
     goal: CompiledCondition = field(init=False)
 
     def __post_init__(self) -> None:
-        self.skills = {f"carry[{n}]": Skill(f"carry[{n}]", ("connector",))
+        self.skills = {SkillId("carry", n): Skill(SkillId("carry", n), ("connector",))
                        for n in names(self.k)}
-        self.skills["nudge"] = Skill("nudge", ("generator",))
+        self.skills[NUDGE] = Skill(NUDGE, ("generator",))
         self.start, self.goal = world(self.k), goal_of(self.k)
 
 
 def run(call: SkillCall, k: int, fail_rate: float = 0.25) -> SkillResult:
     start = call.start or world(k)
-    if call.skill == "nudge":
+    if call.skill == NUDGE:
         moved = names(k)[int(call.theta["h"] * k) % k]
         return ok("nudge", start, start.with_objects(**{moved: np.array(
             [0.3, 0, 0, 1, 0, 0, 0])}), call.theta)
     if np.random.default_rng(call.seed).uniform() < fail_rate:
-        return fail(call.skill, start, Reason.TARGET_MISSED, call.theta)
-    obj = split_skill_name(call.skill)[1]
+        return fail(str(call.skill), start, Reason.TARGET_MISSED, call.theta)
+    obj = call.skill.object
     assert obj is not None
-    return ok(call.skill, start, start.with_objects(**{obj: np.array([5.0, 0, 0, 1, 0, 0, 0])}),
-              call.theta)
+    placed = start.with_objects(**{obj: np.array([5.0, 0, 0, 1, 0, 0, 0])})
+    return ok(str(call.skill), start, placed, call.theta)
 
 
 @dataclass
@@ -134,9 +135,10 @@ def test_the_cost_grows_about_linearly_in_the_parts() -> None:
 
 def test_an_island_of_one_object_is_aimed_at_with_the_others_where_the_source_has_them():
     graph = MosaicGraph(world(2))
-    island = graph.add_node(ok("lift[o0]", world(2, o0=1.0), world(2, o0=2.0), {}), island=True)
+    island = graph.add_node(SkillId("lift", "o0"),
+                            ok("lift[o0]", world(2, o0=1.0), world(2, o0=2.0), {}))
     moved = ok("carry[o1]", world(2), world(2, o1=5.0), {})
-    source = graph.add_node(moved, island=False)
+    source = graph.add_node(CARRY_O1, moved)
     aim = graph.aimed_start(source, island)
     assert aim.position("o0")[0] == 1.0  # the island's own object where the island starts
     assert aim.position("o1")[0] == 5.0  # the other where the source left it
@@ -149,12 +151,12 @@ def test_a_path_through_an_island_pays_for_the_island() -> None:
     graph = MosaicGraph(world(1))
     aside = ok("nudge", world(1), world(1, o0=0.3), {})
     aside.cost = 5.0
-    island = graph.add_node(aside, island=True)  # joined to the start at no cost
+    island = graph.add_node(NUDGE, aside)  # joined to the start at no cost
     via = ok("carry[o0]", world(1, o0=0.3), world(1, o0=5.0), {})
     direct = ok("carry[o0]", world(1), world(1, o0=5.0), {})
     via.cost, direct.cost = 1.0, 3.0
-    graph.add_edge(island, GOAL, via)
-    graph.add_edge(START, GOAL, direct)
+    graph.add_edge(island, GOAL, CARRY_O0, via)
+    graph.add_edge(START, GOAL, CARRY_O0, direct)
     chain = graph.cheapest_chain()
     assert chain is not None and [e.source for e in chain] == [START]
 
@@ -188,11 +190,10 @@ class PlateEvaluator(FakeEvaluator):
 
     def __post_init__(self) -> None:
         problem = KProblem(self.k)
-        problem.skills = {**{n: _Hand(n, s.roles) for n, s in problem.skills.items()
-                             if n != "nudge"},
-                          "grab": _Hand("grab", ("generator",)),
-                          "reach": _Hand("reach", ("connector",)),
-                          "carry[p]": _Hand("carry[p]", ("connector",))}
+        hands = [_Hand(n, s.roles) for n, s in problem.skills.items() if n != NUDGE]
+        hands += [_Hand(SkillId("grab"), ("generator",)), _Hand(SkillId("reach"), ("connector",)),
+                  _Hand(SkillId("carry", "p"), ("connector",))]
+        problem.skills = {hand.id: hand for hand in hands}
         problem.start = _plate_world(self.k)
         parts = (*goal_of(self.k).parts, CompiledCondition(
             lambda s: s.position("p")[0] >= 5.0 and s.grasped is None,
@@ -215,14 +216,14 @@ class PlateEvaluator(FakeEvaluator):
         # a pick's overhang island does.
         start = call.start or self.problem.start.with_objects(
             p=np.array([1.0, 0, 0, 1, 0, 0, 0]))
-        if call.skill == "grab":
+        if call.skill == SkillId("grab"):
             if start.position("p")[0] != 1.0:
                 return fail("grab", start, Reason.NOT_APPLICABLE, call.theta)
             return ok("grab", start, WorldState(Q, Q, dict(start.X_WO), "p"), call.theta)
-        if call.skill == "reach":  # slides the plate to where the target has it
+        if call.skill == SkillId("reach"):  # slides the plate to where the target has it
             assert call.target is not None
             return ok("reach", start, start.with_objects(p=call.target.X_WO["p"]), call.theta)
-        if call.skill == "carry[p]":
+        if call.skill == SkillId("carry", "p"):
             end = WorldState(Q, Q, dict(start.X_WO), None).with_objects(
                 p=np.array([5.0, 0, 0, 1, 0, 0, 0]))
             return ok("carry[p]", start, end, call.theta)
@@ -261,6 +262,6 @@ def test_an_island_that_starts_where_it_is_given_grows_from_the_furthest_node() 
         planner = Mosaic(MosaicOptions(oracle=OracleConfig(goal_parts_first=False)))
         planner.solve(evaluator.problem, evaluator, Budget(30.0, max_evaluations=400),
                       np.random.default_rng(seed))
-        grown += [c for c in evaluator.calls if c.skill == "nudge" and c.start is not None]
+        grown += [c for c in evaluator.calls if c.skill == NUDGE and c.start is not None]
     assert grown, "no island was grown from a node where a part holds"
     assert all(any(c.start.position(n)[0] >= 5.0 for n in names(4)) for c in grown)

@@ -11,8 +11,11 @@ from mosaic_spec.planners.base import Budget
 from mosaic_spec.planners.mosaic import Mosaic, MosaicOptions, ucb_score
 from mosaic_spec.planners.mosaic.graph import MosaicGraph
 from mosaic_spec.planners.mosaic.oracle import Arm, Oracle, OracleConfig
+from mosaic_spec.results import SkillId
 
 from .fakes import FakeEvaluator, ok, state
+
+G, C = SkillId("g"), SkillId("c")
 
 
 def solve(seed: int = 0, **kw):
@@ -30,22 +33,22 @@ def test_ucb_is_the_papers_formula():
 
 
 def test_oracle_prefers_connectors_when_nodes_outnumber_edges():
-    oracle = Oracle(OracleConfig(), [Arm("g", "generator"), Arm("c", "connector")],
+    oracle = Oracle(OracleConfig(), [Arm(G, "generator"), Arm(C, "connector")],
                     lambda s: 0.0)
     graph = MosaicGraph(state(0.0))
-    graph.add_node(ok("g", state(1.0), state(1.0, True), {}), island=True)
+    graph.add_node(G, ok("g", state(1.0), state(1.0, True), {}))
     assert oracle.choose_kind(graph) == "connector"
-    graph.add_edge("start", "n0", ok("c", state(0.0), state(1.0), {}))
-    graph.add_node(ok("g", state(2.0), state(2.0, True), {}), island=True)
-    graph.add_edge("n0", "n1", ok("c", state(1.0), state(2.0), {}))
-    graph.add_edge("n1", "goal", ok("c", state(1.0), state(2.0), {}))
+    graph.add_edge("start", "n0", C, ok("c", state(0.0), state(1.0), {}))
+    graph.add_node(G, ok("g", state(2.0), state(2.0, True), {}))
+    graph.add_edge("n0", "n1", C, ok("c", state(1.0), state(2.0), {}))
+    graph.add_edge("n1", "goal", C, ok("c", state(1.0), state(2.0), {}))
     assert oracle.choose_kind(graph) == "generator"
 
 
 def test_failed_pairs_are_penalised_then_dropped():
-    oracle = Oracle(OracleConfig(max_pair_failures=2), [Arm("c", "connector")], lambda s: 1.0)
+    oracle = Oracle(OracleConfig(max_pair_failures=2), [Arm(C, "connector")], lambda s: 1.0)
     graph = MosaicGraph(state(0.0))
-    graph.add_node(ok("g", state(1.0), state(1.0, True), {}), island=True)
+    graph.add_node(G, ok("g", state(1.0), state(1.0, True), {}))
     pairs = oracle.candidate_pairs(graph, lambda p: True)
     base = {p: oracle.pair_distance(graph, p) for p in pairs}
     graph.record_pair_failure("start", "n0")
@@ -58,7 +61,7 @@ def test_failed_pairs_are_penalised_then_dropped():
 def test_mosaic_finds_the_push_before_the_pick():
     result, evaluator = solve()
     assert result.solved, result.message
-    assert [s.skill for s in result.steps] == ["push", "pick", "transport"]
+    assert [str(s.skill) for s in result.steps] == ["push", "pick", "transport"]
     assert result.verification is not None and result.verification.ok
     assert evaluator.stats.verifications >= 1
 
@@ -86,14 +89,14 @@ def test_interrupt_returns_the_partial_graph():
 
 
 def test_revalidated_nodes_do_not_count_as_islands():
-    oracle = Oracle(OracleConfig(), [Arm("g", "generator"), Arm("c", "connector")],
+    oracle = Oracle(OracleConfig(), [Arm(G, "generator"), Arm(C, "connector")],
                     lambda s: 0.0)
     graph = MosaicGraph(state(0.0))
-    graph.add_node(ok("g", state(1.0), state(1.0, True), {}), island=True)
-    graph.add_edge("start", "n0", ok("c", state(0.0), state(1.0), {}))
+    graph.add_node(G, ok("g", state(1.0), state(1.0, True), {}))
+    graph.add_edge("start", "n0", C, ok("c", state(0.0), state(1.0), {}))
     for _ in range(3):  # each connection brings a re-validated copy of its target
-        key = graph.add_node(ok("g", state(1.0), state(1.0, True), {}), island=False,
+        key = graph.add_node(G, ok("g", state(1.0), state(1.0, True), {}),
                              validates="n0")
-        graph.add_edge("start", key, ok("c", state(0.0), state(1.0), {}))
+        graph.add_edge("start", key, C, ok("c", state(0.0), state(1.0), {}))
     assert graph.node_count == 5 and graph.island_count == 2
     assert oracle.choose_kind(graph) == "generator"

@@ -16,12 +16,12 @@ import numpy as np
 import pytest
 
 from mosaic_spec.planners.base import Budget, SkillCall, Verification
-from mosaic_spec.planners.graph import GOAL, START, SkillGraph, makes_progress
+from mosaic_spec.planners.graph import GOAL, START, NodeKind, SkillGraph, makes_progress
 from mosaic_spec.planners.mosaic.graph import MosaicGraph
 from mosaic_spec.planners.mosaic.oracle import Arm, BoundaryPair, Oracle, OracleConfig
 from mosaic_spec.reasons import Reason
 from mosaic_spec.registry import PLANNERS
-from mosaic_spec.results import SkillResult, ThetaRange, split_skill_name
+from mosaic_spec.results import SkillId, SkillResult, ThetaRange
 from mosaic_spec.runtime.evaluator import placed_then_undone
 from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState
@@ -30,6 +30,7 @@ from .fakes import FakeEvaluator, ok
 
 Q = np.zeros(1)
 OBJECTS = ("plate", "can")
+CARRY_CAN = SkillId("carry", "can")
 
 
 def world(**x: float) -> WorldState:
@@ -50,8 +51,12 @@ GOAL_CONDITION = CompiledCondition(lambda s: all(p.holds(s) for p in PARTS),
 
 @dataclass
 class Carry:
-    name: str
+    id: SkillId
     roles: tuple[str, ...] = ("connector",)
+
+    @property
+    def name(self) -> str:
+        return str(self.id)
 
     def sample_theta(self, rng: np.random.Generator) -> dict[str, float]:
         return {"h": float(rng.uniform())}
@@ -60,7 +65,8 @@ class Carry:
         return {"h": ThetaRange(0.0, 1.0)}
 
     def precheck(self, start: WorldState, target: object) -> tuple[Reason, str] | None:
-        obj = split_skill_name(self.name)[1]
+        obj = self.id.object
+        assert obj is not None
         if isinstance(target, WorldState) or start.position(obj)[0] >= 5.0:
             return Reason.NOT_APPLICABLE, "carries to the goal, an object not there yet"
         return None
@@ -68,18 +74,19 @@ class Carry:
 
 def run(call: SkillCall) -> SkillResult:
     assert call.start is not None and call.target is None
-    obj = split_skill_name(call.skill)[1]
+    obj = call.skill.object
+    assert obj is not None
     x = {n: float(call.start.position(n)[0]) for n in OBJECTS}
     if obj == "can" and x["plate"] >= 5.0:
         x["plate"] = 4.0  # the can lands on the plate and knocks it out
     x[obj] = 5.0
-    return ok(call.skill, call.start, world(**x), call.theta)
+    return ok(str(call.skill), call.start, world(**x), call.theta)
 
 
 @dataclass
 class TwoObjectProblem:
-    skills: dict[str, Carry] = field(default_factory=lambda: {
-        f"carry[{n}]": Carry(f"carry[{n}]") for n in OBJECTS})
+    skills: dict[SkillId, Carry] = field(default_factory=lambda: {
+        SkillId("carry", n): Carry(SkillId("carry", n)) for n in OBJECTS})
     start: WorldState = field(default_factory=world)
     goal: CompiledCondition = GOAL_CONDITION
 
@@ -103,7 +110,7 @@ def test_a_part_of_the_goal_is_a_waypoint_on_the_way(planner: str) -> None:
     result = cls(cls.Options()).solve(evaluator.problem, evaluator,
                                       Budget(30.0, max_evaluations=60), np.random.default_rng(0))
     assert result.solved, result.message
-    assert [s.skill for s in result.steps] == ["carry[can]", "carry[plate]"]
+    assert [str(s.skill) for s in result.steps] == ["carry[can]", "carry[plate]"]
     if result.graph is not None:
         nodes = result.graph.to_json()["nodes"]
         assert any(n.get("waypoint") for n in nodes)
@@ -118,18 +125,19 @@ def test_progress_needs_a_new_part_and_keeps_the_old_ones() -> None:
 def test_a_connection_that_undoes_a_part_is_neither_goal_nor_waypoint() -> None:
     graph = SkillGraph(world(plate=5.0))
     undone = ok("carry[can]", world(plate=5.0), world(can=5.0, plate=4.0), {})
-    assert graph.reach_goal(START, undone, GOAL_CONDITION) is None
+    assert graph.reach_goal(START, CARRY_CAN, undone, GOAL_CONDITION) is None
     assert graph.node_count == 1
     done = ok("carry[can]", world(plate=5.0), world(can=5.0, plate=5.0), {})
-    assert graph.reach_goal(START, done, GOAL_CONDITION) == GOAL
+    assert graph.reach_goal(START, CARRY_CAN, done, GOAL_CONDITION) == GOAL
 
 
 def test_the_nearest_pairing_to_the_goal_prefers_the_waypoint() -> None:
     graph = MosaicGraph(world())
-    key = graph.reach_goal(START, ok("carry[can]", world(), world(can=5.0), {}), GOAL_CONDITION)
-    assert key is not None and graph.nodes[key].waypoint
-    oracle = Oracle(OracleConfig(nearest_neighbour_prob=1.0), [Arm("carry[plate]", "connector")],
-                    GOAL_CONDITION.distance)
+    key = graph.reach_goal(START, CARRY_CAN, ok("carry[can]", world(), world(can=5.0), {}),
+                           GOAL_CONDITION)
+    assert key is not None and graph.nodes[key].kind is NodeKind.WAYPOINT
+    oracle = Oracle(OracleConfig(nearest_neighbour_prob=1.0),
+                    [Arm(SkillId("carry", "plate"), "connector")], GOAL_CONDITION.distance)
     pairs = [BoundaryPair(START, GOAL), BoundaryPair(key, GOAL)]
     assert oracle.choose_boundaries(graph, pairs, np.random.default_rng(0)) == pairs[1]
     # A waypoint is a source, never a target, and not an island.

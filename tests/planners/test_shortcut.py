@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 from mosaic_spec.planners.base import PlanStep, Verification
 from mosaic_spec.planners.shortcut import moved_objects, shortcut
+from mosaic_spec.results import SkillId
 
 from .fakes import FakeEvaluator, ok, state
 
@@ -17,10 +18,10 @@ def _plan() -> list[PlanStep]:
     """Push half-way, push to the edge, pick, carry: the first push is needless."""
     a, b, c = state(0.0), state(0.5), state(1.1)
     held, goal = state(1.1, grasped=True), state(5.0)
-    return [PlanStep("push", "connector", ok("push", a, b, {"x": 0.5}), b),
-            PlanStep("push", "connector", ok("push", b, c, {"x": 1.1}), c),
-            PlanStep("pick", "generator", ok("pick", c, held, {"x": 1.1})),
-            PlanStep("transport", "connector", ok("transport", held, goal, {"x": 1.0}))]
+    return [PlanStep(SkillId("push"), "connector", ok("push", a, b, {"x": 0.5}), b),
+            PlanStep(SkillId("push"), "connector", ok("push", b, c, {"x": 1.1}), c),
+            PlanStep(SkillId("pick"), "generator", ok("pick", c, held, {"x": 1.1})),
+            PlanStep(SkillId("transport"), "connector", ok("transport", held, goal, {"x": 1.0}))]
 
 
 def _shortcut(evaluator: FakeEvaluator, steps: list[PlanStep]):
@@ -33,7 +34,7 @@ def _shortcut(evaluator: FakeEvaluator, steps: list[PlanStep]):
 def test_a_needless_step_is_dropped_and_the_rest_re_run_from_where_the_chain_is() -> None:
     evaluator = FakeEvaluator()
     steps, verification, changes = _shortcut(evaluator, _plan())
-    assert [s.skill for s in steps] == ["push", "pick", "transport"]
+    assert [str(s.skill) for s in steps] == ["push", "pick", "transport"]
     assert verification.ok
     assert steps[0].result.start.position("plate")[0] == 0.0  # from the start itself
     assert [(c.kind, c.steps, c.skills) for c in changes] == [("drop", (1,), ("push",))]
@@ -46,7 +47,7 @@ def test_a_plan_is_cut_where_the_goal_already_holds() -> None:
     plan = _plan()
     extra = ok("push", state(5.0), state(5.0), {"x": 1.0})
     evaluator = FakeEvaluator()
-    steps, _, changes = _shortcut(evaluator, [*plan, PlanStep("push", "connector", extra)])
+    steps, _, changes = _shortcut(evaluator, [*plan, PlanStep(SkillId("push"), "connector", extra)])
     assert changes[0].kind == "truncate" and changes[0].steps == (5,)
     assert len(steps) == 3  # the needless first push goes too
 
@@ -80,14 +81,15 @@ def test_a_step_that_does_not_depend_on_the_dropped_one_is_reused_without_a_call
 
     aside = world(2, o1=0.3)
     placed = world(2, o0=5.0, o1=0.3)
-    plan = [PlanStep("nudge", "generator", ok("nudge", world(2), aside, {"h": 0.9})),
-            PlanStep("carry[o0]", "connector", ok("carry[o0]", aside, placed, {"h": 0.1})),
-            PlanStep("carry[o1]", "connector",
+    plan = [PlanStep(SkillId("nudge"), "generator", ok("nudge", world(2), aside, {"h": 0.9})),
+            PlanStep(SkillId("carry", "o0"), "connector",
+                     ok("carry[o0]", aside, placed, {"h": 0.1})),
+            PlanStep(SkillId("carry", "o1"), "connector",
                      ok("carry[o1]", placed, world(2, o0=5.0, o1=5.0), {"h": 0.2}))]
     evaluator = KEvaluator(k=2, fail_rate=0.0)
     steps, verification, _ = _shortcut(evaluator, plan)
-    assert [s.skill for s in steps] == ["carry[o0]", "carry[o1]"] and verification.ok
+    assert [str(s.skill) for s in steps] == ["carry[o0]", "carry[o1]"] and verification.ok
     # carry[o0] moves o0 alone, from the same arm: it runs as it was, from the start.
     assert steps[0].result.trajectory is plan[1].result.trajectory
     assert steps[0].result.start.position("o1")[0] == 0.0
-    assert [c.skill for c in evaluator.calls] == ["carry[o1]"]  # o1 is elsewhere: re-run
+    assert [str(c.skill) for c in evaluator.calls] == ["carry[o1]"]  # o1 is elsewhere: re-run

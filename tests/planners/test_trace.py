@@ -15,6 +15,7 @@ from mosaic_spec.planners.mosaic.graph import GOAL, MosaicGraph
 from mosaic_spec.planners.mosaic.oracle import Arm, BoundaryPair, Oracle
 from mosaic_spec.planners.trace import Spend, TracedCall, spending
 from mosaic_spec.registry import PLANNERS
+from mosaic_spec.results import SkillId
 
 from .fakes import FakeEvaluator, ok, state
 
@@ -44,12 +45,12 @@ def test_every_call_is_traced_once_and_the_kinds_add_up(name: str, workers: int)
                                           np.random.default_rng(seed))
         trace = result.trace
         assert [c.index for c in trace] == list(range(result.stats.evaluations))
-        assert [c.skill for c in trace] == [c.skill for c in evaluator.calls]
+        assert [c.skill for c in trace] == [str(c.skill) for c in evaluator.calls]
         by_kind = spending(trace)
         assert sum(len(calls) for calls in by_kind.values()) == result.stats.evaluations
         on_path = by_kind[Spend.ON_PATH]
         assert len(on_path) == len(result.steps)
-        assert [c.skill for c in on_path] == [s.skill for s in result.steps]
+        assert [c.skill for c in on_path] == [str(s.skill) for s in result.steps]
 
 
 def test_a_mosaic_trace_names_boundaries_objects_and_nodes():
@@ -112,7 +113,7 @@ def test_reachable_sources_first_spends_no_call_out_of_an_unreached_island():
 def test_reachable_sources_first_drops_pairs_only_while_a_reachable_one_exists():
     oracle = Oracle(OracleConfig(reachable_sources_first=True), [], lambda s: 0.0)
     graph = MosaicGraph(state(0.0))
-    graph.add_node(ok("pick", state(1.0), state(1.0, True), {}), island=True)
+    graph.add_node(SkillId("pick"), ok("pick", state(1.0), state(1.0, True), {}))
     to_goal = BoundaryPair("n0", GOAL)
     focused = oracle.focus_pairs(graph, {"push": [BoundaryPair("start", "n0")],
                                          "transport": [to_goal]})
@@ -163,12 +164,13 @@ def test_bridge_components_joins_the_start_to_the_goal_side_instead_of_growing_i
 
 
 def test_bridge_components_prefers_the_island_that_reaches_the_goal():
-    oracle = Oracle(OracleConfig(bridge_components=True), [Arm("push", "connector")],
+    oracle = Oracle(OracleConfig(bridge_components=True), [Arm(SkillId("push"), "connector")],
                     lambda s: 0.0)
     graph = MosaicGraph(state(0.0))
-    graph.add_node(ok("pick", state(1.0), state(1.0, True), {}), island=True)
-    graph.add_node(ok("pick", state(1.1), state(1.1, True), {}), island=True)
-    graph.add_edge("n1", GOAL, ok("transport", state(1.1, True), state(5.0), {}))
+    graph.add_node(SkillId("pick"), ok("pick", state(1.0), state(1.0, True), {}))
+    graph.add_node(SkillId("pick"), ok("pick", state(1.1), state(1.1, True), {}))
+    graph.add_edge("n1", GOAL, SkillId("transport"),
+                   ok("transport", state(1.1, True), state(5.0), {}))
     pairs = {"push": [BoundaryPair("start", "n0"), BoundaryPair("start", "n1")],
              "transport": [BoundaryPair("n0", GOAL)]}
     assert oracle.focus_pairs(graph, pairs) == {"push": [BoundaryPair("start", "n1")],
@@ -183,7 +185,7 @@ def test_each_switch_still_solves_with_a_verified_plan(switch: str):
         for workers in (1, 2):
             result = solve_mosaic(seed, workers, **{switch: True})
             assert result.solved and result.verification is not None
-            assert [s.skill for s in result.steps] == ["push", "pick", "transport"]
+            assert [str(s.skill) for s in result.steps] == ["push", "pick", "transport"]
 
 
 def test_the_pruning_switches_are_on_by_default_and_each_can_be_switched_off():

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from mosaic_spec.reasons import Reason
+from mosaic_spec.results import SkillId
 
 pytestmark = pytest.mark.slow
 
@@ -56,18 +57,18 @@ def task(tmp_path_factory: pytest.TempPathFactory):
 
 
 def test_a_skill_that_leaves_the_object_out_is_one_instance_per_object(task) -> None:
-    assert list(task.skills) == ["carry[jar]", "carry[block]", "tidy"]
-    assert task.skills["carry[block]"].p.region == "tray"
-    assert task.skills["carry[jar]"].library_name == "carry"
+    assert [str(key) for key in task.skills] == ["carry[jar]", "carry[block]", "tidy"]
+    assert task.skills[SkillId("carry", "block")].p.region == "tray"
+    assert task.skills[SkillId("carry", "jar")].library_name == "carry"
     # Transport carries only what is held: nothing is, so both instances refuse.
-    refused = task.skills["carry[jar]"].precheck(task.start, task.goal)
+    refused = task.skills[SkillId("carry", "jar")].precheck(task.start, task.goal)
     assert refused is not None and refused[0] is Reason.NOT_APPLICABLE
 
 
 @pytest.mark.parametrize(("index", "obj", "region"), [(0, "jar", "bin_interior"),
                                                       (1, "block", "tray")])
 def test_rearrange_puts_one_object_into_its_goal_region_per_call(task, index, obj, region):
-    tidy = task.skills["tidy"]
+    tidy = task.skills[SkillId("tidy")]
     other = "block" if obj == "jar" else "jar"
     assert tidy.precheck(task.start, task.goal) is None
     results = []

@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 from mosaic_spec.reasons import Reason
+from mosaic_spec.results import SkillId
 from mosaic_spec.spec.free_space import blocking, footprints_on
 
 from ..conftest import TASKS
@@ -155,7 +156,7 @@ def test_rearrange_clears_the_can_of_scenario_d_from_the_start():
     from mosaic_spec.runtime.task import TaskRef, open_task
 
     task = open_task(TaskRef.of(TASKS / "plate_transport_blocked.yaml"))
-    rearrange = task.skills["rearrange"]
+    rearrange = task.skills[SkillId("rearrange")]
     assert rearrange.is_generator
     rng = np.random.default_rng(3)
     results = [rearrange.generate(None, rearrange.sample_theta(rng), rng) for _ in range(2)]

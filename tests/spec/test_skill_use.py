@@ -139,7 +139,7 @@ def test_the_solve_builds_only_the_skills_the_task_uses(tmp_path: Path) -> None:
 
     ref = TaskRef.of(_task(tmp_path))
     check_task(ref)  # validate's full checks accept it
-    assert sorted(open_task(ref).skills) == ["carry", "lift"]
+    assert sorted(str(key) for key in open_task(ref).skills) == ["carry", "lift"]
 
 
 def test_a_goal_naming_a_body_of_the_directives_checks_without_drake(tmp_path: Path) -> None:

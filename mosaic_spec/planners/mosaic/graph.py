@@ -12,6 +12,7 @@ from collections import Counter
 from typing import Any
 
 from mosaic_spec.planners.graph import GOAL, START, GraphEdge, GraphNode, SkillGraph
+from mosaic_spec.results import SkillId
 from mosaic_spec.state import WorldState
 
 __all__ = ["GOAL", "START", "GraphEdge", "GraphNode", "MosaicGraph"]
@@ -29,7 +30,7 @@ class MosaicGraph(SkillGraph):
         self.pair_failures: Counter[tuple[str, str]] = Counter()
         # (source, connector) pairs whose connection towards the goal made a waypoint:
         # that connector has achieved its part from there, and repeating it adds nothing.
-        self.progressed: set[tuple[str, str]] = set()
+        self.progressed: set[tuple[str, SkillId]] = set()
 
     def record_pair_failure(self, source: str, target: str) -> None:
         """Count a failed connection attempt between two boundaries."""
@@ -37,9 +38,9 @@ class MosaicGraph(SkillGraph):
 
     @property
     def island_count(self) -> int:
-        """Nodes the oracle grew (the start and generator proposals); re-validations of a
-        node from a reached state and waypoints are continuations, not new islands."""
-        return sum(1 for n in self.nodes.values() if n.validates is None and not n.waypoint)
+        """The islands and the start, the first place the graph grows from (re-runs and
+        waypoints are continuations, not new islands)."""
+        return 1 + len(self.islands())
 
     def reachable_from_start(self) -> set[str]:
         """Keys of the nodes a path from the start reaches (the start included)."""
@@ -62,7 +63,8 @@ class MosaicGraph(SkillGraph):
     def to_json(self) -> dict[str, Any]:
         """A JSON summary (nodes, edges, failures) for partial results and drawings."""
         summary = super().to_json()
-        # A MOSAIC island is a node that validates nothing, which "validates" already says.
+        # MOSAIC's plan files have always left "island" out: a node that validates nothing
+        # is one, which "validates" already says.
         for node in summary["nodes"]:
             node.pop("island")
         summary["pair_failures"] = [{"source": s, "target": t, "count": c}

@@ -24,6 +24,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from mosaic_spec.planners.mosaic.graph import GOAL, START, MosaicGraph
+from mosaic_spec.results import SkillId
 from mosaic_spec.state import WorldState, state_distance
 
 __all__ = ["Arm", "BoundaryPair", "Oracle", "OracleConfig", "ucb_score"]
@@ -116,7 +117,7 @@ def ucb_score(success_rate: float, calls: int, total: int, alpha: float, noise: 
 class Arm:
     """A (skill, role) pair the oracle chooses among, with its statistics."""
 
-    skill: str
+    skill: SkillId
     kind: Kind
     calls: int = 0
     successes: int = 0
@@ -149,7 +150,7 @@ class Oracle:
     arms: list[Arm]
     goal_distance: Callable[[WorldState], float]
     part_holds: Callable[[WorldState], tuple[bool, ...]] | None = None
-    _by_key: dict[tuple[str, Kind], Arm] = field(default_factory=dict)
+    _by_key: dict[tuple[SkillId, Kind], Arm] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         self._by_key = {(a.skill, a.kind): a for a in self.arms}
@@ -172,7 +173,7 @@ class Oracle:
         return "connector" if ratio > self.config.node_edge_ratio else "generator"
 
     def choose_skill(self, kind: Kind, rng: np.random.Generator,
-                     exclude: Sequence[str] = ()) -> Arm | None:
+                     exclude: Sequence[SkillId] = ()) -> Arm | None:
         """The arm of ``kind`` with the highest U, or None if there is none."""
         candidates = [a for a in self.arms if a.kind == kind and a.skill not in exclude]
         if not candidates:
@@ -183,7 +184,7 @@ class Oracle:
                   for a in candidates]
         return candidates[int(np.argmax(scores))]
 
-    def record(self, skill: str, kind: Kind, ok: bool) -> None:
+    def record(self, skill: SkillId, kind: Kind, ok: bool) -> None:
         """Count one call of a skill in a role."""
         arm = self._by_key[(skill, kind)]
         arm.calls += 1
@@ -221,8 +222,7 @@ class Oracle:
         if self.config.retire_reached_islands:
             retired = reached | {n.validates for n in graph.generator_nodes()
                                  if n.validates is not None and n.key in reached}
-        targets = [n.key for n in graph.generator_nodes()
-                   if n.validates is None and n.key not in retired] + [GOAL]
+        targets = [n.key for n in graph.islands() if n.key not in retired] + [GOAL]
         pairs = []
         for source in graph.nodes:
             if graph.has_edge(source, GOAL):
@@ -245,8 +245,8 @@ class Oracle:
         return (self.config.bridge_components or self.config.reachable_sources_first
                 or self.config.goal_parts_first)
 
-    def focus_pairs(self, graph: MosaicGraph, pairs_of: dict[str, list[BoundaryPair]]
-                    ) -> dict[str, list[BoundaryPair]]:
+    def focus_pairs(self, graph: MosaicGraph, pairs_of: dict[SkillId, list[BoundaryPair]]
+                    ) -> dict[SkillId, list[BoundaryPair]]:
         """The candidate pairs of every connector, narrowed by the switches that are on.
 
         Each switch keeps, for every connector, only the pairs it prefers, and only when
@@ -295,8 +295,8 @@ class Oracle:
             return None
         return min((cost[key], key) for key in cost if met[key] == most)[1]
 
-    def progress_pairs(self, graph: MosaicGraph, pairs_of: dict[str, list[BoundaryPair]]
-                       ) -> dict[str, list[BoundaryPair]]:
+    def progress_pairs(self, graph: MosaicGraph, pairs_of: dict[SkillId, list[BoundaryPair]]
+                       ) -> dict[SkillId, list[BoundaryPair]]:
         """With ``goal_parts_first`` and a goal of several parts: every connector's pairs
         towards the goal from the reached nodes where the most parts hold; empty lists
         otherwise (see :attr:`OracleConfig.goal_parts_first`)."""
@@ -338,8 +338,8 @@ class Oracle:
         return pairs[int(rng.integers(len(pairs)))]
 
 
-def _keep_if_any(pairs_of: dict[str, list[BoundaryPair]],
-                 keep: Callable[[BoundaryPair], bool]) -> dict[str, list[BoundaryPair]]:
+def _keep_if_any(pairs_of: dict[SkillId, list[BoundaryPair]],
+                 keep: Callable[[BoundaryPair], bool]) -> dict[SkillId, list[BoundaryPair]]:
     """Every connector's pairs that ``keep`` admits, if any connector has one; else all."""
     kept = {skill: [p for p in pairs if keep(p)] for skill, pairs in pairs_of.items()}
     return kept if any(kept.values()) else pairs_of

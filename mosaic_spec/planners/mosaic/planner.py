@@ -49,7 +49,7 @@ from mosaic_spec.planners.mosaic.graph import GOAL, START, MosaicGraph
 from mosaic_spec.planners.mosaic.oracle import Arm, BoundaryPair, Oracle, OracleConfig
 from mosaic_spec.planners.trace import CallPurpose
 from mosaic_spec.registry import PLANNERS
-from mosaic_spec.results import SkillResult
+from mosaic_spec.results import SkillId, SkillResult
 from mosaic_spec.verification import Verification
 
 __all__ = ["Mosaic", "MosaicOptions"]
@@ -71,8 +71,9 @@ class _Proposal:
     pair: BoundaryPair | None
     # What the call is for, as the trace records it.
     purpose: CallPurpose
-    # For a re-validation: the node re-run, and the connector result that reached it.
+    # For a re-validation: the node re-run, and the connector and its result that reached it.
     validates: GraphNode | None = None
+    edge_skill: SkillId | None = None
     edge_result: SkillResult | None = None
     # Whether this is one of Algorithm 1's first calls (every generator once).
     seed: bool = False
@@ -146,7 +147,7 @@ class _SolveState:
         self.in_flight: deque[_Proposal] = deque()
         # Generators seen to start an island where they are given (the task's start when
         # given none), which may grow islands from the furthest node instead.
-        self.anchored: set[str] = set()
+        self.anchored: set[SkillId] = set()
 
     @property
     def seeding(self) -> bool:
@@ -156,7 +157,7 @@ class _SolveState:
     def _seed(self) -> int:
         return int(self.rng.integers(2**31 - 1))
 
-    def _generator_call(self, name: str) -> _Proposal:
+    def _generator_call(self, name: SkillId) -> _Proposal:
         skill = self.problem.skills[name]
         theta = skill.sample_theta(self.rng)
         start = None
@@ -174,7 +175,7 @@ class _SolveState:
                 proposal.seed = True
                 self.seeds.append(proposal)
 
-    def _admissible(self, skill_name: str) -> Callable[[BoundaryPair], bool]:
+    def _admissible(self, skill_name: SkillId) -> Callable[[BoundaryPair], bool]:
         skill = self.problem.skills[skill_name]
         graph, goal = self.graph, self.problem.goal
 
@@ -187,7 +188,7 @@ class _SolveState:
 
         return admissible
 
-    def _pairs(self, skill: str, taken: set[BoundaryPair]) -> list[BoundaryPair]:
+    def _pairs(self, skill: SkillId, taken: set[BoundaryPair]) -> list[BoundaryPair]:
         return [p for p in self.oracle.candidate_pairs(self.graph, self._admissible(skill))
                 if p not in taken]
 
@@ -203,7 +204,7 @@ class _SolveState:
     def _propose_connection(self, taken: set[BoundaryPair]) -> _Proposal | None:
         """The paper's choice: the connector with the highest U that has a pair, and its
         pair; connectors without one are passed over in turn."""
-        tried: list[str] = []
+        tried: list[SkillId] = []
         while True:
             arm = self.oracle.choose_skill("connector", self.rng, exclude=tried)
             if arm is None:
@@ -224,7 +225,7 @@ class _SolveState:
             self.graph, {a.skill: self._pairs(a.skill, taken) for a in arms})
         return self._connection_among(arms, pairs_of, taken)
 
-    def _connection_among(self, arms: list[Arm], pairs_of: dict[str, list[BoundaryPair]],
+    def _connection_among(self, arms: list[Arm], pairs_of: dict[SkillId, list[BoundaryPair]],
                           taken: set[BoundaryPair]) -> _Proposal | None:
         """The connector with the highest U among ``arms`` that ``pairs_of`` leaves a pair,
         and its pair (nearest or random); None if none has one."""
@@ -308,11 +309,12 @@ class _SolveState:
             assert proposal.pair is not None
             self.oracle.record(call.skill, "generator", result.ok)
             if result.ok:
-                key = graph.add_node(result, island=False, validates=proposal.validates.key)
+                key = graph.add_node(call.skill, result, validates=proposal.validates.key)
                 self.clock.trace.made_node(result, key)
                 self._join_goal(key)
-                assert proposal.edge_result is not None
-                graph.add_edge(proposal.pair.source, key, proposal.edge_result)
+                assert proposal.edge_skill is not None and proposal.edge_result is not None
+                graph.add_edge(proposal.pair.source, key, proposal.edge_skill,
+                               proposal.edge_result)
             else:
                 graph.record_pair_failure(proposal.pair.source, proposal.pair.target)
             return
@@ -322,7 +324,7 @@ class _SolveState:
                                                                self.problem.start):
                 self.anchored.add(call.skill)
             if result.ok:
-                key = graph.add_node(result, island=True)
+                key = graph.add_node(call.skill, result)
                 self.clock.trace.made_node(result, key)
                 self._join_goal(key)
             return
@@ -331,7 +333,8 @@ class _SolveState:
             graph.record_pair_failure(proposal.pair.source, proposal.pair.target)
             return
         if proposal.pair.target == GOAL:
-            reached = graph.reach_goal(proposal.pair.source, result, self.problem.goal)
+            reached = graph.reach_goal(proposal.pair.source, call.skill, result,
+                                       self.problem.goal)
             if reached is None:
                 graph.record_pair_failure(proposal.pair.source, GOAL)
             elif reached != GOAL:
@@ -346,7 +349,7 @@ class _SolveState:
         revalidate.append(_Proposal(SkillCall(node.skill, "generator", result.end, None,
                                               node.result.theta, self._seed()),
                                     "generator", proposal.pair, purpose, validates=node,
-                                    edge_result=result))
+                                    edge_skill=call.skill, edge_result=result))
 
     def _join_goal(self, key: str) -> None:
         if self.problem.goal.holds(self.graph.nodes[key].end):
@@ -378,7 +381,7 @@ class _SolveState:
         """A snapshot for the live display."""
         chain = self.graph.cheapest_chain()
         best = None if chain is None else [
-            name for _, name in _chain_skills(self.graph, chain)]
+            str(name) for _, name in _chain_skills(self.graph, chain)]
         rates = {f"{a.skill}/{a.kind[:3]}": a.success_rate for a in self.oracle.arms}
         parts = self.problem.goal.part_holds
         met = max(sum(parts(self.graph.nodes[key].end))
@@ -388,9 +391,9 @@ class _SolveState:
                         rates, best, (met, len(parts(self.problem.start))))
 
 
-def _chain_skills(graph: MosaicGraph, chain: list[GraphEdge]) -> list[tuple[str, str]]:
+def _chain_skills(graph: MosaicGraph, chain: list[GraphEdge]) -> list[tuple[str, SkillId]]:
     """(kind, skill) of every edge and node along a chain that a skill made."""
-    out: list[tuple[str, str]] = []
+    out: list[tuple[str, SkillId]] = []
     for edge in chain:
         if edge.skill is not None:
             out.append(("connector", edge.skill))
