@@ -17,7 +17,9 @@ returned as data in a ``SkillResult`` and never raised.
     │   │                       a plug-in is broken
     │   └── CheckpointError     a checkpoint file is not one the skill can    bad_checkpoint
     │                           load
-    └── PlanFileError           a plan file cannot be read back               plan_file_error
+    ├── PlanFileError           a plan file cannot be read back               plan_file_error
+    └── SolveStopped            a skill raised, so a solve ends at once with  solve_stopped
+                                what it found (its StopReport says why)
 
 Every error has a stable machine-readable ``code`` (the class's, above, unless
 the raise site names a more specific one; a ``SpecError`` of exactly one issue
@@ -35,8 +37,9 @@ description names what its model lacks); ``SpecError`` issues ``unknown_package`
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 __all__ = [
     "CheckpointError",
@@ -47,7 +50,9 @@ __all__ = [
     "PlanFileError",
     "PluginError",
     "SceneError",
+    "SolveStopped",
     "SpecError",
+    "StopReport",
 ]
 
 
@@ -190,3 +195,50 @@ class PlanFileError(MosaicError):
     """A plan file is missing, malformed, or belongs to a task that cannot be loaded."""
 
     code = "plan_file_error"
+
+
+@dataclass(frozen=True)
+class StopReport:
+    """Why a skill stopped a solve: the plan file's ``error``.
+
+    Attributes:
+        skill: The skill as the planner knows it (``transport[can]``).
+        params: Its library params.
+        exception: The exception's type and message (``KeyError: 'the_plate'``).
+        where: Where it was raised (``file:line``), or the skill's place in its library.
+        repeats: How many calls raised it (1 for a mistake, or a raise outside a call).
+        traceback: The whole formatted traceback; empty when nothing was raised.
+    """
+
+    skill: str
+    params: Mapping[str, Any]
+    exception: str
+    where: str
+    repeats: int = 1
+    traceback: str = ""
+
+    def to_json(self) -> dict[str, Any]:
+        """The plan file's ``error`` record."""
+        return {"skill": self.skill, "params": dict(self.params), "exception": self.exception,
+                "where": self.where, "repeats": self.repeats, "traceback": self.traceback}
+
+
+class SolveStopped(MosaicError):
+    """A skill raised, so the solve ends at once: going on would only repeat a failure that
+    no search gets around (a skill that keeps raising the same exception, or one that is
+    misconfigured). Every planner catches it and returns what it has found so far, with
+    the report as ``PlanResult.error``.
+
+    Args:
+        message: One line naming the skill, its params and what it raised.
+        report: The same as data, for the plan file.
+        code: A more specific code than the class's, if any.
+        location: Where the skill is declared, if known.
+    """
+
+    code = "solve_stopped"
+
+    def __init__(self, message: str, report: StopReport | None = None, *,
+                 code: str | None = None, location: Location | None = None) -> None:
+        super().__init__(message, code=code, location=location)
+        self.report = report

@@ -16,11 +16,12 @@ from mosaic_spec.errors import (
     PlanFileError,
     PluginError,
     SceneError,
+    SolveStopped,
     SpecError,
 )
 
 CLASSES = [MosaicError, SpecError, SceneError, ConfigError, PluginError, CheckpointError,
-           PlanFileError]
+           PlanFileError, SolveStopped]
 
 
 def test_every_class_is_drawn_in_the_docstring_with_its_code() -> None:

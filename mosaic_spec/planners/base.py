@@ -27,6 +27,7 @@ from typing import ClassVar, Generic, Literal, Protocol, TypeVar
 import numpy as np
 from pydantic import BaseModel, ConfigDict
 
+from mosaic_spec.errors import SolveStopped, StopReport
 from mosaic_spec.planners.stats import Stats
 from mosaic_spec.planners.trace import TracedCall
 from mosaic_spec.reasons import Reason
@@ -48,6 +49,7 @@ __all__ = [
     "ProgressCallback",
     "SkillCall",
     "SolveStopped",
+    "StopReport",
     "StopToken",
     "Verification",
 ]
@@ -147,28 +149,12 @@ class PlanStep:
     target: WorldState | None = None
 
 
-class SolveStopped(Exception):
-    """Raised by an evaluator to end a solve at once, because going on would only repeat a
-    failure that no search gets around: a skill that keeps raising the same exception, or a
-    skill that is misconfigured. Planners catch it as they catch an interrupt and return
-    what they have found so far.
-
-    Args:
-        message: One line naming the skill, its params and what it raised.
-        details: The same as data (skill, params, exception, where, traceback), for the
-            plan file.
-    """
-
-    def __init__(self, message: str, details: Mapping[str, object] | None = None) -> None:
-        super().__init__(message)
-        self.message = message
-        self.details = dict(details or {})
-
-
 class Evaluator(Protocol):
     """Runs skill calls for a planner and counts them.
 
-    ``evaluate`` may raise :class:`SolveStopped`; every planner ends its search then.
+    ``evaluate``, ``next_result`` and the problem's skills may raise
+    :class:`~mosaic_spec.errors.SolveStopped` (a skill raised); every planner ends its search
+    then, and returns what it found with the stop's report.
     """
 
     @property
@@ -211,10 +197,13 @@ class Evaluator(Protocol):
 
 
 class StopToken:
-    """Asks a running solve to stop: set from anywhere (a signal handler, another thread),
-    seen by the solve's clock between skill calls, so the planner returns what it has
-    (``interrupted``). It replaces raising ``KeyboardInterrupt`` from a callback: raised
-    inside a Drake simulation, an exception came back as a diverged rollout."""
+    """Asks a running solve to stop: set from anywhere (a signal handler, another thread, a
+    test's fake after its N-th call), seen by the solve's clock between skill calls, so the
+    planner returns what it has (``interrupted``).
+
+    It is the one way to interrupt a solve; planners do not catch ``KeyboardInterrupt``.
+    Ctrl-C sets it (``mosaic_spec.solve`` installs the handler): raised inside a Drake
+    simulation, an interrupt came back as a diverged rollout, and the solve went on."""
 
     def __init__(self) -> None:
         self._event = threading.Event()
@@ -286,8 +275,9 @@ class PlanResult:
     verification: Verification | None = None
     graph: GraphSummary | None = None
     interrupted: bool = False
-    error: dict[str, object] | None = None
-    """Why the solve was stopped (:class:`SolveStopped` details), if it was."""
+    error: StopReport | None = None
+    """Why a skill stopped the solve (:class:`~mosaic_spec.errors.SolveStopped`), if one
+    did."""
     trace: list[TracedCall] = field(default_factory=list)
     """Every skill call whose result the planner used, in order (see
     :mod:`~mosaic_spec.planners.trace`)."""
@@ -333,7 +323,7 @@ class Planner(abc.ABC, Generic[OptionsT]):
             rng: The only source of randomness.
             progress: Called with a snapshot as the search goes.
 
-        Raises:
-            KeyboardInterrupt: Never; an interrupt ends the search and returns the partial
-                result with ``interrupted=True``.
+        An interrupt is the budget's stop token: the search ends between skill calls and
+        returns the partial result with ``interrupted=True``. A skill that raises
+        (:class:`~mosaic_spec.errors.SolveStopped`) ends it too, with ``error`` set.
         """

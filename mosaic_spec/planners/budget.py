@@ -14,6 +14,7 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 
+from mosaic_spec.errors import SolveStopped
 from mosaic_spec.planners.base import (
     Budget,
     Evaluator,
@@ -21,7 +22,6 @@ from mosaic_spec.planners.base import (
     PlanResult,
     PlanStep,
     SkillCall,
-    SolveStopped,
 )
 from mosaic_spec.planners.trace import CallPurpose, CallTrace
 from mosaic_spec.results import SkillResult
@@ -134,12 +134,10 @@ def finish(evaluator: Evaluator, clock: Clock, *, solved: bool, message: str,
                       interrupted, trace=clock.trace.calls)
 
 
-def finish_stopped(evaluator: Evaluator, clock: Clock, stop: KeyboardInterrupt | SolveStopped,
+def finish_stopped(evaluator: Evaluator, clock: Clock, stop: SolveStopped,
                    graph: GraphSummary | None = None) -> PlanResult:
-    """The partial result of a solve that an interrupt or a :class:`SolveStopped` ended."""
-    if isinstance(stop, SolveStopped):
-        result = finish(evaluator, clock, solved=False, message=stop.message, graph=graph)
-        result.error = stop.details
-        return result
-    return finish(evaluator, clock, solved=False, message="interrupted", graph=graph,
-                  interrupted=True)
+    """The partial result of a solve that a skill's raise ended
+    (:class:`~mosaic_spec.errors.SolveStopped`), with the stop's message and report."""
+    result = finish(evaluator, clock, solved=False, message=stop.message, graph=graph)
+    result.error = stop.report
+    return result

@@ -158,7 +158,7 @@ class Cem(Planner[CemOptions]):
         search = _Cem(problem, self.options, evaluator, clock, rng, progress)
         try:
             return search.run()
-        except (KeyboardInterrupt, SolveStopped) as stop:
+        except SolveStopped as stop:  # a skill raised; an interrupt is the clock's token
             return finish_stopped(evaluator, clock, stop)
 
 

@@ -160,7 +160,7 @@ class SkillsAsOptions(Planner[SkillsAsOptionsOptions]):
                     progress(Progress(clock.elapsed(), len(search.subgoals), 0,
                                       evaluator.stats.evaluations, search.success_rates(),
                                       None))
-        except (KeyboardInterrupt, SolveStopped) as stop:
+        except SolveStopped as stop:  # a skill raised; an interrupt is the clock's token
             return finish_stopped(evaluator, clock, stop)
         return finish(evaluator, clock, solved=False, message=message)
 

@@ -129,7 +129,7 @@ class Roadmap(Planner[RoadmapOptions]):
                 outcome = builder.batch()
                 if outcome is not None:
                     return outcome
-        except (KeyboardInterrupt, SolveStopped) as stop:
+        except SolveStopped as stop:  # a skill raised; an interrupt is the clock's token
             return finish_stopped(evaluator, clock, stop, graph)
 
 

@@ -21,7 +21,8 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-from mosaic_spec.planners.base import PlannerSkill, PlanStep, SkillCall, SolveStopped
+from mosaic_spec.errors import SolveStopped, StopReport
+from mosaic_spec.planners.base import PlannerSkill, PlanStep, SkillCall
 from mosaic_spec.planners.stats import Stats
 from mosaic_spec.reasons import Reason
 from mosaic_spec.results import (
@@ -260,10 +261,9 @@ def _stopped(skill: str, crash: SkillCrash, params: Mapping[str, Any], count: in
             f"raised in {during}" if during else f"raised the same exception {count} times")
     message = (f"skill '{skill}' {what}: {crash.error_type}: {crash.message} (at "
                f"{crash.where}; params {dict(params)})")
-    return SolveStopped(message, {"skill": skill, "params": dict(params),
-                                  "exception": f"{crash.error_type}: {crash.message}",
-                                  "where": crash.where, "repeats": count,
-                                  "traceback": crash.traceback})
+    return SolveStopped(message, StopReport(skill, dict(params),
+                                            f"{crash.error_type}: {crash.message}",
+                                            crash.where, count, crash.traceback))
 
 
 class _GuardedSkill:
@@ -285,7 +285,7 @@ class _GuardedSkill:
     def _guarded(self, during: str, call: Callable[[], R]) -> R:
         try:
             return call()
-        except (KeyboardInterrupt, SolveStopped):
+        except SolveStopped:  # a skill it called stopped the solve already
             raise
         except Exception as exc:  # a bug in a skill: the solve stops and says whose
             crash = SkillCrash.of(exc)
@@ -299,9 +299,8 @@ class _GuardedSkill:
             where = f"{self._where}: " if self._where else ""
             message = (f"{where}skill '{self.name}' drew a theta outside its declared "
                        f"theta_space: {problem}; make sample_theta draw inside theta_space")
-            raise SolveStopped(message, {"skill": self.name, "params": dict(self._params),
-                                         "exception": message, "where": self._where,
-                                         "repeats": 1, "traceback": ""})
+            raise SolveStopped(message, StopReport(self.name, dict(self._params), message,
+                                                   self._where))
         return theta
 
     def theta_space(self) -> ThetaSpace:

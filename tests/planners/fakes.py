@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from mosaic_spec.planners.base import SkillCall, Verification
+from mosaic_spec.planners.base import Budget, SkillCall, StopToken, Verification
 from mosaic_spec.planners.stats import Stats
 from mosaic_spec.reasons import Reason
 from mosaic_spec.results import SkillId, SkillResult, ThetaRange, ThetaSpace
@@ -104,22 +104,28 @@ class FakeProblem:
 @dataclass
 class FakeEvaluator:
     """The evaluator interface planners use: evaluate, verify, stats, workers; ``problem``
-    is the fake problem it evaluates calls of."""
+    is the fake problem it evaluates calls of. With ``stop_after``, it trips ``stop`` once
+    that many calls have run, as Ctrl-C would (give the planner :meth:`budget`)."""
 
     workers: int = 1
-    interrupt_after: int | None = None
+    stop_after: int | None = None
+    stop: StopToken = field(default_factory=StopToken)
     stats: Stats = field(default_factory=Stats)
     calls: list[SkillCall] = field(default_factory=list)
     problem: FakeProblem = field(default_factory=FakeProblem)
     window: list[SkillCall] = field(default_factory=list)
 
+    def budget(self, time_limit_s: float = 30.0, max_evaluations: int | None = 300) -> Budget:
+        """A budget whose stop token is the one this evaluator trips."""
+        return Budget(time_limit_s, max_evaluations, self.stop)
+
     def evaluate(self, calls: list[SkillCall]) -> list[SkillResult]:
-        if self.interrupt_after is not None and len(self.calls) >= self.interrupt_after:
-            raise KeyboardInterrupt
         self.calls.extend(calls)
         results = [run(c, self.problem.start) for c in calls]
         for r in results:
             self.stats.record(r)
+        if self.stop_after is not None and len(self.calls) >= self.stop_after:
+            self.stop.stop()
         return results
 
     @property

@@ -25,7 +25,7 @@ def solve(name: str, seed: int = 0, budget: Budget | None = None, options: dict 
     evaluator = evaluator or FakeEvaluator()
     planner = cls(cls.Options.model_validate(options or {}))
     result = planner.solve(evaluator.problem, evaluator,
-                           budget or Budget(30.0, max_evaluations=300),
+                           budget or evaluator.budget(),
                            np.random.default_rng(seed))
     return result, evaluator
 
@@ -85,9 +85,10 @@ def test_the_evaluation_budget_is_never_exceeded(name):
 
 @pytest.mark.parametrize("name", BASELINES)
 def test_an_interrupt_returns_a_partial_result(name):
-    result, _ = solve(name, evaluator=FakeEvaluator(interrupt_after=2))
+    # The stop token, tripped after the second call: the planner makes no third.
+    result, evaluator = solve(name, evaluator=FakeEvaluator(stop_after=2))
     assert result.interrupted and not result.solved and result.steps == []
-    assert result.stats.evaluations == 2
+    assert result.stats.evaluations == 2 and len(evaluator.calls) == 2
 
 
 @dataclass

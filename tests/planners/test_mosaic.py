@@ -7,7 +7,6 @@ import math
 import numpy as np
 import pytest
 
-from mosaic_spec.planners.base import Budget
 from mosaic_spec.planners.mosaic import Mosaic, MosaicOptions, ucb_score
 from mosaic_spec.planners.mosaic.graph import MosaicGraph
 from mosaic_spec.planners.mosaic.oracle import Arm, Oracle, OracleConfig
@@ -21,7 +20,7 @@ G, C = SkillId("g"), SkillId("c")
 def solve(seed: int = 0, **kw):
     evaluator = FakeEvaluator(**kw)
     planner = Mosaic(MosaicOptions())
-    result = planner.solve(evaluator.problem, evaluator, Budget(30.0, max_evaluations=300),
+    result = planner.solve(evaluator.problem, evaluator, evaluator.budget(),
                            np.random.default_rng(seed))
     return result, evaluator
 
@@ -81,11 +80,13 @@ def test_two_workers_batch_proposals_deterministically():
     assert len(ev.calls) >= 2
 
 
-def test_interrupt_returns_the_partial_graph():
-    result, _ = solve(interrupt_after=3)
-    assert not result.solved and result.interrupted
+@pytest.mark.parametrize("workers", [1, 2])
+def test_interrupt_returns_the_partial_graph(workers):
+    # The stop token, tripped after the third call (as Ctrl-C trips it): no fourth call.
+    result, evaluator = solve(stop_after=3, workers=workers)
+    assert not result.solved and result.interrupted and result.error is None
     assert result.graph.node_count >= 2
-    assert result.stats.evaluations == 3
+    assert result.stats.evaluations == len(evaluator.calls) == 3
 
 
 def test_revalidated_nodes_do_not_count_as_islands():

@@ -126,3 +126,42 @@ def test_skills_bench_names_a_skill_that_raises_and_prints_no_traceback(tmp_path
     assert result.exit_code == 1, result.output
     assert "skill 'broken' raised KeyError in sample_theta" in result.output
     assert "Traceback" not in result.output
+
+
+def test_ctrl_c_after_the_nth_call_stops_the_solve_and_the_partial_plan_reads_back(tmp_path):
+    """The interrupt path of ``mosaic solve`` without sleeping: the process interrupts itself
+    (SIGINT, as Ctrl-C) right after the second skill call returns, the handler that
+    ``solve`` installs trips the stop token, and the planner makes no third call. The
+    partial result is written and read back as a plan file."""
+    import signal
+
+    from mosaic_spec._api._live import WatchedExecutor
+    from mosaic_spec._api._solve import _interrupts_stop
+    from mosaic_spec.planners.base import StopToken
+    from mosaic_spec.runtime.executors import InlineExecutor
+    from mosaic_spec.runtime.plan_file import load_plan, plan_file_from
+    from mosaic_spec.runtime.solve import SolveSettings, solve
+    from mosaic_spec.runtime.task import TaskRef
+
+    unsolvable = REPO / "tests" / "data" / "unsolvable.yaml"
+    seen = []
+
+    def interrupt_after_two(result):
+        seen.append(result)
+        if len(seen) == 2:
+            signal.raise_signal(signal.SIGINT)
+
+    stop = StopToken()
+    executor = WatchedExecutor(InlineExecutor(), interrupt_after_two)
+    with _interrupts_stop(stop):
+        result, used = solve(TaskRef.of(unsolvable), SolveSettings(time_limit_s=120),
+                             executor=executor, stop=stop)
+    assert stop.stopped and result.interrupted and not result.solved
+    assert result.error is None and len(seen) == 2 and result.stats.evaluations == 2
+    plan = tmp_path / "interrupted.json"
+    plan.write_text(plan_file_from(result, task_path=unsolvable, task_name="unsolvable",
+                                   planner=used["planner"], seed=used["seed"])
+                    .model_dump_json())
+    record = load_plan(plan)
+    assert record.interrupted and not record.solved and len(record.trace) == 2
+    assert record.graph is not None and record.graph["nodes"][0]["key"] == "start"

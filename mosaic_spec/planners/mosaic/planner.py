@@ -120,7 +120,7 @@ class Mosaic(Planner[MosaicOptions]):
                     progress(state.progress(clock.elapsed()))
             else:
                 message = spent
-        except (KeyboardInterrupt, SolveStopped) as stop:
+        except SolveStopped as stop:  # a skill raised; an interrupt is the clock's token
             evaluator.abandon()
             return finish_stopped(evaluator, clock, stop, graph)
         evaluator.abandon()
