@@ -22,8 +22,12 @@ class Verification:
         goal_distance: The goal's distance at the end (0 where it holds).
         times: Times of the replayed states, seconds from the plan's start.
         states: The replayed states.
-        weak_link: Index of the first step whose replayed end strays from the end its own
-            rollout promised, when the goal fails.
+        weak_link: Index of the step to blame when the replay fails
+            (:func:`~mosaic_spec.spec.goal_progress.judge_replay`): the first whose replayed
+            end strays from the end its own rollout promised, or the one that undid a part
+            of the goal placed before it.
+        step_ends: The replayed world at each step's end, first to last; None for a step
+            the replay did not reach.
     """
 
     ok: bool
@@ -33,3 +37,4 @@ class Verification:
     times: np.ndarray = field(default_factory=lambda: np.zeros(0))
     states: list[WorldState] = field(default_factory=list)
     weak_link: int | None = None
+    step_ends: list[WorldState | None] = field(default_factory=list)

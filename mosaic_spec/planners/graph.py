@@ -34,6 +34,7 @@ import numpy as np
 from mosaic_spec.planners.base import PlanStep
 from mosaic_spec.results import SkillId, SkillResult
 from mosaic_spec.spec.compile_conditions import CompiledCondition
+from mosaic_spec.spec.goal_progress import makes_progress
 from mosaic_spec.state import WorldState, state_distance
 
 __all__ = [
@@ -91,15 +92,6 @@ def with_bystanders_of(aim: WorldState, acted_on: Sequence[str], world: WorldSta
     whether they are in its way (the re-run is exact, as every node is)."""
     kept = {name: X for name, X in world.X_WO.items() if name not in acted_on}
     return aim.with_objects(**kept)
-
-
-def makes_progress(goal: CompiledCondition, start: WorldState, end: WorldState) -> bool:
-    """Whether a step from ``start`` to ``end`` is progress towards a goal over several
-    parts: some part that did not hold now holds, and every part that held still does
-    (an object already put where the goal wants it stays there)."""
-    before, after = goal.part_holds(start), goal.part_holds(end)
-    kept = all(a for b, a in zip(before, after, strict=True) if b)
-    return kept and sum(after) > sum(before)
 
 
 class NodeKind(StrEnum):

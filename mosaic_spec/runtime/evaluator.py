@@ -16,7 +16,7 @@ import logging
 import time
 from collections import Counter, deque
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any, TypeVar
 
 import numpy as np
@@ -44,8 +44,7 @@ from mosaic_spec.state import WorldState
 from mosaic_spec.trajectory import JointTrajectory
 from mosaic_spec.verification import Verification
 
-__all__ = ["GuardedProblem", "TaskEvaluator", "placed_then_undone", "run_call",
-           "verify_chain_of", "verify_steps"]
+__all__ = ["GuardedProblem", "TaskEvaluator", "run_call", "verify_chain_of", "verify_steps"]
 
 _log = logging.getLogger(__name__)
 R = TypeVar("R")
@@ -77,52 +76,12 @@ def verify_chain_of(task: CompiledTask,
                     chain: Sequence[tuple[JointTrajectory | None, WorldState | None]]
                     ) -> Verification:
     """Replay plain (trajectory, expected end) legs open loop in a fresh simulation of the
-    task and test its goal (a plan file's legs, or a planner's steps)."""
+    task and judge them against its goal (a plan file's legs, or a planner's steps;
+    :func:`~mosaic_spec.sim.verify.verify_chain`)."""
     from mosaic_spec.sim.rollout import Simulation
     from mosaic_spec.sim.verify import verify_chain
 
-    verification = verify_chain(Simulation(task.scene), task.start, task.goal, list(chain))
-    if not verification.ok:
-        return verification
-    undone = placed_then_undone(task.goal, verification,
-                                [t.duration for t, _ in chain if t is not None])
-    if undone is None:
-        return verification
-    step, message = undone
-    return replace(verification, ok=False, message=message, weak_link=step)
-
-
-def placed_then_undone(goal: CompiledCondition, replay: Verification,
-                       durations: Sequence[float]) -> tuple[int, str] | None:
-    """The first step of a replayed plan that takes an object out of where the goal puts it
-    after an earlier step had put it there, with the words for it; None if none does.
-
-    The goal need only hold at the end, so a plan whose last step knocks the plate back out
-    of the bin already fails the replay; this names, for a goal over several objects, the
-    step that disturbed an object placed before and then put it back by luck, or the step
-    that moved it at all.
-
-    Args:
-        goal: The task's goal.
-        replay: The replay of the plan, its states and their times.
-        durations: Each step's trajectory duration, seconds, in order.
-    """
-    parts = [p for p in goal.parts if p.places]
-    if len(parts) < 2 or not replay.states:
-        return None
-    held_since: dict[int, int] = {}
-    boundary = 0.0
-    for step, duration in enumerate(durations):
-        boundary += duration
-        k = min(int(np.searchsorted(replay.times, boundary)), len(replay.states) - 1)
-        state = replay.states[k]
-        for index, part in enumerate(parts):
-            if part.holds(state):
-                held_since.setdefault(index, step)
-            elif index in held_since:
-                return step, (f"the replay's step {step + 1} undid '{part.text}', which held "
-                              f"after step {held_since[index] + 1}")
-    return None
+    return verify_chain(Simulation(task.scene), task.start, task.goal, list(chain))
 
 
 def verify_steps(task: CompiledTask, steps: Sequence[PlanStep]) -> Verification:

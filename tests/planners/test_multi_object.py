@@ -15,15 +15,15 @@ from dataclasses import dataclass, field
 import numpy as np
 import pytest
 
-from mosaic_spec.planners.base import Budget, SkillCall, Verification
+from mosaic_spec.planners.base import Budget, SkillCall
 from mosaic_spec.planners.graph import GOAL, START, NodeKind, SkillGraph, makes_progress
 from mosaic_spec.planners.mosaic.graph import MosaicGraph
 from mosaic_spec.planners.mosaic.oracle import Arm, BoundaryPair, Oracle, OracleConfig
 from mosaic_spec.reasons import Reason
 from mosaic_spec.registry import PLANNERS
 from mosaic_spec.results import SkillId, SkillResult, ThetaRange
-from mosaic_spec.runtime.evaluator import placed_then_undone
 from mosaic_spec.spec.compile_conditions import CompiledCondition
+from mosaic_spec.spec.goal_progress import judge_replay
 from mosaic_spec.state import WorldState
 
 from .fakes import FakeEvaluator, ok
@@ -145,14 +145,28 @@ def test_the_nearest_pairing_to_the_goal_prefers_the_waypoint() -> None:
     assert all(p.target != key for p in oracle.candidate_pairs(graph, lambda p: True))
 
 
+def _judged(ends: list[WorldState], ran: bool = True) -> tuple[str, int] | None:
+    return judge_replay(GOAL_CONDITION, ran=ran, message="" if ran else "diverged",
+                        end=ends[-1], step_ends=ends, promised_ends=ends, tolerance=0.05)
+
+
 def test_the_replay_names_the_step_that_undid_a_placed_object() -> None:
-    states = [world(), world(plate=5.0), world(plate=4.0, can=5.0), world(plate=5.0, can=5.0)]
-    replay = Verification(True, "", states[-1], 0.0, np.array([0.0, 1.0, 2.0, 3.0]), states)
-    assert placed_then_undone(GOAL_CONDITION, replay, [1.0, 1.0, 1.0]) == (
-        1, "the replay's step 2 undid 'plate placed', which held after step 1")
-    kept = [world(), world(can=5.0), world(plate=5.0, can=5.0)]
-    replay = Verification(True, "", kept[-1], 0.0, np.array([0.0, 1.0, 2.0]), kept)
-    assert placed_then_undone(GOAL_CONDITION, replay, [1.0, 1.0]) is None
+    ends = [world(plate=5.0), world(plate=4.0, can=5.0), world(plate=5.0, can=5.0)]
+    assert _judged(ends) == (
+        "the replay's step 2 undid 'plate placed', which held after step 1", 1)
+    assert _judged([world(can=5.0), world(plate=5.0, can=5.0)]) is None
+
+
+def test_a_replay_that_misses_the_goal_blames_the_first_step_off_its_promise() -> None:
+    promised = [world(can=5.0), world(plate=5.0, can=5.0)]
+    reached = [world(can=5.0), world(plate=4.0, can=5.0)]
+    assert judge_replay(GOAL_CONDITION, ran=True, message="", end=reached[-1],
+                        step_ends=reached, promised_ends=promised, tolerance=0.05) == (
+        "the goal does not hold after the replay (distance 1.000)", 1)
+    # A step the replay never reached is the weak link, and the simulation's words stand.
+    assert judge_replay(GOAL_CONDITION, ran=False, message="diverged", end=promised[0],
+                        step_ends=[promised[0], None], promised_ends=promised,
+                        tolerance=0.05) == ("diverged", 1)
 
 
 def test_a_goal_over_one_object_adds_no_waypoints() -> None:
