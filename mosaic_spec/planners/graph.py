@@ -291,6 +291,13 @@ class SkillGraph:
         own = 0.0 if node is None or node.result is None else float(node.result.cost)
         return edge.cost + own
 
+    # The two searches below are Dijkstra over heapq, written here rather than taken from
+    # networkx: a plan is the cheapest chain, and between chains of equal cost the one
+    # found first, the heap ordered by a counter in push order; the same seed must give
+    # the same plan, and networkx leaves its order among equal costs undocumented. Both
+    # run on every progress snapshot, on a graph that changes between calls, where a
+    # networkx graph would be rebuilt each time.
+
     def costs_from_start(self) -> dict[str, float]:
         """The cheapest path cost from the start to every node it reaches (Dijkstra over
         :meth:`step_cost`; the goal left out)."""

@@ -101,3 +101,29 @@ def test_revalidated_nodes_do_not_count_as_islands():
         graph.add_edge("start", key, C, ok("c", state(0.0), state(1.0), {}))
     assert graph.node_count == 5 and graph.island_count == 2
     assert oracle.choose_kind(graph) == "generator"
+
+
+def test_the_default_oracle_is_not_the_papers_and_paper_is():
+    switches = [n for n, f in OracleConfig.model_fields.items() if f.annotation is bool]
+    assert len(switches) == 6
+    on = {n for n in switches if getattr(OracleConfig(), n)}
+    assert on == {"reachable_sources_first", "retire_reached_islands", "goal_parts_first",
+                  "islands_from_progress", "bystanders_stay"}
+    paper = OracleConfig.paper(alpha=0.3)
+    assert not any(getattr(paper, n) for n in switches) and paper.alpha == 0.3
+    assert paper.noise_std == OracleConfig().noise_std
+
+
+def test_between_chains_of_equal_cost_the_one_found_first_is_the_plan():
+    # Two islands, each one connection from the start and one from the goal, at equal cost.
+    for first, second in (("a", "b"), ("b", "a")):
+        graph = MosaicGraph(state(0.0))
+        keys = {}
+        for name in (first, second):
+            keys[name] = graph.add_node(SkillId(name), ok(name, state(1.0), state(1.0, True), {}))
+        for name in (first, second):
+            graph.add_edge("start", keys[name], C, ok("c", state(0.0), state(1.0), {}))
+            graph.add_edge(keys[name], "goal", C, ok("c", state(1.0, True), state(5.0), {}))
+        chain = graph.cheapest_chain()
+        assert chain is not None and chain[0].target == keys[first]
+        assert graph.costs_from_start()[keys[first]] == graph.costs_from_start()[keys[second]]

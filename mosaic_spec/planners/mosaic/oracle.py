@@ -31,8 +31,14 @@ __all__ = ["Arm", "BoundaryPair", "Oracle", "OracleConfig", "ucb_score"]
 
 
 class OracleConfig(BaseModel):
-    """The MOSAIC oracle (``planner.options.oracle``). The defaults are the paper's and
-    need no per-task tuning."""
+    """The MOSAIC oracle (``planner.options.oracle``), the same for every task (nothing
+    here is tuned per task).
+
+    The numbers (``alpha`` to ``max_pair_failures``) are the paper's oracle: its score
+    U(sigma), its node-to-edge rule and its boundary pairing. The switches after them are
+    this implementation's changes to the pairing, five of the six on by default, so the
+    defaults are *not* the paper's oracle: :meth:`paper` is, every switch off.
+    """
 
     model_config = ConfigDict(extra="forbid", frozen=True, use_attribute_docstrings=True)
 
@@ -51,8 +57,10 @@ class OracleConfig(BaseModel):
     """A boundary pair that failed this often is not proposed again."""
     # The switches below are changes to the pairing inside the paper's oracle (its arms,
     # scores and ratio rule are untouched). Each is tested by showing the call it saves and
-    # can be switched off; the two that only drop pairs which can never be on a path here
-    # are on by default.
+    # can be switched off. On by default: the two that only drop pairs which can never be
+    # on a path here (reachable_sources_first, retire_reached_islands) and the three for
+    # goals over several objects (goal_parts_first, islands_from_progress,
+    # bystanders_stay); off: bridge_components, which narrows the search further.
     bridge_components: bool = False
     """Prefer pairs that join the start's component to the goal's: from a node the start
     reaches to the goal, or to an island that already reaches the goal. When any connector
@@ -96,6 +104,14 @@ class OracleConfig(BaseModel):
     re-validated copy is in the graph and the start reaches that copy). On by default;
     off, the island is offered again, so that a second connection into it from the start
     can repeat the first one."""
+
+    @classmethod
+    def paper(cls, **numbers: float) -> OracleConfig:
+        """The paper's oracle: every switch off (``numbers`` may set ``alpha`` and the
+        other numbers)."""
+        switches = {name: False for name, field in cls.model_fields.items()
+                    if field.annotation is bool}
+        return cls.model_validate({**switches, **numbers})
 
 Kind = Literal["generator", "connector"]
 
