@@ -111,9 +111,8 @@ def test_a_part_of_the_goal_is_a_waypoint_on_the_way(planner: str) -> None:
                                       Budget(30.0, max_evaluations=60), np.random.default_rng(0))
     assert result.solved, result.message
     assert [str(s.skill) for s in result.steps] == ["carry[can]", "carry[plate]"]
-    if result.graph is not None:
-        nodes = result.graph.to_json()["nodes"]
-        assert any(n.get("waypoint") for n in nodes)
+    assert result.graph is not None  # every planner here keeps the graph it searched
+    assert any(n.get("waypoint") for n in result.graph.to_json()["nodes"])
 
 
 def test_progress_needs_a_new_part_and_keeps_the_old_ones() -> None:
