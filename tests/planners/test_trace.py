@@ -62,9 +62,9 @@ def test_a_mosaic_trace_names_boundaries_objects_and_nodes():
     assert connections and all(c.source is not None and c.target is not None
                                for c in connections)
     assert any(c.target == GOAL for c in connections)
-    for call in result.trace:
-        if call.purpose == "revalidate" and call.ok:
-            assert call.node is not None and call.target is not None
+    revalidated = [c for c in result.trace if c.purpose == "revalidate" and c.ok]
+    assert revalidated and all(c.node is not None and c.target is not None
+                               for c in revalidated)
     assert result.graph is not None
     keys = {n["key"] for n in result.graph.to_json()["nodes"]}
     assert {c.node for c in result.trace if c.node} <= keys
