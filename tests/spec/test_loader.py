@@ -468,8 +468,10 @@ def test_find_root(tmp_path: Path) -> None:
     nested.mkdir(parents=True)
     file = nested / "task.yaml"
     markers = ("pyproject.toml", ".git", ".mosaic-root")
-    if not any((p / m).exists() for p in tmp_path.parents for m in markers):
-        assert find_root(file) == nested
+    # No marker up to tmp_path: the file's own folder, unless a folder above tmp_path (which
+    # the test does not control) holds one.
+    above = [p for p in tmp_path.parents if any((p / m).exists() for m in markers)]
+    assert find_root(file) == (above[0] if above else nested)
     (tmp_path / "a" / "pyproject.toml").touch()
     assert find_root(file) == tmp_path / "a"
     (nested / ".mosaic-root").touch()
