@@ -12,6 +12,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 import yaml
 from typer.testing import CliRunner
 
@@ -155,7 +156,7 @@ def test_the_pre_commit_hook_entry_passes_on_this_repository():
 
 
 def test_init_names_the_hook_repository_it_is_given_and_else_runs_the_installed_mosaic(
-        tmp_path: Path):
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch):
     given = runner.invoke(app, ["init", str(tmp_path / "a"), "--hook-repo",
                                 "https://git.example.org/mosaic-spec.git"])
     assert given.exit_code == 0, given.output
@@ -163,14 +164,49 @@ def test_init_names_the_hook_repository_it_is_given_and_else_runs_the_installed_
     assert repos[0]["repo"] == "https://git.example.org/mosaic-spec.git"
     assert repos[0]["hooks"][0]["id"] == "mosaic-validate"
 
+    import mosaic_spec.scaffold as scaffold
+
+    def init_without_a_hook_repo(folder: str) -> dict:
+        assert runner.invoke(app, ["init", str(tmp_path / folder)]).exit_code == 0
+        config = (tmp_path / folder / ".pre-commit-config.yaml").read_text()
+        (repo,) = yaml.safe_load(config)["repos"]
+        return repo
+
+    # An installation whose metadata names no repository: a local hook, the installed mosaic.
+    monkeypatch.setattr(scaffold, "hook_repository", lambda: None)
+    repo = init_without_a_hook_repo("b")
+    assert repo["repo"] == "local"
+    (hook,) = repo["hooks"]
+    assert hook["language"] == "system" and hook["entry"] == "mosaic validate --no-scene"
+    assert re.search(hook["files"], "my_tasks/tasks/example.yaml")
+    # One whose metadata names it: that repository's hook.
+    monkeypatch.setattr(scaffold, "hook_repository", lambda: "https://git.example.org/meta.git")
+    repo = init_without_a_hook_repo("c")
+    assert repo["repo"] == "https://git.example.org/meta.git"
+    assert repo["hooks"][0]["id"] == "mosaic-validate"
+
+
+class _Metadata:
+    def __init__(self, urls: list[str]) -> None:
+        self.urls = urls
+
+    def get_all(self, key: str) -> list[str]:
+        assert key == "Project-URL"
+        return self.urls
+
+
+def test_the_hook_repository_is_read_from_the_project_urls(monkeypatch: pytest.MonkeyPatch):
+    import importlib.metadata
+
     from mosaic_spec.scaffold import hook_repository
 
-    assert runner.invoke(app, ["init", str(tmp_path / "b")]).exit_code == 0
-    (repo,) = yaml.safe_load((tmp_path / "b" / ".pre-commit-config.yaml").read_text())["repos"]
-    if hook_repository() is None:  # this installation's metadata names no repository
-        assert repo["repo"] == "local"
-        (hook,) = repo["hooks"]
-        assert hook["language"] == "system" and hook["entry"] == "mosaic validate --no-scene"
-        assert re.search(hook["files"], "my_tasks/tasks/example.yaml")
-    else:
-        assert repo["repo"] == hook_repository()
+    for urls, expected in [
+        (["Documentation, https://docs.example.org", "Source Code, https://git.example.org/s"],
+         "https://git.example.org/s"),
+        (["Homepage, https://example.org", "Repository,  https://git.example.org/r "],
+         "https://git.example.org/r"),
+        (["Documentation, https://docs.example.org"], None),
+        ([], None),
+    ]:
+        monkeypatch.setattr(importlib.metadata, "metadata", lambda name, u=urls: _Metadata(u))
+        assert hook_repository() == expected, urls
