@@ -8,10 +8,11 @@ object itself, or a module that registers on import::
     [project.entry-points."mosaic_spec.skills"]
     suction_pick = "my_pkg.declarations:SUCTION_PICK"   # a SkillDeclaration
 
-A skill type is registered by its :class:`SkillDeclaration` only, built-in or
-not: its params model, roles and parameter space, and where its implementation
-lives. Listing skills and validating a library read declarations only, so they
-import neither pydrake nor torch; :meth:`Registry.get` imports the
+A skill type is registered by its declaration only (a
+``mosaic_spec.sdk.SkillDeclaration``, which this module re-exports), built-in or not:
+its params model, roles and parameter space, and where its implementation lives.
+Listing skills and validating a library read declarations only, so they import
+neither pydrake nor torch; :meth:`Registry.get` imports the
 implementation when a skill is built.
 
 Loading never stops at a broken plug-in. Every failure (an import error, a name
@@ -32,18 +33,19 @@ from contextlib import contextmanager
 from dataclasses import dataclass
 from importlib.metadata import EntryPoint, entry_points
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Generic, TypeVar
+from typing import TYPE_CHECKING, Any, Generic, Protocol, TypeVar, runtime_checkable
 
 from pydantic import BaseModel
 
+from mosaic_spec._lazy import lazy_getattr
 from mosaic_spec.errors import Location, PluginError
 
 if TYPE_CHECKING:  # annotations only: the registry imports no skill and no planner
     from mosaic_spec.planners.base import Planner
     from mosaic_spec.sdk import Skill
 
-__all__ = ["PLANNERS", "SKILLS", "Entry", "Registry", "SkillDeclaration", "builtin_origin",
-           "plugin_errors", "skill_types"]
+__all__ = ["PLANNERS", "SKILLS", "Declaration", "Entry", "Registry",  # noqa: F822
+           "SkillDeclaration", "builtin_origin", "plugin_errors", "skill_types"]
 
 T = TypeVar("T")
 D = TypeVar("D")
@@ -52,36 +54,47 @@ Declare = Callable[[str, object], tuple[Any, Any, "str | None"]]
 """Turns a registered object into ``(declaration, value or None, implementation reference)``."""
 
 
-@dataclass(frozen=True)
-class SkillDeclaration:
-    """What a spec needs to know of a skill type, importable without Drake or torch.
+@runtime_checkable
+class Declaration(Protocol):
+    """What the registry reads of a skill type's declaration: the attributes of
+    :class:`mosaic_spec.sdk.SkillDeclaration`, which lives in the face for skill authors
+    (the registry sits below it, so it knows a declaration by its shape)."""
 
-    Attributes:
-        implementation: ``"module:Class"`` of the skill class, imported when a skill is built.
-        params: The ``Params`` model (the library's ``params:`` block).
-        roles: The roles it supports (``generator``, ``connector``).
-        summary: One line on what it does, for ``mosaic skills list``.
-        theta_space: Its declared parameter space for given params (a ``ThetaSpace``), or
-            None when the space depends on the scene.
-        checkpoints: The files the skill loads for given params, as ``{params key: name}``
-            with names relative to the library file (``mosaic validate`` checks them).
-        check_checkpoint: ``"module:function"`` that reads one such file and raises
-            ``CheckpointError`` when it is not one the skill can load (may import torch).
-        checkpoint_help: How to make a good checkpoint, added to "not found" messages.
-        learning: ``"module:attr"`` of the skill's learning pipeline (a
-            ``mosaic_spec.learning.Trainable``), for ``mosaic train`` and ``mosaic eval``;
-            None for a skill that does not learn.
-    """
+    @property
+    def implementation(self) -> str:
+        """``"module:Class"`` of the skill class."""
 
-    implementation: str
-    params: type[BaseModel]
-    roles: tuple[str, ...]
-    summary: str = ""
-    theta_space: Callable[[Any], Mapping[str, Any]] | None = None
-    checkpoints: Callable[[Any], Mapping[str, str]] | None = None
-    check_checkpoint: str | None = None
-    checkpoint_help: str = ""
-    learning: str | None = None
+    @property
+    def params(self) -> type[BaseModel]:
+        """The ``Params`` model."""
+
+    @property
+    def roles(self) -> tuple[str, ...]:
+        """The roles it supports."""
+
+    @property
+    def summary(self) -> str:
+        """One line on what it does."""
+
+    @property
+    def theta_space(self) -> Callable[[Any], Mapping[str, Any]] | None:
+        """Its parameter space for given params, or None."""
+
+    @property
+    def checkpoints(self) -> Callable[[Any], Mapping[str, str]] | None:
+        """The files it loads for given params, by params key."""
+
+    @property
+    def check_checkpoint(self) -> str | None:
+        """``"module:function"`` checking one such file."""
+
+    @property
+    def checkpoint_help(self) -> str:
+        """How to make a good checkpoint."""
+
+    @property
+    def learning(self) -> str | None:
+        """``"module:attr"`` of its learning pipeline."""
 
 
 @dataclass
@@ -343,8 +356,9 @@ class Registry(Generic[T, D]):
 
 
 def _declare_skill(name: str, obj: object) -> tuple[Any, Any, str | None]:
-    """A skill type is its :class:`SkillDeclaration`, and nothing else."""
-    if isinstance(obj, SkillDeclaration):
+    """A skill type is its declaration (a ``mosaic_spec.sdk.SkillDeclaration``), and
+    nothing else."""
+    if isinstance(obj, Declaration) and not isinstance(obj, type):
         return obj, None, obj.implementation
     raise PluginError(f"skill type '{name}' is {obj!r}, not a SkillDeclaration; declare it "
                       "with mosaic_spec.sdk.SkillDeclaration('my_pkg.module:MySkill', "
@@ -358,7 +372,7 @@ def _declare_class(name: str, obj: object) -> tuple[Any, Any, str | None]:
     return obj, obj, None
 
 
-SKILLS: Registry[type[Skill[Any]], SkillDeclaration] = Registry(
+SKILLS: Registry[type[Skill[Any]], Declaration] = Registry(
     "skill", "mosaic_spec.skills", ("mosaic_spec.skills.declarations",), _declare_skill)
 """Skill types, by the name a library's ``type:`` uses."""
 
@@ -377,7 +391,7 @@ def plugin_errors() -> list[PluginError]:
     return [error for registry in _REGISTRIES for error in registry.errors]
 
 
-def builtin_origin(declaration: SkillDeclaration) -> str:
+def builtin_origin(declaration: Declaration) -> str:
     """The origin shown for a built-in declaration: its implementation's module."""
     return f"{declaration.implementation.partition(':')[0]} (built-in)"
 
@@ -393,3 +407,8 @@ def skill_types() -> list[dict[str, Any]]:
         rows.append({"type": name, "roles": list(entry.declaration.roles),
                      "origin": entry.origin, "summary": entry.declaration.summary})
     return rows
+
+
+__getattr__ = lazy_getattr(__name__, {"SkillDeclaration": "mosaic_spec.sdk._declaration"})
+"""``SkillDeclaration`` lives in the face (``mosaic_spec.sdk``); the registry re-exports it
+on first use, since the face sits above the registry."""

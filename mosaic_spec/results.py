@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 import traceback
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Literal
 
@@ -19,7 +20,7 @@ from mosaic_spec.errors import MosaicError
 from mosaic_spec.reasons import Reason
 from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState
-from mosaic_spec.trajectory import JointTrajectory
+from mosaic_spec.trajectory import JointTrajectory, concatenate
 
 if TYPE_CHECKING:
     from mosaic_spec.sim.rollout import Rollout
@@ -128,9 +129,10 @@ class SkillCrash:
         return self.error_type, self.where
 
 
-@dataclass
+@dataclass(kw_only=True)
 class SkillResult:
-    """The outcome of one skill call, successful or not.
+    """The outcome of one skill call, successful or not; built with keywords only, or by
+    :meth:`failure`, :meth:`rollout_failed`, :meth:`success` and :meth:`from_rollouts`.
 
     Attributes:
         skill: Name of the skill in the library.
@@ -145,15 +147,16 @@ class SkillResult:
         cost: Duration of the trajectory in seconds plus the skill's own penalty terms.
         theta: The parameters used.
         solve_time_s: Wall time spent in IK and trajectory optimisation.
-        sim_time_s: Wall time spent simulating.
-        simulated_s: Simulated seconds.
+        sim_wall_time_s: Wall time spent simulating (``Rollout.wall_time_s``; it was called
+            ``sim_time_s`` here, the name ``Rollout`` gives simulated time).
+        simulated_s: Simulated seconds (``Rollout.sim_time_s``).
         crash: What the call raised, when ``reason`` is ``internal``.
     """
 
     skill: str
     ok: bool
     reason: Reason | None
-    message: str
+    message: str = ""
     start: WorldState
     end: WorldState | None = None
     trajectory: JointTrajectory | None = None
@@ -162,7 +165,7 @@ class SkillResult:
     cost: float = float("inf")
     theta: Theta = field(default_factory=dict)
     solve_time_s: float = 0.0
-    sim_time_s: float = 0.0
+    sim_wall_time_s: float = 0.0
     simulated_s: float = 0.0
     crash: SkillCrash | None = None
 
@@ -172,12 +175,12 @@ class SkillResult:
                 rollout: Rollout | None = None,
                 trajectory: JointTrajectory | None = None) -> SkillResult:
         """A failed result, keeping what was simulated for diagnosis."""
-        result = cls(skill, False, reason, message, start, theta=dict(theta or {}),
-                     solve_time_s=solve_time_s, trajectory=trajectory)
+        result = cls(skill=skill, ok=False, reason=reason, message=message, start=start,
+                     theta=dict(theta or {}), solve_time_s=solve_time_s, trajectory=trajectory)
         if rollout is not None:
             result.states, result.times = rollout.states, rollout.times
             result.end = rollout.end
-            result.sim_time_s, result.simulated_s = rollout.wall_time_s, rollout.sim_time_s
+            result.sim_wall_time_s, result.simulated_s = rollout.wall_time_s, rollout.sim_time_s
         return result
 
     @classmethod
@@ -194,6 +197,47 @@ class SkillResult:
                 rollout: Rollout, theta: Theta, solve_time_s: float,
                 penalty: float = 0.0) -> SkillResult:
         """A successful result from its rollout."""
-        return cls(skill, True, None, "", start, rollout.end, trajectory, rollout.states,
-                   rollout.times, trajectory.duration + penalty, dict(theta), solve_time_s,
-                   rollout.wall_time_s, rollout.sim_time_s)
+        return cls(skill=skill, ok=True, reason=None, start=start, end=rollout.end,
+                   trajectory=trajectory, states=rollout.states, times=rollout.times,
+                   cost=trajectory.duration + penalty, theta=dict(theta),
+                   solve_time_s=solve_time_s, sim_wall_time_s=rollout.wall_time_s,
+                   simulated_s=rollout.sim_time_s)
+
+    @classmethod
+    def from_rollouts(cls, *, skill: str, start: WorldState, theta: Theta,
+                      commands: Sequence[JointTrajectory], rollouts: Sequence[Rollout],
+                      solve_time_s: float, reason: Reason | None = None, message: str = "",
+                      penalty: float = 0.0) -> SkillResult:
+        """The result of a call that simulated several rollouts back to back (a leg after
+        another, each planned from where the last one ended): their commands joined into
+        the one trajectory the replay runs, their states on one timeline from the start.
+
+        Args:
+            skill: The skill's name.
+            start: The world the first command starts from.
+            theta: The parameters used.
+            commands: Each rollout's command, in order (as many as ``rollouts``).
+            rollouts: The rollouts, in order; the last one's end is the result's.
+            solve_time_s: Wall time spent planning them all.
+            reason: Why the call failed, or None for a success (which needs a rollout).
+            message: The numbers behind ``reason``.
+            penalty: Added to the joined command's duration in a success's cost.
+        """
+        if len(commands) != len(rollouts):
+            raise ValueError(f"{len(commands)} commands for {len(rollouts)} rollouts")
+        states: list[WorldState] = []
+        times: list[float] = []
+        for rollout in rollouts:
+            offset = times[-1] if times else 0.0
+            states += rollout.states
+            times += [offset + float(t) for t in rollout.times]
+        command = concatenate(list(commands)) if commands else None
+        ok = reason is None and command is not None
+        return cls(skill=skill, ok=ok, reason=reason, message=message, start=start,
+                   end=rollouts[-1].end if rollouts else None, trajectory=command,
+                   states=states, times=np.array(times),
+                   cost=command.duration + penalty if ok and command is not None
+                   else float("inf"),
+                   theta=dict(theta), solve_time_s=solve_time_s,
+                   sim_wall_time_s=sum(r.wall_time_s for r in rollouts),
+                   simulated_s=sum(r.sim_time_s for r in rollouts))

@@ -19,15 +19,17 @@ def plate_task():
 
 
 @pytest.fixture(scope="session")
-def skill_context(plate_task):
+def plate_scene(plate_task):
+    """Scenario (a), compiled into a Drake diagram."""
+    from mosaic_spec.scene.compiler import compile_scene
+
+    return compile_scene(plate_task)
+
+
+@pytest.fixture(scope="session")
+def skill_context(plate_task, plate_scene):
     """Scenario (a) compiled into a Drake scene, with the simulation and motion services
     every skill is built with."""
     from mosaic_spec.sdk import SkillContext
 
-    return SkillContext.for_task(plate_task)
-
-
-@pytest.fixture(scope="session")
-def plate_scene(skill_context):
-    """Scenario (a), compiled into a Drake diagram."""
-    return skill_context.scene
+    return SkillContext.for_scene(plate_task, plate_scene)

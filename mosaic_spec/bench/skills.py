@@ -56,7 +56,7 @@ class SkillBenchRow:
             self.reasons[str(result.reason)] += 1
         self.wall_s.append(wall)
         self.solve_s.append(result.solve_time_s)
-        self.sim_s.append(result.sim_time_s)
+        self.sim_s.append(result.sim_wall_time_s)
         self.simulated_s += result.simulated_s
 
     def to_json(self) -> dict[str, Any]:

@@ -64,7 +64,7 @@ class Stats:
         if not result.ok:
             stats.reasons[str(result.reason)] += 1
         stats.solve_time_s += result.solve_time_s
-        stats.sim_time_s += result.sim_time_s
+        stats.sim_time_s += result.sim_wall_time_s
         stats.simulated_s += result.simulated_s
 
     def failure_summary(self) -> list[str]:

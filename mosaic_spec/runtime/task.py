@@ -118,7 +118,7 @@ def build_skills(loaded: LoadedTask, context: SkillContext) -> dict[SkillId, Ski
                                    f"skill '{name}': {exc.errors()[0]['msg']} (run mosaic "
                                    "validate for every problem and its location)",
                                    loaded.locate(skill_key_path(name, "params"))) from exc
-        use = skill_use(name, params, context.scene.geometry, spec.enabled)
+        use = skill_use(name, params, context.geometry, spec.enabled)
         if use.left_out is not None:
             # Nothing to do in this task: never built, never called (mosaic show says why).
             _log.info("skill '%s' is left out of this task: %s", name, use.left_out)
@@ -136,7 +136,7 @@ def build_skills(loaded: LoadedTask, context: SkillContext) -> dict[SkillId, Ski
             raise PluginError(f"skill '{name}' ({spec.type}) raised {crash.error_type} when "
                               f"it was built: {crash.message} (at {crash.where}; params "
                               f"{dict(spec.params)})", code="skill_crashed",
-                              location=loaded.locate(("skills", "skills", name))) from exc
+                              location=loaded.locate(skill_key_path(name))) from exc
     return skills
 
 
@@ -149,7 +149,7 @@ def _instances(name: str, cls: type[Skill], context: SkillContext, params: Any,
     :class:`~mosaic_spec.results.SkillId` of a solve is made."""
     from mosaic_spec.spec.skill_refs import object_choices
 
-    choices = object_choices(params, context.scene.geometry)
+    choices = object_choices(params, context.geometry)
     if not choices:
         return {SkillId(name): cls(SkillId(name), context, params, roles)}
     (field, objects), *_ = choices.items()  # the shipped models have one object field

@@ -7,12 +7,30 @@ from a start state to a target state or condition. Both return a
 :class:`~mosaic_spec.reasons.Reason`.
 
 What a skill type *is* is said once, in its declaration
-(:class:`~mosaic_spec.registry.SkillDeclaration`): its params model and its roles.
+(:class:`~mosaic_spec.sdk.SkillDeclaration`): its params model, its roles and its
+parameter space.
 The class says how it works. Its roles follow from the classes it subclasses
 (:func:`roles_of`), its params are validated against the declared model and then
 resolved against the scene (names the library leaves out) by :class:`Skill` before
 the subclass sees them, and a file a params key names is found by
 :meth:`Skill.params_file`.
+
+Every call runs the same stages, in the template methods :meth:`Generator.generate`
+and :meth:`Connector.connect`:
+
+1. ``precheck(start, target)`` (connectors): a cheap refusal with its reason, before
+   anything is planned;
+2. ``motion(start, target, theta, rng)``: the call's motion, a table of keyframes
+   composed into one command (:func:`~mosaic_spec.sdk.compose`), or a typed
+   :class:`~mosaic_spec.sdk.Failure` saying which step could not be planned;
+3. the rollout of that command (``context.rollout``, with the motion's contact rules);
+4. ``judge(start, target, motion, end)``: whether the simulated end is what the skill
+   promised, or the reason and the numbers why not;
+
+ending in a keyword-only :class:`~mosaic_spec.results.SkillResult`. A skill whose call
+simulates more than one rollout (legs planned one after another, a closed loop)
+overrides :meth:`Skill.run`, stages 2-4, and joins its rollouts with
+``SkillResult.from_rollouts``.
 
 Every skill begins with its own collision-free approach from whatever arm
 configuration it is handed and ends by retreating, so two results join when
@@ -22,6 +40,7 @@ their object poses and grasp agree (docs/architecture.md).
 from __future__ import annotations
 
 import abc
+import time
 from collections.abc import Mapping
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, ClassVar, Generic, TypeVar, get_args
@@ -31,13 +50,15 @@ from pydantic import BaseModel, ConfigDict, ValidationInfo, field_validator
 
 from mosaic_spec.errors import PluginError
 from mosaic_spec.reasons import Reason
-from mosaic_spec.results import Role, SkillId, Target, Theta, ThetaSpace
+from mosaic_spec.results import Role, SkillId, SkillResult, Target, Theta, ThetaSpace
+from mosaic_spec.sdk._declaration import declaration_of
+from mosaic_spec.sdk._motions import Failure, Motion
+from mosaic_spec.spec.scene_markers import robot_defaults
 from mosaic_spec.spec.skill_refs import resolve_params, skill_key_path
 from mosaic_spec.state import WorldState
 
 if TYPE_CHECKING:
-    from mosaic_spec.registry import SkillDeclaration
-    from mosaic_spec.results import SkillResult
+    from mosaic_spec.registry import Declaration
     from mosaic_spec.sdk._services import SkillContext
     from mosaic_spec.spec.task_geometry import TaskGeometry
 
@@ -111,8 +132,9 @@ class Skill(abc.ABC, Generic[ParamsT]):
             object (``SkillId("transport", "can")``, named ``transport[can]``).
         context: The scene services.
         params: The validated ``params:`` block. Every scene name it leaves out (a
-            ``SceneRef`` with a ``resolve`` rule) is filled in from the task here, so the
-            subclass sees a complete model.
+            ``SceneRef`` with a ``resolve`` rule) is filled in from the task here, and
+            every value of the robot's hand it leaves out (a ``RobotDefault``) from the
+            robot model, so the subclass sees a complete model.
         roles: The roles the library offers it in (a subset of :func:`roles_of`).
     """
 
@@ -121,7 +143,8 @@ class Skill(abc.ABC, Generic[ParamsT]):
         self.skill_id = name if isinstance(name, SkillId) else SkillId(name)
         self.name = str(self.skill_id)
         self.context = context
-        self.params: ParamsT = resolve_params(params, context.scene.geometry, self.name)[0]
+        resolved = resolve_params(params, context.geometry, self.name)[0]
+        self.params: ParamsT = _with_robot_defaults(resolved, context)
         self.roles = roles
 
     @property
@@ -143,10 +166,9 @@ class Skill(abc.ABC, Generic[ParamsT]):
             SpecError: Located at the key in the library: the file is missing or outside
                 the root.
         """
-        return self.context.scene.loaded.resolve(str(getattr(self.p, key)),
-                                                 key_path=skill_key_path(self.library_name,
-                                                                         "params", key),
-                                                 what=what)
+        return self.context.resolve_file(str(getattr(self.p, key)),
+                                         key_path=skill_key_path(self.library_name, "params",
+                                                                 key), what=what)
 
     @property
     def is_generator(self) -> bool:
@@ -158,14 +180,42 @@ class Skill(abc.ABC, Generic[ParamsT]):
         """Whether the library offers this skill as a connector."""
         return "connector" in self.roles
 
-    @abc.abstractmethod
     def sample_theta(self, rng: np.random.Generator) -> Theta:
-        """Draw parameters from the skill's ranges."""
+        """Draw parameters inside :meth:`theta_space`: by default each entry uniformly, in
+        the order the space lists them (whole numbers for an ``integer`` entry). Override
+        to weight the draws; the evaluator refuses a draw outside the space."""
+        theta: Theta = {}
+        for key, span in self.theta_space().items():
+            theta[key] = (float(rng.integers(int(span.low), int(span.high) + 1))
+                          if span.integer else float(rng.uniform(span.low, span.high)))
+        return theta
 
-    @abc.abstractmethod
     def theta_space(self) -> ThetaSpace:
-        """The declared range of every entry :meth:`sample_theta` draws (planners that
-        search over theta, such as CEM, stay inside it)."""
+        """The range of every entry :meth:`sample_theta` draws (planners that search over
+        theta, such as CEM, stay inside it): the declaration's ``theta_space`` for these
+        params. A skill whose space depends on the scene declares none and overrides this.
+
+        Raises:
+            PluginError: The declaration states no space and the class does not override
+                this method.
+        """
+        space = self.declaration.theta_space
+        if space is None:
+            raise PluginError(f"skill '{self.name}': its declaration states no theta_space "
+                              f"and {type(self).__qualname__} does not override "
+                              "theta_space(); state the space in the declaration",
+                              code="bad_plugin")
+        return dict(space(self.p))
+
+    @property
+    def declaration(self) -> Declaration:
+        """The registered declaration of this skill's type (its class and params model)."""
+        found = self.__dict__.get("_declaration")
+        if found is None:
+            found = self.__dict__["_declaration"] = declaration_of(type(self), type(self.p))
+        return found
+
+    # -- the stages of a call (the template methods run them) -------------------------------
 
     def precheck(self, start: WorldState, target: Target) -> tuple[Reason, str] | None:
         """A cheap test that a call cannot work, with the reason; None if it might.
@@ -175,6 +225,65 @@ class Skill(abc.ABC, Generic[ParamsT]):
         """
         return None
 
+    def motion(self, start: WorldState | None, target: Target | None, theta: Theta,
+               rng: np.random.Generator) -> Motion | Failure:
+        """Stage 2: the call's motion from ``start``, planned and not yet simulated: a
+        :class:`Motion` (a table of keyframes composed with :meth:`Motion.compose`, the
+        contact rules of its rollout), or a :class:`Failure` (a refusal, or the step that
+        could not be planned, with its reason).
+
+        Args:
+            start: Where the call starts; None for a generator's call without a state, which
+                proposes its own start (the task's start, or an island changed from it) and
+                returns it as ``Motion.start`` (``Failure.start`` when refused there).
+            target: A connector's target; None for a generator's call.
+            theta: The parameters.
+            rng: The only source of randomness.
+        """
+        raise NotImplementedError(f"{type(self).__qualname__} defines neither motion() nor "
+                                  "run(); a skill fills in one of them")
+
+    def judge(self, start: WorldState, target: Target | None, motion: Motion,
+              end: WorldState) -> tuple[Reason, str] | None:
+        """Stage 4: why the simulated ``end`` is not what the skill promised (the reason and
+        the numbers), or None when it is. The default accepts every rollout that ran
+        through (no collision, nothing disturbed)."""
+        return None
+
+    def run(self, start: WorldState | None, target: Target | None, theta: Theta,
+            rng: np.random.Generator) -> SkillResult:
+        """Stages 2-4: plan the motion, simulate it, judge the end. Override this instead of
+        :meth:`motion` and :meth:`judge` when a call simulates more than one rollout, and
+        build the result with ``SkillResult.from_rollouts``."""
+        t0 = time.perf_counter()
+        planned = self.motion(start, target, theta, rng)
+        if start is None:
+            start = self.context.start_state()
+        if isinstance(planned, Failure):
+            return SkillResult.failure(self.name, planned.reason, planned.message,
+                                       planned.start or start,
+                                       theta if planned.theta is None else planned.theta,
+                                       planned.solve_time_s)
+        solve_time = time.perf_counter() - t0
+        begin = planned.start or start
+        theta = theta if planned.theta is None else planned.theta
+        rollout = self.context.rollout(begin, planned.command, touching=planned.touching,
+                                       still=planned.still)
+        if not rollout.ok:
+            return SkillResult.rollout_failed(self.name, begin, theta, solve_time, rollout,
+                                              planned.command)
+        verdict = self.judge(begin, target, planned, rollout.end)
+        if verdict is not None:
+            return SkillResult.failure(self.name, verdict[0], verdict[1], begin, theta,
+                                       solve_time, rollout, planned.command)
+        return SkillResult.success(self.name, begin, planned.command, rollout, theta,
+                                   solve_time)
+
+    def refuse(self, start: WorldState, theta: Theta, refused: tuple[Reason, str]
+               ) -> SkillResult:
+        """The result of a call refused before anything was planned."""
+        return SkillResult.failure(self.name, refused[0], refused[1], start, theta)
+
     def describe(self) -> Mapping[str, Any]:
         """Parameters for reports."""
         return self.params.model_dump()
@@ -183,10 +292,11 @@ class Skill(abc.ABC, Generic[ParamsT]):
 class Generator(Skill[ParamsT]):
     """A skill that proposes trajectories from states of its own choosing."""
 
-    @abc.abstractmethod
     def generate(self, state: WorldState | None, theta: Theta,
                  rng: np.random.Generator) -> SkillResult:
-        """Propose and simulate a trajectory.
+        """Propose and simulate a trajectory: the template of a generator's call, the stages
+        of :meth:`Skill.run`. Without a state the motion stage is asked with ``start=None``
+        and proposes its own start (an island), which it returns as ``Motion.start``.
 
         Args:
             state: A world to start from, or None to let the skill choose (from the task's
@@ -194,15 +304,16 @@ class Generator(Skill[ParamsT]):
             theta: Parameters from :meth:`sample_theta`.
             rng: The only source of randomness.
         """
+        return self.run(state, None, theta, rng)
 
 
 class Connector(Skill[ParamsT]):
     """A skill that solves a boundary value problem between a state and a target."""
 
-    @abc.abstractmethod
     def connect(self, start: WorldState, target: Target, theta: Theta,
                 rng: np.random.Generator) -> SkillResult:
-        """Move the world from ``start`` to a state that matches ``target``.
+        """Move the world from ``start`` to a state that matches ``target``: the template of
+        a connector's call, :meth:`Skill.precheck` and then the stages of :meth:`Skill.run`.
 
         Args:
             start: The world to start from.
@@ -210,6 +321,20 @@ class Connector(Skill[ParamsT]):
             theta: Parameters from :meth:`sample_theta`.
             rng: The only source of randomness.
         """
+        refused = self.precheck(start, target)
+        if refused is not None:
+            return self.refuse(start, theta, refused)
+        return self.run(start, target, theta, rng)
+
+
+def _with_robot_defaults(params: ParamsT, context: SkillContext) -> ParamsT:
+    """``params`` with every value of the robot's hand it leaves out (a ``RobotDefault``
+    field that is None) read from the compiled robot model."""
+    hand = context.robot.hand
+    update = {name: getattr(hand, marker.attribute)
+              for name, marker in robot_defaults(type(params)).items()
+              if getattr(params, name) is None}
+    return params.model_copy(update=update) if update else params
 
 
 def roles_of(cls: type[Skill[Any]]) -> tuple[Role, ...]:
@@ -233,7 +358,7 @@ def params_type_of(cls: type[Skill[Any]]) -> type[SkillParams] | None:
     return None
 
 
-def check_skill_class(type_name: str, cls: type[Any], declared: SkillDeclaration) -> None:
+def check_skill_class(type_name: str, cls: type[Any], declared: Declaration) -> None:
     """A skill class agrees with its declaration: it is a Skill, it plays every declared
     role (it subclasses Generator and/or Connector) and, if it names a params model in
     its generic, that model is the declared one.

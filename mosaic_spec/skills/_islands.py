@@ -138,7 +138,7 @@ class EdgeIslands:
     @property
     def face(self) -> TopFace:
         """The table's top face."""
-        return self.context.scene.geometry.top_faces[self.fixture]
+        return self.context.geometry.top_faces[self.fixture]
 
     def along_bounds(self, edge: str) -> tuple[float, float]:
         """Where the plate's centre may be along an edge (resting on the face), metres."""
@@ -150,7 +150,7 @@ class EdgeIslands:
 
     def static_footprints(self) -> list[Footprint]:
         """Fixtures and immovable objects standing on the table, where they start."""
-        geometry = self.context.scene.geometry
+        geometry = self.context.geometry
         return [f for f in footprints_on(geometry, self.fixture, geometry.X_WO_start,
                                          exclude=(self.obj,)) if not f.movable]
 
@@ -174,7 +174,7 @@ class EdgeIslands:
         return self._cells
 
     def _goal_weight(self, xy: FloatArray) -> float:
-        geometry = self.context.scene.geometry
+        geometry = self.context.geometry
         names = goal_regions(geometry.task, self.obj)
         if not names or self.goal_scale_m <= 0:
             return 1.0
@@ -183,8 +183,7 @@ class EdgeIslands:
         return math.exp(-float(np.linalg.norm(gap)) / self.goal_scale_m)
 
     def _reachable(self, edge: str, xy: FloatArray) -> bool:
-        motion = self.context.motion
-        start = self.context.scene.start_state()
+        start = self.context.start_state()
         centre = np.array([*xy, self.face.z + 0.01])
         X = grasp_pose(self.face, edge, centre, self.pad_outside_m)
         n = NORMALS[edge]
@@ -192,8 +191,8 @@ class EdgeIslands:
         # Kinematic reach only (no clearance): collisions are the skill's own IK's business.
         # Two restarts: a reachable pose solves in ~3 ms, an unreachable one costs 0.25 s per
         # seed.
-        answer = motion.ik(start, X_pre, np.random.default_rng(0), min_distance_m=0.0,
-                           restarts=2)
+        answer = self.context.ik(start, X_pre, np.random.default_rng(0), min_distance_m=0.0,
+                                 restarts=2)
         return answer.ok
 
     def _compute(self) -> list[EdgeCell]:
@@ -246,7 +245,7 @@ def clear_blockers(context: SkillContext, fixture: str, state: WorldState,
     Returns:
         The cleared state, or why there is no room.
     """
-    geometry = context.scene.geometry
+    geometry = context.geometry
     face = geometry.top_faces[fixture]
     for name in blockers:
         others = footprints_on(geometry, fixture, state.X_WO, exclude=(name,))

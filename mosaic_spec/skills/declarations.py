@@ -14,14 +14,21 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from typing import Annotated, ClassVar, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
 from pydantic import Field
 
-from mosaic_spec.registry import SKILLS, SkillDeclaration, builtin_origin
-from mosaic_spec.sdk import SkillParams, ThetaRange, ThetaSpace
+from mosaic_spec.registry import SKILLS, builtin_origin
+from mosaic_spec.sdk import (
+    RobotDefault,
+    SceneRef,
+    SkillDeclaration,
+    SkillParams,
+    ThetaRange,
+    ThetaSpace,
+    from_task,
+)
 from mosaic_spec.spec.free_space import plan_radius
-from mosaic_spec.spec.skill_refs import SceneRef
 from mosaic_spec.spec.task_geometry import TaskGeometry
 
 __all__ = [
@@ -47,16 +54,15 @@ def _not_movable(geometry: TaskGeometry, obj: str) -> str | None:
 
 
 def _not_flat(geometry: TaskGeometry, obj: str) -> str | None:
-    """Why ``obj`` is not a flat, movable cylinder (a plate lying on its face), or None.
-    Flat: no longer than its radius (the plate: 2 cm against 12 cm; a can, 12 cm against
-    4 cm, would tip over under a push and has no rim to pinch)."""
+    """Why ``obj``, a cylinder (its ``SceneRef`` asks for one), is not flat and movable (a
+    plate lying on its face), or None. Flat: no longer than its radius (the plate: 2 cm
+    against 12 cm; a can, 12 cm against 4 cm, would tip over under a push and has no rim
+    to pinch)."""
     moved = _not_movable(geometry, obj)
     if moved is not None:
         return moved
     cylinder = geometry.object_body(obj).cylinder
-    if cylinder is None:
-        return f"'{obj}' is a {geometry.object_body(obj).shape_kind}, not a flat cylinder"
-    if cylinder.length > cylinder.radius:
+    if cylinder is not None and cylinder.length > cylinder.radius:
         return (f"'{obj}' is not flat: {cylinder.length * 100:.0f} cm long, radius "
                 f"{cylinder.radius * 100:.0f} cm")
     return None
@@ -65,11 +71,11 @@ def _not_flat(geometry: TaskGeometry, obj: str) -> str | None:
 class EdgePickParams(SkillParams):
     """Parameters of ``edge_pick``."""
 
-    object: Annotated[str | None, SceneRef("object", resolve="goal_object",
-                                           shape="cylinder")] = None
+    object: Annotated[str, SceneRef("object", resolve="goal_object",
+                                    shape="cylinder")] = from_task()
     """The flat object to pick (a cylinder lying on the fixture); when omitted, the object
     the goal puts in a region."""
-    fixture: Annotated[str | None, SceneRef("fixture", resolve="support")] = None
+    fixture: Annotated[str, SceneRef("fixture", resolve="support")] = from_task()
     """The box fixture whose edge the object overhangs; when omitted, the one the object
     rests on at the start."""
     edges: list[Edge] = Field(default=["-y", "+y"], min_length=1)
@@ -85,20 +91,20 @@ class EdgePickParams(SkillParams):
     the object rests on the fixture when omitted. Cells the robot cannot reach get no
     islands either way (measured with the shipped arm on its pedestal: pre-grasps beyond
     x = 0.9 m have no IK)."""
-    pad_outside_edge_m: float | None = Field(None, ge=0)
+    pad_outside_edge_m: Annotated[float, RobotDefault("edge_clearance_m")] = from_task(ge=0)
     """How far beyond the edge the pad centres stay, so the lower jaw clears the table,
     metres; the robot model's ``edge_clearance_m`` when omitted."""
     approach_m: float = Field(0.08, gt=0)
     """Length of the straight approach, metres."""
     lift_m: float = Field(0.12, gt=0)
     """Height of the lift, metres (12 cm: the lift the picks were measured with)."""
-    jaw_open_m: float | None = Field(None, gt=0)
+    jaw_open_m: Annotated[float, RobotDefault("approach_opening_m")] = from_task(gt=0)
     """Opening of each jaw from the centre during the approach, metres; the robot model's
     ``approach_opening_m`` when omitted (half the stroke)."""
     clearance_m: float = Field(0.03, ge=0)
     """Least gap between the island's footprint and anything standing on the fixture,
     metres: the rim rises 12 cm in the lift, and the upper jaw lies on it."""
-    corridor_m: float | None = Field(None, gt=0)
+    corridor_m: Annotated[float, RobotDefault("corridor_m")] = from_task(gt=0)
     """Half-width of the gripper's path beyond the edge that must be free, metres; the robot
     model's ``corridor_m`` when omitted."""
     goal_distance_scale_m: float = Field(0.5, ge=0)
@@ -108,17 +114,17 @@ class EdgePickParams(SkillParams):
     against 1.2 m from the bin in scenario (a))."""
 
     def object_fits(self, geometry: TaskGeometry, obj: str) -> str | None:
-        """A rim pinch needs a flat, movable cylinder."""
+        """A rim pinch needs a flat, movable cylinder (the shape its ``SceneRef`` asks)."""
         return _not_flat(geometry, obj)
 
 
 class PushParams(SkillParams):
     """Parameters of ``push``."""
 
-    object: Annotated[str | None, SceneRef("object", resolve="goal_object",
-                                           shape="cylinder")] = None
+    object: Annotated[str, SceneRef("object", resolve="goal_object",
+                                    shape="cylinder")] = from_task()
     """The flat cylinder to push; when omitted, the object the goal puts in a region."""
-    fixture: Annotated[str | None, SceneRef("fixture", resolve="support")] = None
+    fixture: Annotated[str, SceneRef("fixture", resolve="support")] = from_task()
     """The box fixture it slides on; when omitted, the one the object rests on at the
     start."""
     policy: Literal["diffusion", "scripted"] = "diffusion"
@@ -144,7 +150,8 @@ class PushParams(SkillParams):
     line, and a push whose line passes closer is not tried."""
 
     def object_fits(self, geometry: TaskGeometry, obj: str) -> str | None:
-        """The push policy slides flat, movable cylinders (it was trained on plates)."""
+        """The push policy slides flat, movable cylinders (it was trained on plates; the
+        shape its ``SceneRef`` asks)."""
         return _not_flat(geometry, obj)
 
 
@@ -153,9 +160,9 @@ class TransportParams(SkillParams):
 
     needs_held: ClassVar[bool] = True  # it carries what another skill has grasped
 
-    object: Annotated[str | None, SceneRef("object", resolve="goal_object")] = None
+    object: Annotated[str, SceneRef("object", resolve="goal_object")] = from_task()
     """The object carried; when omitted, the object the goal puts in a region."""
-    region: Annotated[str | None, SceneRef("region", resolve="goal_region")] = None
+    region: Annotated[str, SceneRef("region", resolve="goal_region")] = from_task()
     """Region in which release points are sampled when the target is a condition; when
     omitted, the region the goal puts the object in."""
     release_above_top_m: tuple[float, float] = (0.1, 0.18)
@@ -180,8 +187,8 @@ class TransportParams(SkillParams):
 class RearrangeParams(SkillParams):
     """Parameters of ``rearrange``."""
 
-    exclude: Annotated[tuple[str, ...] | None,
-                       SceneRef("object", resolve="unfit_goal_objects")] = None
+    exclude: Annotated[tuple[str, ...],
+                       SceneRef("object", resolve="unfit_goal_objects")] = from_task()
     """Objects this skill never moves (other skills handle them); when omitted, every
     object the goal names that it cannot move (too wide for the open jaws, not upright, or
     ``movable: false``). A goal object it can move it may put into its goal region."""
@@ -246,27 +253,33 @@ def transport_theta_space(p: TransportParams) -> ThetaSpace:
     return {"height_m": ThetaRange(*p.release_above_top_m)}
 
 
-BUILTIN_SKILLS: dict[str, SkillDeclaration] = {
+BUILTIN_SKILLS: dict[str, SkillDeclaration[Any]] = {
     # edge_pick's space along an edge and rearrange's object index depend on the scene
     # (reach, free space, movable objects): no params-only space is declared for them,
     # the skill's own theta_space() gives it.
     "edge_pick": SkillDeclaration(
-        "mosaic_spec.skills.pick:EdgePick", EdgePickParams, ("generator",),
-        "Pinch the rim of a plate that overhangs a table edge, and lift it."),
+        implementation="mosaic_spec.skills.pick:EdgePick", params=EdgePickParams,
+        roles=("generator",),
+        summary="Pinch the rim of a plate that overhangs a table edge, and lift it."),
     "push": SkillDeclaration(
-        "mosaic_spec.skills.push.skill:Push", PushParams, ("generator", "connector"),
-        "Push a plate on the table with the closed gripper, by diffusion policy or MPC expert.",
+        implementation="mosaic_spec.skills.push.skill:Push", params=PushParams,
+        roles=("generator", "connector"),
+        summary="Push a plate on the table with the closed gripper, by diffusion policy or "
+                "MPC expert.",
         theta_space=push_theta_space, checkpoints=_push_checkpoints,
         check_checkpoint="mosaic_spec.learning.push.policy:check_checkpoint",
         checkpoint_help="make one with `mosaic train push --checkpoint PATH`",
         learning="mosaic_spec.learning.push:PUSH_LEARNING"),
     "transport": SkillDeclaration(
-        "mosaic_spec.skills.transport:Transport", TransportParams, ("connector",),
-        "Carry a held object along a collision-free motion and release it at a target.",
+        implementation="mosaic_spec.skills.transport:Transport", params=TransportParams,
+        roles=("connector",),
+        summary="Carry a held object along a collision-free motion and release it at a "
+                "target.",
         theta_space=transport_theta_space),
     "rearrange": SkillDeclaration(
-        "mosaic_spec.skills.rearrange:Rearrange", RearrangeParams, ("generator", "connector"),
-        "Move movable objects to new poses by top-down pick and place."),
+        implementation="mosaic_spec.skills.rearrange:Rearrange", params=RearrangeParams,
+        roles=("generator", "connector"),
+        summary="Move movable objects to new poses by top-down pick and place."),
 }
 """The built-in skill types by their YAML ``type:`` name."""
 

@@ -31,19 +31,23 @@ Reasons it returns:
 
 from __future__ import annotations
 
-import time
-from typing import cast
-
 import numpy as np
 
 from mosaic_spec.sdk import (
-    CommandBuilder,
+    Failure,
+    Free,
     Generator,
+    Grasp,
+    Grip,
+    Hold,
+    Motion,
     Reason,
     RigidTransform,
     Role,
     SkillContext,
-    SkillResult,
+    Step,
+    Straight,
+    Target,
     Theta,
     ThetaRange,
     ThetaSpace,
@@ -63,44 +67,20 @@ from mosaic_spec.spec.free_space import footprints_on, swept
 __all__ = ["EdgePick", "EdgePickParams"]
 
 
-class _GripperResolved(EdgePickParams):
-    """Edge-pick params (or a model extending them) with the gripper's geometry filled in
-    from the robot model: the type ``self.p`` has once the constructor ran."""
-
-    jaw_open_m: float
-    pad_outside_edge_m: float
-    corridor_m: float
-
-
 class EdgePick(Generator[EdgePickParams]):
     """Pinch the rim of a plate that overhangs a table edge, and lift it."""
 
     def __init__(self, name: str, context: SkillContext, params: EdgePickParams,
                  roles: tuple[Role, ...]) -> None:
         super().__init__(name, context, params, roles)
-        # What the library leaves out of the gripper's geometry, the robot model says.
-        hand, given = context.robot.hand, self.params
-        self.params = given.model_copy(update={
-            "jaw_open_m": given.jaw_open_m or hand.approach_opening_m,
-            "pad_outside_edge_m": given.pad_outside_edge_m
-            if given.pad_outside_edge_m is not None else hand.edge_clearance_m,
-            "corridor_m": given.corridor_m or hand.corridor_m})
-        self._resolved = cast(_GripperResolved, self.params)
-        p = self.p
-        self.obj: str = p.object or ""
-        self.fixture: str = p.fixture or ""
-        body = context.scene.geometry.object_body(self.obj)
+        p = self.p  # resolved: the object, its fixture and the gripper's geometry are known
+        self.obj, self.fixture = p.object, p.fixture
+        body = context.geometry.object_body(self.obj)
         self.radius = body.cylinder.radius if body.cylinder is not None else 0.0
         self.islands = EdgeIslands(context, self.obj, self.fixture, p.edges, p.along_range_m,
                                    p.overhang_m, self.radius, p.pad_outside_edge_m,
                                    p.approach_m, p.clearance_m, p.corridor_m,
                                    p.goal_distance_scale_m)
-
-    @property
-    def p(self) -> _GripperResolved:
-        """The parameters, with the gripper's geometry from the robot model."""
-        return self._resolved
-
     def sample_theta(self, rng: np.random.Generator) -> Theta:
         """Edge index, position along the edge and overhang, weighted by reach, free space
         and distance to the goal."""
@@ -124,7 +104,7 @@ class EdgePick(Generator[EdgePickParams]):
         edge = p.edges[int(theta["edge"]) % len(p.edges)]
         lo, hi = islands.along_bounds(edge)
         along = float(np.clip(theta["along_m"], lo, hi))
-        X = np.array(self.context.scene.start_state().X_WO[self.obj], dtype=float)
+        X = np.array(self.context.start_state().X_WO[self.obj], dtype=float)
         X[:2] = island_xy(islands.face, edge, along, theta["overhang_m"], self.radius)
         X[3:] = [1.0, 0.0, 0.0, 0.0]
         return self._cleared_island(X, edge, along, theta["overhang_m"], rng)
@@ -134,8 +114,8 @@ class EdgePick(Generator[EdgePickParams]):
         """The task's start with the object at ``X`` (overhanging ``edge``) and every movable
         object in the way moved clear; or why there is no such island."""
         p, islands = self.p, self.islands
-        start = self.context.scene.start_state()
-        geometry = self.context.scene.geometry
+        start = self.context.start_state()
+        geometry = self.context.geometry
         around = footprints_on(geometry, self.fixture, start.X_WO, exclude=(self.obj,))
         in_way: list[str] = []
         while (hit := islands.blocker([f for f in around if f.name not in in_way], edge,
@@ -166,8 +146,7 @@ class EdgePick(Generator[EdgePickParams]):
     def _in_the_way(self, state: WorldState, edge: str, overhang: float) -> str | None:
         """What stands in the way of a pick of the object where it lies, in words."""
         axis = edge_frame(self.islands.face, edge)[0]
-        around = footprints_on(self.context.scene.geometry, self.fixture, state.X_WO,
-                               exclude=(self.obj,))
+        around = self.context.footprints(self.fixture, state.X_WO, exclude=(self.obj,))
         hit = self.islands.blocker(around, edge, float(state.position(self.obj)[1 - axis]),
                                    overhang)
         return None if hit is None else (f"'{hit.name}' is in the way of a pick across the "
@@ -188,99 +167,78 @@ class EdgePick(Generator[EdgePickParams]):
         return grasp_pose(self.islands.face, edge, state.position(self.obj),
                           self.p.pad_outside_edge_m)
 
-    # -- the skill ------------------------------------------------------------------------
+    # -- the stages -----------------------------------------------------------------------
 
-    def generate(self, state: WorldState | None, theta: Theta,
-                 rng: np.random.Generator) -> SkillResult:
-        """Pick the object, from a proposed island (``state=None``) or where it lies."""
-        t0 = time.perf_counter()
+    def _start(self, state: WorldState | None, theta: Theta, rng: np.random.Generator
+               ) -> tuple[WorldState, str, float] | Failure:
+        """Where the pick starts, across which edge and with what overhang: a proposed
+        island (``state=None``) or the state given; or why not."""
         p = self.p
-        if state is None:
-            start = self.context.scene.start_state()
-            edge, overhang = self._best_edge(start)
-            if overhang >= p.min_overhang_m:
-                # The start itself is the island (the plate is pickable there), with anything
-                # movable in the way moved clear.
-                axis = edge_frame(self.islands.face, edge)[0]
-                island = self._cleared_island(np.array(start.X_WO[self.obj]), edge,
-                                              float(start.position(self.obj)[1 - axis]),
-                                              overhang, rng)
-                if isinstance(island, str):
-                    return SkillResult.failure(self.name, Reason.NOT_APPLICABLE, island,
-                                               start, theta)
-                state = island
-            else:
-                island = self.island(theta, rng)
-                if isinstance(island, str):
-                    return SkillResult.failure(self.name, Reason.NOT_APPLICABLE, island,
-                                               start, theta)
-                state = island
-                edge = p.edges[int(theta["edge"]) % len(p.edges)]
-                overhang = theta["overhang_m"]
-        else:
+        if state is not None:
             edge, overhang = self._best_edge(state)
             hit = self._in_the_way(state, edge, overhang)
             if hit is not None:
-                return SkillResult.failure(self.name, Reason.NOT_APPLICABLE, hit, state, theta)
+                return Failure(Reason.NOT_APPLICABLE, hit, start=state)
+            return state, edge, overhang
+        start = self.context.start_state()
+        edge, overhang = self._best_edge(start)
+        if overhang >= p.min_overhang_m:
+            # The start itself is the island (the plate is pickable there), with anything
+            # movable in the way moved clear.
+            axis = edge_frame(self.islands.face, edge)[0]
+            island = self._cleared_island(np.array(start.X_WO[self.obj]), edge,
+                                          float(start.position(self.obj)[1 - axis]),
+                                          overhang, rng)
+        else:
+            island = self.island(theta, rng)
+            edge = p.edges[int(theta["edge"]) % len(p.edges)]
+            overhang = theta["overhang_m"]
+        if isinstance(island, str):
+            return Failure(Reason.NOT_APPLICABLE, island)
+        return island, edge, overhang
+
+    def motion(self, start: WorldState | None, target: Target | None, theta: Theta,
+               rng: np.random.Generator) -> Motion | Failure:
+        """Over the rim beyond the edge, in, close, lift: a table of keyframes."""
+        p = self.p
+        begun = self._start(start, theta, rng)
+        if isinstance(begun, Failure):
+            return begun
+        state, edge, overhang = begun
         if overhang < p.min_overhang_m:
-            return SkillResult.failure(
-                self.name, Reason.NOT_APPLICABLE,
-                f"'{self.obj}' overhangs the {edge} edge of '{self.fixture}' by "
-                f"{overhang * 100:.1f} cm; a rim pinch needs at least "
-                f"{p.min_overhang_m * 100:.0f} cm", state, theta)
-        motion = self.context.motion
+            return Failure(Reason.NOT_APPLICABLE,
+                           f"'{self.obj}' overhangs the {edge} edge of '{self.fixture}' by "
+                           f"{overhang * 100:.1f} cm; a rim pinch needs at least "
+                           f"{p.min_overhang_m * 100:.0f} cm", start=state)
         X_grasp = self.grasp_pose(state, edge)
-        n = NORMALS[edge]
-        X_pre = RigidTransform(X_grasp.rotation(), X_grasp.translation() + n * p.approach_m)
+        X_pre = RigidTransform(X_grasp.rotation(),
+                               X_grasp.translation() + NORMALS[edge] * p.approach_m)
         X_lift = RigidTransform(X_grasp.rotation(),
                                 X_grasp.translation() + np.array([0, 0, p.lift_m]))
-        open_state = state.replace(q_gripper=np.full(len(state.q_gripper), p.jaw_open_m))
-        pre = motion.ik(open_state, X_pre, rng)
-        if pre.q_arm is None:
-            return SkillResult.failure(self.name, Reason.IK_FAILED,
-                                       f"pre-grasp: {pre.message}", state, theta,
-                                       time.perf_counter() - t0)
-        reach = motion.plan(open_state, pre.q_arm)
-        if reach.trajectory is None:
-            return SkillResult.failure(self.name, Reason.TRAJOPT_FAILED,
-                                       f"to the pre-grasp: {reach.message}", state, theta,
-                                       time.perf_counter() - t0)
-        approach = motion.cartesian(open_state, pre.q_arm, X_grasp, speed_m_s=0.08)
-        if approach.trajectory is None:
-            return SkillResult.failure(self.name, Reason.IK_FAILED,
-                                       f"approach: {approach.message}", state, theta,
-                                       time.perf_counter() - t0)
-        q_grasp = approach.trajectory.q[-1]
-        lift = motion.cartesian(open_state, q_grasp, X_lift, speed_m_s=0.1)
-        if lift.trajectory is None:
-            return SkillResult.failure(self.name, Reason.IK_FAILED, f"lift: {lift.message}",
-                                       state, theta, time.perf_counter() - t0)
-        command = (CommandBuilder(state.q_arm, state.q_gripper)
-                   .grip(p.jaw_open_m, 0.3)
-                   .move(reach.trajectory)
-                   .move(approach.trajectory)
-                   .hold(0.2)
-                   .grip(0.0, 0.5)
-                   .hold(0.3)
-                   .move(lift.trajectory)
-                   .hold(0.3)
-                   .build())
-        solve_time = time.perf_counter() - t0
-        rollout = self.context.rollout(state, command, touching=(self.obj,))
-        if not rollout.ok:
-            return SkillResult.rollout_failed(self.name, state, theta, solve_time, rollout,
-                                              command)
-        end = rollout.end
+        # The jaws close on the rim and stop there: the lift is planned with them open.
+        steps: list[Step] = [Grip(p.jaw_open_m, 0.3),
+                             Free("pre-grasp", X_pre),
+                             Straight("approach", X_grasp, speed_m_s=0.08),
+                             Hold(0.2),
+                             Grasp(0.5),
+                             Hold(0.3),
+                             Straight("lift", X_lift, speed_m_s=0.1),
+                             Hold(0.3)]
+        # The first step opens the jaws, so whatever they hold is planned around where it
+        # is, not carried.
+        return Motion.compose(self.context, state.replace(grasped=None), steps, rng,
+                              touching=(self.obj,), island=state)
+
+    def judge(self, start: WorldState, target: Target | None, motion: Motion,
+              end: WorldState) -> tuple[Reason, str] | None:
+        """Held between the jaws, and lifted at least half the lift clear of the table."""
         if end.grasped != self.obj:
-            return SkillResult.failure(self.name, Reason.OBJECT_DROPPED,
-                                       f"after the lift '{self.obj}' is not between the jaws "
-                                       f"(it is at z = {end.position(self.obj)[2]:.3f} m)",
-                                       state, theta, solve_time, rollout, command)
-        top = self.context.scene.geometry.top_faces[self.fixture].z
-        bottom = self.context.scene.geometry.lowest_z(self.obj, end.X_WO[self.obj])
-        if bottom < top + 0.5 * p.lift_m:
-            return SkillResult.failure(self.name, Reason.TARGET_MISSED,
-                                       f"'{self.obj}' is held but only {100 * (bottom - top):.1f}"
-                                       f" cm above '{self.fixture}'", state, theta, solve_time,
-                                       rollout, command)
-        return SkillResult.success(self.name, state, command, rollout, theta, solve_time)
+            return (Reason.OBJECT_DROPPED, f"after the lift '{self.obj}' is not between the "
+                                           f"jaws (it is at z = {end.position(self.obj)[2]:.3f} m)")
+        geometry = self.context.geometry
+        top = geometry.top_faces[self.fixture].z
+        bottom = geometry.lowest_z(self.obj, end.X_WO[self.obj])
+        if bottom < top + 0.5 * self.p.lift_m:
+            return (Reason.TARGET_MISSED, f"'{self.obj}' is held but only "
+                                          f"{100 * (bottom - top):.1f} cm above '{self.fixture}'")
+        return None

@@ -42,6 +42,7 @@ from __future__ import annotations
 
 import logging
 import time
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -49,14 +50,15 @@ from mosaic_spec.sdk import (
     CommandBuilder,
     CompiledCondition,
     Connector,
+    Failure,
     Generator,
     HeldObject,
+    Motion,
     Reason,
     RigidTransform,
     Role,
     RotationMatrix,
     SkillContext,
-    SkillResult,
     Target,
     Theta,
     ThetaRange,
@@ -74,6 +76,22 @@ from mosaic_spec.spec.skill_refs import goal_regions
 __all__ = ["Rearrange", "RearrangeParams"]
 
 _log = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class _Placing:
+    """What a call's judgement checks: where each moved object must end, or, for a drop into
+    a container, the condition that must hold instead.
+
+    Attributes:
+        goals: The new pose of every object moved, by name (7-vectors).
+        target: The condition that must hold at the end, if any (a part of the goal).
+        drop_into: The container an object was dropped into, if any.
+    """
+
+    goals: dict[str, np.ndarray]
+    target: CompiledCondition | None
+    drop_into: str | None
 
 
 def _reason(reason: Reason | None) -> Reason:
@@ -94,7 +112,7 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
         # The goal's part about each object it may move that the goal puts in a region:
         # what a call towards the goal must achieve, and what a call must not undo. Empty
         # for a goal that places none of them (scenarios (a)-(d)).
-        geometry = context.scene.geometry
+        geometry = context.geometry
         placed = [n for n in self._movable() if goal_regions(geometry.task, n)]
         goal = compile_condition(geometry.task.goal, geometry) if placed else None
         self._goal_parts = {n: goal.about(n) for n in placed} if goal is not None else {}
@@ -103,7 +121,7 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
     def _candidates_of(context: SkillContext, params: RearrangeParams) -> list[str]:
         """The objects it may move: those its params allow that its top grasp fits (a plate
         the goal does not name is not excluded, and is still too wide for the jaws)."""
-        geometry = context.scene.geometry
+        geometry = context.geometry
         return [n for n in params.acts_on(geometry) if params.object_fits(geometry, n) is None]
 
     def _movable(self) -> list[str]:
@@ -117,7 +135,7 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
             return self.p.clearance_m
         robot = self.context.robot
         past_side = (robot.stroke_m + robot.jaw.half_thickness_m
-                     - plan_radius(self.context.scene.geometry, name))
+                     - plan_radius(self.context.geometry, name))
         return max(0.0, past_side) + 0.01
 
     def sample_theta(self, rng: np.random.Generator) -> Theta:
@@ -132,7 +150,7 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
         # Measured on scenario (d): preferring spots merely far away put the can right
         # behind the plate, where the pusher must go (13 cleared worlds of one solve
         # admitted almost no push); spots near its old place still blocked the edge.
-        start = self.context.scene.start_state()
+        start = self.context.start_state()
         candidates = rng.uniform(size=(16, 2))
         weights = np.ones(len(candidates))
         if names:
@@ -147,7 +165,7 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
 
     def _openness(self, state: WorldState, name: str, X: np.ndarray) -> float:
         """The weight of putting ``name`` down at pose ``X`` (see :meth:`sample_theta`)."""
-        geometry = self.context.scene.geometry
+        geometry = self.context.geometry
         fixture = self.context.support_of(name)
         if fixture is None:
             return 0.0
@@ -172,7 +190,7 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
         names = self.p.objects or self._movable()
         if self.p.parking_region is None:
             return {}
-        box = self.context.scene.geometry.regions[self.p.parking_region]
+        box = self.context.geometry.regions[self.p.parking_region]
         goals = {}
         for k, name in enumerate(names):
             X = start.X_WO[name].copy()
@@ -215,7 +233,7 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
     def cleared_pose(self, state: WorldState, name: str, theta: Theta) -> np.ndarray | str:
         """Where the generator puts ``name`` down: a free spot at fractions (u, v) of the
         parking region or of its fixture's face; or why there is none."""
-        geometry = self.context.scene.geometry
+        geometry = self.context.geometry
         fixture = self.context.support_of(name)
         if fixture is None:
             return f"'{name}' stands on no fixture"
@@ -234,23 +252,49 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
         X[:2] = spot
         return X
 
-    def generate(self, state: WorldState | None, theta: Theta,
-                 rng: np.random.Generator) -> SkillResult:
-        """Move one object (theta's ``object``) to a free spot: a cleared world."""
-        start = state if state is not None else self.context.scene.start_state()
+    # -- the stages -----------------------------------------------------------------------
+
+    def motion(self, start: WorldState | None, target: Target | None, theta: Theta,
+               rng: np.random.Generator) -> Motion | Failure:
+        """The pick and place of every object that must move, as one command: for the
+        generator one object (theta's ``object``) to a free spot, a cleared world; for the
+        connector each object the target asks to move."""
+        if target is None:
+            return self._clearing(start or self.context.start_state(), theta, rng)
+        assert start is not None
+        if isinstance(target, CompiledCondition) and (pending := self._to_place(start, target)):
+            name = pending[int(theta.get("object", 0.0)) % len(pending)]
+            geometry = self.context.geometry
+            placed = region_placement(geometry, start, name, goal_regions(geometry.task, name)[0],
+                                      np.array([theta.get("u", 0.5), theta.get("v", 0.5)]),
+                                      clearance_m=self._clearance(name),
+                                      drop_clearance_m=self.p.drop_clearance_m)
+            if isinstance(placed, str):
+                return Failure(Reason.NOT_APPLICABLE, placed)
+            theta = {**theta, "target_x": float(placed.X_WO[0]),
+                     "target_y": float(placed.X_WO[1])}
+            return self._moves(start, {name: placed.X_WO}, target.about(name), theta, rng,
+                               drop_into=placed.fixture if placed.drop else None)
+        goals = self._goals(start, target, theta)
+        if not goals:
+            return Failure(Reason.NOT_APPLICABLE, "no parking region to move objects to")
+        return self._moves(start, goals, target if isinstance(target, CompiledCondition)
+                           else None, theta, rng)
+
+    def _clearing(self, start: WorldState, theta: Theta, rng: np.random.Generator
+                  ) -> Motion | Failure:
+        """The generator's motion: one object (theta's ``object``) to a free spot."""
         names = self._movable()
         if not names:
-            return SkillResult.failure(self.name, Reason.NOT_APPLICABLE,
-                                       "no object that rearrange may move", start, theta)
+            return Failure(Reason.NOT_APPLICABLE, "no object that rearrange may move")
         if start.grasped is not None:
-            return SkillResult.failure(self.name, Reason.NOT_APPLICABLE,
-                                       f"the gripper is holding '{start.grasped}'", start, theta)
+            return Failure(Reason.NOT_APPLICABLE, f"the gripper is holding '{start.grasped}'")
         name = names[int(theta.get("object", 0.0)) % len(names)]
         goal = self.cleared_pose(start, name, theta)
         if isinstance(goal, str):
-            return SkillResult.failure(self.name, Reason.NOT_APPLICABLE, goal, start, theta)
+            return Failure(Reason.NOT_APPLICABLE, goal)
         theta = {**theta, "target_x": float(goal[0]), "target_y": float(goal[1])}
-        return self._execute(start, {name: goal}, None, theta, rng)
+        return self._moves(start, {name: goal}, None, theta, rng)
 
     def _top_grasp(self, X_WO: np.ndarray, yaw: float) -> RigidTransform:
         R = RotationMatrix.MakeZRotation(yaw) @ RotationMatrix.MakeXRotation(np.pi)
@@ -261,7 +305,7 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
                   ) -> tuple[Reason, str] | None:
         """Append pick-and-place of one object; returns why not (the motion query's own
         reason and message), or None."""
-        motion, p = self.context.motion, self.p
+        motion, p = self.context, self.p
         # The jaws open as wide as the robot model's stroke allows.
         stroke = self.context.robot.stroke_m
         opened = state.replace(q_gripper=np.full(len(state.q_gripper), stroke),
@@ -278,7 +322,7 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
         # Straight moves at 10 cm/s in free space and while carrying, 6 cm/s while setting the
         # object down (it lands at that speed), 15 cm/s away: at the former 5 cm/s for
         # every move, these four took 8 of a call's 12 simulated seconds.
-        down = motion.cartesian(opened, above.q_arm, X_grasp, speed_m_s=0.1)
+        down = motion.straight(opened, above.q_arm, X_grasp, speed_m_s=0.1)
         if down.trajectory is None:
             return _reason(down.reason), f"down to '{name}': {down.message}"
         q_grasp = down.trajectory.q[-1]
@@ -289,7 +333,7 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
         held = HeldObject(name, rigid_transform_to_pose(X_TO))
         carrying = opened.replace(grasped=name)
         moved = opened.with_objects(**{name: goal})
-        lift = motion.cartesian(carrying, q_grasp, X_above, held=held, speed_m_s=0.1)
+        lift = motion.straight(carrying, q_grasp, X_above, held=held, speed_m_s=0.1)
         place_above = motion.ik(carrying, X_place_above, rng, q_seed=above.q_arm, held=held)
         if lift.trajectory is None or place_above.q_arm is None:
             failed = lift if lift.trajectory is None else place_above
@@ -298,11 +342,11 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
         carry = motion.plan(carrying, place_above.q_arm, q_start=above.q_arm, held=held)
         if carry.trajectory is None:
             return _reason(carry.reason), f"carrying '{name}': {carry.message}"
-        lower = motion.cartesian(carrying, place_above.q_arm, X_place, held=held,
-                                 speed_m_s=0.06)
+        lower = motion.straight(carrying, place_above.q_arm, X_place, held=held,
+                                speed_m_s=0.06)
         if lower.trajectory is None:
             return _reason(lower.reason), f"setting '{name}' down: {lower.message}"
-        leave = motion.cartesian(moved, lower.trajectory.q[-1], X_place_above, speed_m_s=0.15)
+        leave = motion.straight(moved, lower.trajectory.q[-1], X_place_above, speed_m_s=0.15)
         if leave.trajectory is None:
             return _reason(leave.reason), f"leaving '{name}': {leave.message}"
         (builder.grip(stroke, 0.3).move(reach.trajectory).move(down.trajectory)
@@ -310,39 +354,14 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
          .move(lower.trajectory).grip(stroke, 0.4).hold(0.2).move(leave.trajectory))
         return None
 
-    def connect(self, start: WorldState, target: Target, theta: Theta,
-                rng: np.random.Generator) -> SkillResult:
-        """Pick and place every object that must move, in one simulated rollout."""
-        refused = self.precheck(start, target)
-        if refused is not None:
-            return SkillResult.failure(self.name, refused[0], refused[1], start, theta)
-        if isinstance(target, CompiledCondition) and (pending := self._to_place(start, target)):
-            name = pending[int(theta.get("object", 0.0)) % len(pending)]
-            geometry = self.context.scene.geometry
-            placed = region_placement(geometry, start, name, goal_regions(geometry.task, name)[0],
-                                      np.array([theta.get("u", 0.5), theta.get("v", 0.5)]),
-                                      clearance_m=self._clearance(name),
-                                      drop_clearance_m=self.p.drop_clearance_m)
-            if isinstance(placed, str):
-                return SkillResult.failure(self.name, Reason.NOT_APPLICABLE, placed, start, theta)
-            theta = {**theta, "target_x": float(placed.X_WO[0]),
-                     "target_y": float(placed.X_WO[1])}
-            return self._execute(start, {name: placed.X_WO}, target.about(name), theta, rng,
-                                 drop_into=placed.fixture if placed.drop else None)
-        goals = self._goals(start, target, theta)
-        if not goals:
-            return SkillResult.failure(self.name, Reason.NOT_APPLICABLE,
-                                       "no parking region to move objects to", start, theta)
-        return self._execute(start, goals, target, theta, rng)
-
-    def _execute(self, start: WorldState, goals: dict[str, np.ndarray], target: Target | None,
-                 theta: Theta, rng: np.random.Generator, drop_into: str | None = None
-                 ) -> SkillResult:
-        """Pick and place every object of ``goals`` in one rollout, and check the outcome.
-        With ``drop_into`` (a container), the one object is released above it and falls:
-        then the target (its part of the goal) is what must hold, not a pose, and what
-        already lies in the container may be nudged by it (the planner checks that it stays
-        where the goal wants it)."""
+    def _moves(self, start: WorldState, goals: dict[str, np.ndarray],
+               target: CompiledCondition | None, theta: Theta, rng: np.random.Generator,
+               drop_into: str | None = None) -> Motion | Failure:
+        """Pick and place every object of ``goals``, one command for one rollout. With
+        ``drop_into`` (a container), the one object is released above it and falls: then
+        the target (its part of the goal) is what must hold, not a pose, and what already
+        lies in the container may be nudged by it (the planner checks that it stays where
+        the goal wants it)."""
         t0 = time.perf_counter()
         builder = CommandBuilder(start.q_arm, start.q_gripper)
         state = start
@@ -350,28 +369,27 @@ class Rearrange(Generator[RearrangeParams], Connector[RearrangeParams]):
             failed = self._move_one(builder, state, name, goal, theta.get("yaw", 0.0), rng)
             if failed is not None:
                 reason, why = failed
-                return SkillResult.failure(self.name, reason, why, start, theta,
-                                           time.perf_counter() - t0)
+                return Failure(reason, why, time.perf_counter() - t0, theta)
             state = state.with_objects(**{name: goal})
         command = builder.hold(0.3).build()
-        solve_time = time.perf_counter() - t0
         still = [n for n in start.X_WO if n not in goals]
         if drop_into is not None:
-            geometry = self.context.scene.geometry
+            geometry = self.context.geometry
             still = [n for n in still if not in_container(geometry, drop_into, start, n)]
-        rollout = self.context.rollout(start, command, touching=tuple(goals), still=still)
-        if not rollout.ok:
-            return SkillResult.rollout_failed(self.name, start, theta, solve_time, rollout,
-                                              command)
-        end = rollout.end
-        for name, goal in ({} if drop_into else goals).items():
+        return Motion(command, time.perf_counter() - t0, touching=tuple(goals),
+                      still=tuple(still), theta=theta,
+                      expect=_Placing(goals, target, drop_into))
+
+    def judge(self, start: WorldState, target: Target | None, motion: Motion,
+              end: WorldState) -> tuple[Reason, str] | None:
+        """Every object within ``position_tol_m`` of its new pose (unless dropped into a
+        container), and the condition the call served holds."""
+        placing: _Placing = motion.expect
+        for name, goal in ({} if placing.drop_into else placing.goals).items():
             miss = float(np.linalg.norm(end.position(name) - goal[:3]))
             if miss > self.p.position_tol_m:
-                return SkillResult.failure(self.name, Reason.TARGET_MISSED,
-                                           f"'{name}' ended {miss * 100:.1f} cm from its new "
-                                           "pose", start, theta, solve_time, rollout, command)
-        if isinstance(target, CompiledCondition) and not target.holds(end):
-            return SkillResult.failure(self.name, Reason.TARGET_MISSED,
-                                       f"the target '{target.text}' does not hold",
-                                       start, theta, solve_time, rollout, command)
-        return SkillResult.success(self.name, start, command, rollout, theta, solve_time)
+                return (Reason.TARGET_MISSED,
+                        f"'{name}' ended {miss * 100:.1f} cm from its new pose")
+        if placing.target is not None and not placing.target.holds(end):
+            return Reason.TARGET_MISSED, f"the target '{placing.target.text}' does not hold"
+        return None

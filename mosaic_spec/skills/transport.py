@@ -24,55 +24,55 @@ Reasons it returns:
 
 from __future__ import annotations
 
-import time
 from typing import TYPE_CHECKING
 
 import numpy as np
 
 from mosaic_spec.sdk import (
-    CommandBuilder,
     CompiledCondition,
     Connector,
+    Detach,
+    Failure,
+    Free,
     HeldObject,
+    Hold,
+    Motion,
     Reason,
+    Release,
     RigidTransform,
-    SkillResult,
+    Step,
+    Straight,
     Target,
     Theta,
-    ThetaSpace,
     WorldState,
     pose_to_rigid_transform,
     rigid_transform_to_pose,
     state_distance,
 )
-from mosaic_spec.skills.declarations import TransportParams, transport_theta_space
+from mosaic_spec.skills.declarations import TransportParams
 
 if TYPE_CHECKING:
-    from mosaic_spec.motion.planner import IkResult
+    from mosaic_spec.sdk import IkResult
 
 __all__ = ["Transport", "TransportParams"]
 
 
 class Transport(Connector[TransportParams]):
-    """Carry a held object along a collision-free motion and release it at a target."""
+    """Carry a held object along a collision-free motion and release it at a target.
+
+    Its parameter space is the declaration's (the release height), and ``sample_theta``
+    draws it uniformly: the defaults of the base class.
+    """
 
     @property
     def obj(self) -> str:
         """The object carried (resolved when the library leaves it out)."""
-        return str(self.p.object)
+        return self.p.object
 
     @property
     def region(self) -> str:
         """The region released into for condition targets (resolved likewise)."""
-        return str(self.p.region)
-
-    def sample_theta(self, rng: np.random.Generator) -> Theta:
-        """Height of the release above the region's top, metres."""
-        return {"height_m": float(rng.uniform(*self.p.release_above_top_m))}
-
-    def theta_space(self) -> ThetaSpace:
-        """The range :meth:`sample_theta` draws from (declared without Drake)."""
-        return transport_theta_space(self.p)
+        return self.p.region
 
     def precheck(self, start: WorldState, target: Target) -> tuple[Reason, str] | None:
         """Transport needs the object in the gripper."""
@@ -90,90 +90,76 @@ class Transport(Connector[TransportParams]):
         """Arm joints at the release: the object level, its centre in the release box (for a
         condition) or at the target's pose (for a state); the rotation about the vertical is
         left to IK, which stays close to the carrying configuration."""
-        p, motion = self.p, self.context.motion
+        p = self.p
         X_TO = pose_to_rigid_transform(held.X_TO)
         if isinstance(target, WorldState):
             X_WO = pose_to_rigid_transform(target.X_WO[self.obj])
             X_WO = RigidTransform(X_WO.rotation(), X_WO.translation() + np.array([0.0, 0.0, 0.02]))
-            return motion.ik(start, X_WO @ X_TO.inverse(), rng, held=held)
-        box = self.context.scene.geometry.regions[self.region]
+            return self.context.ik(start, X_WO @ X_TO.inverse(), rng, held=held)
+        box = self.context.geometry.regions[self.region]
         lo = np.append(box.lo[:2] + p.region_margin_m, box.hi[2] + theta["height_m"])
         hi = np.append(np.maximum(lo[:2], box.hi[:2] - p.region_margin_m),
                        box.hi[2] + theta["height_m"] + 0.02)
         seed = None
         if restarts_only:
             seed = start.q_arm + rng.normal(0.0, 0.8, len(start.q_arm))
-        return motion.ik_region(start, rng, p_TQ=X_TO.translation(), lo_W=lo, hi_W=hi,
-                                axis_T=X_TO.rotation().matrix()[:, 2],
-                                axis_W=np.array([0.0, 0.0, 1.0]),
-                                angle_tol_rad=0.05, held=held, q_seed=seed)
+        return self.context.ik_in_box(start, rng, p_TQ=X_TO.translation(), lo_W=lo, hi_W=hi,
+                                      axis_T=X_TO.rotation().matrix()[:, 2],
+                                      axis_W=np.array([0.0, 0.0, 1.0]),
+                                      angle_tol_rad=0.05, held=held, q_seed=seed)
 
-    def connect(self, start: WorldState, target: Target, theta: Theta,
-                rng: np.random.Generator) -> SkillResult:
-        """Carry the held object to the target and let go."""
-        t0 = time.perf_counter()
-        refused = self.precheck(start, target)
-        if refused is not None:
-            return SkillResult.failure(self.name, refused[0], refused[1], start, theta)
-        p, motion = self.p, self.context.motion
-        X_WT = motion.tool_pose(start)
-        X_TO = X_WT.inverse() @ pose_to_rigid_transform(start.X_WO[self.obj])
+    def _steps(self, start: WorldState, q_release: np.ndarray,
+               X_TO: RigidTransform) -> list[Step]:
+        """The motion table from the release configuration: carry there, open, retreat up."""
+        X_WT_release = self.context.tool_pose(start, q_release)
+        rise = np.array([0.0, 0.0, self.p.retreat_m])
+        X_WT_retreat = RigidTransform(X_WT_release.rotation(), X_WT_release.translation() + rise)
+        return [Free("carrying", q_arm=q_release),
+                Hold(0.2),
+                Release(self.context.robot.release_opening_m, 0.3),
+                Hold(0.5),
+                Detach(rigid_transform_to_pose(X_WT_release @ X_TO)),
+                Straight("retreat", X_WT_retreat, speed_m_s=0.15),
+                Hold(0.2)]
+
+    # -- the stages -----------------------------------------------------------------------
+
+    def motion(self, start: WorldState | None, target: Target | None, theta: Theta,
+               rng: np.random.Generator) -> Motion | Failure:
+        """The release configuration by IK, then the table: carry, open, retreat."""
+        assert start is not None and target is not None  # a connector's call
+        X_TO = self.context.tool_pose(start).inverse() @ pose_to_rigid_transform(
+            start.X_WO[self.obj])
         held = HeldObject(self.obj, rigid_transform_to_pose(X_TO))
         release = self._release(start, target, theta, held, rng)
         if release.q_arm is None:
-            return SkillResult.failure(self.name, Reason.IK_FAILED, f"release: {release.message}",
-                                       start, theta, time.perf_counter() - t0)
-        carry = motion.plan(start, release.q_arm, held=held)
-        if carry.trajectory is None:
-            # A second release configuration, from a random seed, often has an easy path.
+            return Failure(Reason.IK_FAILED, f"release: {release.message}")
+        planned = Motion.compose(self.context, start, self._steps(start, release.q_arm, X_TO),
+                                 rng, touching=(self.obj,))
+        if isinstance(planned, Failure) and planned.reason is Reason.TRAJOPT_FAILED:
+            # No carrying motion: a second release configuration, from a random seed, often
+            # has an easy path.
             second = self._release(start, target, theta, held, rng, restarts_only=True)
             if second.q_arm is not None:
-                release = second
-                carry = motion.plan(start, second.q_arm, held=held)
-        if carry.trajectory is None or release.q_arm is None:
-            return SkillResult.failure(self.name, Reason.TRAJOPT_FAILED,
-                                       f"carrying: {carry.message}", start, theta,
-                                       time.perf_counter() - t0)
-        q_release = release.q_arm
-        X_WT_release = motion.tool_pose(start, q_release)
-        X_WO_release = rigid_transform_to_pose(X_WT_release @ X_TO)
-        dropped = start.with_objects(**{self.obj: X_WO_release}).replace(grasped=None)
-        rise = np.array([0.0, 0.0, p.retreat_m])
-        X_WT_retreat = RigidTransform(X_WT_release.rotation(), X_WT_release.translation() + rise)
-        retreat = motion.cartesian(dropped, q_release, X_WT_retreat, speed_m_s=0.15)
-        if retreat.trajectory is None:
-            return SkillResult.failure(self.name, Reason.IK_FAILED, f"retreat: {retreat.message}",
-                                       start, theta, time.perf_counter() - t0)
-        opening = self.context.robot.release_opening_m
-        command = (CommandBuilder(start.q_arm, start.q_gripper)
-                   .move(carry.trajectory)
-                   .hold(0.2)
-                   .grip(opening, 0.3)
-                   .hold(0.5)
-                   .move(retreat.trajectory)
-                   .hold(0.2)
-                   .build())
-        solve_time = time.perf_counter() - t0
-        rollout = self.context.rollout(start, command, touching=(self.obj,))
-        if not rollout.ok:
-            return SkillResult.rollout_failed(self.name, start, theta, solve_time, rollout,
-                                              command)
-        end = rollout.end
+                planned = Motion.compose(self.context, start,
+                                         self._steps(start, second.q_arm, X_TO), rng,
+                                         touching=(self.obj,))
+        return planned
+
+    def judge(self, start: WorldState, target: Target | None, motion: Motion,
+              end: WorldState) -> tuple[Reason, str] | None:
+        """The carried object's part of a condition holds, or it landed at the state's pose."""
         if isinstance(target, CompiledCondition):
             # Of a goal over several objects, the part about the one carried (its region);
             # the planner tells a part from the whole goal.
-            target = target.about(self.obj)
-            if not target.holds(end):
-                return SkillResult.failure(
-                    self.name, Reason.TARGET_MISSED,
-                    f"after the release the target '{target.text}' does not hold (distance "
-                    f"{target.distance(end):.3f})", start, theta, solve_time, rollout, command)
-        else:
+            part = target.about(self.obj)
+            if not part.holds(end):
+                return (Reason.TARGET_MISSED, f"after the release the target '{part.text}' "
+                                              f"does not hold (distance {part.distance(end):.3f})")
+        elif isinstance(target, WorldState):
             miss = float(np.linalg.norm(end.position(self.obj) - target.position(self.obj)))
-            if miss > p.match_tolerance_m or end.grasped != target.grasped:
-                return SkillResult.failure(
-                    self.name, Reason.TARGET_MISSED,
-                    f"'{self.obj}' landed {miss * 100:.1f} cm from the target "
-                    f"(distance {state_distance(end, target):.3f})", start, theta, solve_time,
-                    rollout, command)
-        return SkillResult.success(self.name, start, command, rollout, theta, solve_time)
+            if miss > self.p.match_tolerance_m or end.grasped != target.grasped:
+                return (Reason.TARGET_MISSED,
+                        f"'{self.obj}' landed {miss * 100:.1f} cm from the target "
+                        f"(distance {state_distance(end, target):.3f})")
+        return None

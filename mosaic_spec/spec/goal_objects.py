@@ -16,6 +16,7 @@ import numpy as np
 from pydantic import BaseModel
 
 from mosaic_spec.spec import conditions as c
+from mosaic_spec.spec.scene_markers import scene_refs
 from mosaic_spec.spec.task_geometry import TaskGeometry
 
 __all__ = ["fit_table", "goal_objects", "goal_regions", "object_fit", "placed_objects",
@@ -23,10 +24,21 @@ __all__ = ["fit_table", "goal_objects", "goal_regions", "object_fit", "placed_ob
 
 
 def object_fit(params: BaseModel, geometry: TaskGeometry, obj: str) -> str | None:
-    """Why a skill with these params cannot act on ``obj`` (its own fit test: size, shape,
-    ``movable``), or None when it can. Params without a fit test fit every object."""
-    if obj not in geometry.task.scene.objects:  # a body the directives add, not read yet
+    """Why a skill with these params cannot act on ``obj``, or None when it can: the one fit
+    test, used to resolve an object the library leaves out, to leave out a skill that fits
+    nothing, and by ``mosaic show``. It is what the params say, each once: the shape and
+    ``movable`` that the ``SceneRef`` of the object field a call acts on asks for, then the
+    model's own ``object_fits`` (size, flatness). Params with neither fit every object."""
+    spec = geometry.task.scene.objects.get(obj)
+    if spec is None:  # a body the directives add, not read yet
         return f"'{obj}' is not an object of the scene as written"
+    for ref in scene_refs(type(params)).values():
+        if ref.kind != "object" or ref.resolve != "goal_object":
+            continue
+        if ref.shape is not None and spec.shape_kind != ref.shape:
+            return f"'{obj}' is a {spec.shape_kind}; this skill needs a {ref.shape}"
+        if ref.movable and not spec.movable:
+            return f"'{obj}' is movable: false"
     test = getattr(params, "object_fits", None)
     return None if test is None else test(geometry, obj)
 

@@ -12,6 +12,7 @@ from typing import Any
 
 from pydantic import BaseModel
 
+from mosaic_spec.spec.scene_markers import robot_defaults
 from mosaic_spec.spec.skill_refs import _RULE_WORDS, scene_refs
 
 __all__ = ["param_rows"]
@@ -25,6 +26,7 @@ def param_rows(model: type[BaseModel]) -> list[dict[str, str]]:
     from its annotations and attribute docstrings (``mosaic skills list``, the reference)."""
     schema = model.model_json_schema()
     refs = scene_refs(model)
+    from_robot = robot_defaults(model)
     rows = []
     for name, info in model.model_fields.items():
         prop = schema.get("properties", {}).get(name, {})
@@ -38,7 +40,10 @@ def param_rows(model: type[BaseModel]) -> list[dict[str, str]]:
                        else json.dumps(info.default))
         else:
             kind = _short_type(prop)
-            default = "required" if info.is_required() else json.dumps(info.default)
+            default = ("required" if info.is_required() else
+                       f"the robot model's {from_robot[name].attribute}"
+                       if name in from_robot and info.default is None
+                       else json.dumps(info.default))
         rows.append({"name": name, "type": kind, "unit": unit, "default": default,
                      "meaning": " ".join((info.description or "").split())})
     return rows

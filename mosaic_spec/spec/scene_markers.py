@@ -18,7 +18,8 @@ from pydantic import BaseModel, ValidationError
 from mosaic_spec.errors import MosaicError
 from mosaic_spec.spec.loader import LoadedTask
 
-__all__ = ["Kind", "Rule", "SceneRef", "library_params", "scene_refs"]
+__all__ = ["Kind", "RobotDefault", "Rule", "SceneRef", "library_params", "robot_defaults",
+           "scene_refs"]
 
 Kind = Literal["object", "fixture", "region"]
 Rule = Literal["goal_object", "support", "goal_region", "goal_objects", "unfit_goal_objects"]
@@ -42,6 +43,25 @@ class SceneRef:
     movable: bool = False
     of: str = "object"
 
+
+@dataclass(frozen=True)
+class RobotDefault:
+    """Marks a ``Params`` field that the robot model fills in when the library leaves it out
+    (a jaw opening, a clearance of the gripper): the skill is built on the compiled robot,
+    which knows its own hand.
+
+    Attributes:
+        attribute: The ``RobotModel.hand`` attribute that gives the value
+            (``approach_opening_m``).
+    """
+
+    attribute: str
+
+
+def robot_defaults(model: type[BaseModel]) -> dict[str, RobotDefault]:
+    """The fields of a ``Params`` model that the robot model fills in, with their markers."""
+    return {name: meta for name, info in model.model_fields.items() for meta in info.metadata
+            if isinstance(meta, RobotDefault)}
 
 
 def scene_refs(model: type[BaseModel]) -> dict[str, SceneRef]:

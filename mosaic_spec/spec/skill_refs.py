@@ -221,7 +221,11 @@ def resolve_params(params: ParamsT, geometry: TaskGeometry, skill: str
         raise SpecError.single("unresolved_param",
                                f"skills.{skill}.params.{name} is not given and cannot be "
                                f"resolved: {why}; name it in the library")
-    return type(params).model_validate(values), chosen
+    # A value still left out keeps its default unvalidated: a field the robot model fills in
+    # (``RobotDefault``) is typed as the number it becomes, with None until the skill is built.
+    fields = type(params).model_fields
+    given = {k: v for k, v in values.items() if v is not None or fields[k].default is not None}
+    return type(params).model_validate(given), chosen
 
 
 # -- what mosaic validate says ----------------------------------------------------------------

@@ -78,18 +78,8 @@ class GoalPart:
 
 
 def unfit_reason(params: BaseModel, geometry: TaskGeometry, obj: str) -> str | None:
-    """Why a skill cannot act on ``obj``: its fit test, or the shape or ``movable`` its
-    object field asks for; None when it can."""
-    spec = geometry.task.scene.objects.get(obj)
-    if spec is None:  # a body the directives add, before Drake has read them
-        return f"'{obj}' is not an object of the scene as written"
-    for ref in scene_refs(type(params)).values():
-        if ref.kind != "object" or ref.resolve != "goal_object":
-            continue
-        if ref.shape is not None and spec.shape_kind != ref.shape:
-            return f"'{obj}' is a {spec.shape_kind}; this skill needs a {ref.shape}"
-        if ref.movable and not spec.movable:
-            return f"'{obj}' is movable: false"
+    """Why a skill cannot act on ``obj`` (the one fit test, :func:`object_fit`); None when
+    it can."""
     return object_fit(params, geometry, obj)
 
 

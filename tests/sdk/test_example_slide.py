@@ -184,4 +184,4 @@ def test_a_turned_box_is_slid_to_a_state_along_its_own_axes(tmp_path: Path):
                              np.random.default_rng(0))
     assert result.reason is Reason.NOT_APPLICABLE, result.message
     assert "'can' stands in the way of 'book'" in result.message
-    assert result.trajectory is None and result.sim_time_s == 0.0
+    assert result.trajectory is None and result.sim_wall_time_s == 0.0

@@ -43,8 +43,13 @@ def test_contact_angle_qp_steers_back_within_its_bound():
     np.testing.assert_allclose(mpc.solve(0.0, speed, 0.1), 0.0, atol=1e-6)
 
 
+# The shipped plate's radius plus the closed jaws' half width (the skill reads both from the
+# scene and the robot, PushExecutor.contact_distance).
+_CONTACT_M = 0.12 + 0.015
+
+
 def test_expert_pushes_towards_the_target_in_small_steps():
-    expert = ScriptedExpert()
+    expert = ScriptedExpert(contact_distance_m=_CONTACT_M)
     plate, target = np.array([0.7, 0.0]), np.array([0.9, 0.0])
     pusher = plate - np.array([0.134, 0.0])
     obs = _obs(plate, target, pusher)
@@ -56,7 +61,7 @@ def test_expert_pushes_towards_the_target_in_small_steps():
 
 
 def test_expert_reapproaches_from_behind_when_the_target_is_behind_the_push():
-    expert = ScriptedExpert()
+    expert = ScriptedExpert(contact_distance_m=_CONTACT_M)
     plate, target = np.array([0.7, 0.0]), np.array([0.5, 0.0])
     obs = _obs(plate, target, plate - np.array([0.134, 0.0]))
     point = expert.act(np.vstack([obs, obs]))[0]

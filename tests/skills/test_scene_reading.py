@@ -80,12 +80,12 @@ def desk(tmp_path_factory):
 
 def test_pick_samples_the_goal_side_clear_of_the_rail_and_the_block(desk):
     context, skills = desk
-    pick = skills["pick"]
+    pick = skills[SkillId("pick")]
     assert (pick.obj, pick.fixture) == ("dish", "desk")
     blocked = {c.why for c in pick.islands.cells() if c.weight == 0}
     assert "'rail' is in the way" in blocked and "'block' is in the way" in blocked
     rng = np.random.default_rng(0)
-    geometry = context.scene.geometry
+    geometry = context.geometry
     statics = [f for f in footprints_on(geometry, "desk", geometry.X_WO_start) if not f.movable]
     for _ in range(40):
         theta = pick.sample_theta(rng)
@@ -98,7 +98,7 @@ def test_pick_samples_the_goal_side_clear_of_the_rail_and_the_block(desk):
 def test_without_the_rail_pick_still_prefers_the_side_of_the_goal(tmp_path):
     # The tub is beside the +y edge, as the bin of scenario (a) is beside -y: mirrored.
     _, skills = _skills(tmp_path, rail=False)
-    pick = skills["pick"]
+    pick = skills[SkillId("pick")]
     rng = np.random.default_rng(1)
     edges = [pick.p.edges[int(pick.sample_theta(rng)["edge"])] for _ in range(200)]
     assert edges.count("+y") > 2 * edges.count("-y"), edges.count("+y")
@@ -107,7 +107,7 @@ def test_without_the_rail_pick_still_prefers_the_side_of_the_goal(tmp_path):
 
 def test_a_movable_jar_in_the_way_is_moved_clear_in_the_island(desk):
     _, skills = desk
-    pick = skills["pick"]
+    pick = skills[SkillId("pick")]
     theta = {"edge": 1.0, "along_m": 0.55, "overhang_m": 0.06}  # +y, right at the jar
     island = pick.island(theta, np.random.default_rng(0))
     assert not isinstance(island, str), island
@@ -119,11 +119,11 @@ def test_a_movable_jar_in_the_way_is_moved_clear_in_the_island(desk):
 
 def test_push_refuses_what_no_push_reaches_and_names_what_is_in_the_way(desk):
     context, skills = desk
-    push = skills["push"]
-    start = context.scene.start_state()
+    push = skills[SkillId("push")]
+    start = context.start_state()
     from mosaic_spec.spec.compile_conditions import compile_condition
 
-    goal = compile_condition(context.scene.loaded.task.goal, context.scene.geometry)
+    goal = compile_condition(context.task.task.goal, context.geometry)
     refused = push.precheck(start, goal)
     assert refused is not None and refused[0] is Reason.NOT_APPLICABLE
     assert "no pose of 'dish' on 'desk'" in refused[1]
@@ -137,14 +137,14 @@ def test_rearrange_is_left_out_without_anything_it_may_move(tmp_path):
     # The dish is too wide for its jaws and the block is movable: false: it has nothing to
     # do in this task, so it is never built (and never called).
     _, skills = _skills(tmp_path, jar=False)
-    assert "rearrange" not in skills and "pick" in skills
+    assert SkillId("rearrange") not in skills and SkillId("pick") in skills
 
 
 def test_a_rollout_that_moves_an_immovable_object_is_disturbed(tmp_path):
     # The block starts 3 cm above the desk: it drops, and whatever the goal says the
     # rollout fails as disturbed.
     context, _ = _skills(tmp_path, extra="")
-    start = context.scene.start_state()
+    start = context.start_state()
     X = np.array(start.X_WO["block"])
     X[2] += 0.03
     rollout = context.sim.hold(start.with_objects(block=X), 0.5)
@@ -173,10 +173,10 @@ def test_rearrange_clears_the_can_of_scenario_d_from_the_start():
 def test_a_plate_already_at_the_edge_has_its_blocker_moved_clear(tmp_path):
     # The dish starts overhanging the +y edge by 6 cm, 0.5 cm from the jar.
     context, skills = _skills(tmp_path)
-    start = context.scene.start_state()
+    start = context.start_state()
     X = np.array(start.X_WO["dish"])
     X[:2] = [0.70, 0.40]
-    island = skills["pick"]._cleared_island(X, "+y", 0.70, 0.06, np.random.default_rng(0))
+    island = skills[SkillId("pick")]._cleared_island(X, "+y", 0.70, 0.06, np.random.default_rng(0))
     assert not isinstance(island, str), island
     assert np.allclose(island.position("dish"), X[:3])
     assert np.linalg.norm(island.position("jar")[:2] - np.array([0.55, 0.4])) > 0.1

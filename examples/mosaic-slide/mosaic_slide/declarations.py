@@ -10,7 +10,16 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from mosaic_spec.sdk import Field, SceneRef, SkillDeclaration, SkillParams, ThetaRange, ThetaSpace
+from mosaic_spec.sdk import (
+    Field,
+    RobotDefault,
+    SceneRef,
+    SkillDeclaration,
+    SkillParams,
+    ThetaRange,
+    ThetaSpace,
+    from_task,
+)
 
 __all__ = ["SLIDE", "SlideParams", "slide_theta_space"]
 
@@ -18,11 +27,11 @@ __all__ = ["SLIDE", "SlideParams", "slide_theta_space"]
 class SlideParams(SkillParams):
     """Parameters of ``slide``."""
 
-    object: Annotated[str | None, SceneRef("object", resolve="goal_object", shape="box")] = None
+    object: Annotated[str, SceneRef("object", resolve="goal_object", shape="box")] = from_task()
     """The flat box to slide; when omitted, the object the goal puts in a region."""
-    fixture: Annotated[str | None, SceneRef("fixture", resolve="support")] = None
+    fixture: Annotated[str, SceneRef("fixture", resolve="support")] = from_task()
     """The table it slides on; when omitted, the fixture it rests on at the start."""
-    region: Annotated[str | None, SceneRef("region", resolve="goal_region")] = None
+    region: Annotated[str, SceneRef("region", resolve="goal_region")] = from_task()
     """Where targets are drawn when the target is a condition; when omitted, the region
     the goal puts the box in."""
     region_margin_m: float = Field(0.02, ge=0)
@@ -43,7 +52,7 @@ class SlideParams(SkillParams):
     """Gap between the fingers and the box face where a leg starts, metres."""
     clearance_m: float = Field(0.03, gt=0)
     """Height of the fingertips above the box's top when moving between legs, metres."""
-    jaw_opening_m: float | None = Field(None, gt=0)
+    jaw_opening_m: Annotated[float, RobotDefault("approach_opening_m")] = from_task(gt=0)
     """Opening of each jaw while pushing, metres: the two fingers touch the face at two
     points, which keeps the box from turning; the robot model's ``approach_opening_m``
     when omitted."""

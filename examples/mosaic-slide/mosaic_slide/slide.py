@@ -32,11 +32,10 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
 
 import numpy as np
 
-from mosaic_slide.declarations import SlideParams, slide_theta_space
+from mosaic_slide.declarations import SlideParams
 from mosaic_spec.sdk import (
     CompiledCondition,
     Connector,
@@ -48,56 +47,20 @@ from mosaic_spec.sdk import (
     Reason,
     RigidTransform,
     Role,
-    RotationMatrix,
+    Rollout,
     SkillContext,
     SkillResult,
     Step,
     Straight,
     Target,
     Theta,
-    ThetaSpace,
     WorldState,
     compose,
-    concatenate,
+    tool_down,
+    yaw_of,
 )
 
 __all__ = ["Slide"]
-
-
-def tool_down(yaw: float) -> RotationMatrix:
-    """The tool pointing down (+z along world -z), its x axis at ``yaw`` in the plane:
-    the jaw axis (+y) is then across a push along x."""
-    c, s = math.cos(yaw), math.sin(yaw)
-    return RotationMatrix(np.array([[c, s, 0.0], [s, -c, 0.0], [0.0, 0.0, -1.0]]))
-
-
-def box_yaw(X_WO: np.ndarray) -> float:
-    """Yaw of a pose ``[x, y, z, qw, qx, qy, qz]`` about world z, radians."""
-    w, x, y, z = X_WO[3:]
-    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-
-
-@dataclass
-class _Legs:
-    """The legs simulated so far, joined into one command and one record of states."""
-
-    commands: list[JointTrajectory] = field(default_factory=list)
-    states: list[WorldState] = field(default_factory=list)
-    times: list[float] = field(default_factory=list)
-    solve_time_s: float = 0.0
-    sim_time_s: float = 0.0
-    simulated_s: float = 0.0
-
-    def result(self, skill: str, start: WorldState, theta: Theta, reason: Reason | None,
-               message: str = "") -> SkillResult:
-        """The call's result: every leg's command back to back, and what it did."""
-        command = concatenate(self.commands) if self.commands else None
-        ok = reason is None and command is not None
-        return SkillResult(skill, ok, reason, message, start,
-                           self.states[-1] if self.states else None, command,
-                           list(self.states), np.array(self.times),
-                           command.duration if ok and command is not None else float("inf"),
-                           dict(theta), self.solve_time_s, self.sim_time_s, self.simulated_s)
 
 
 class Slide(Connector[SlideParams]):
@@ -107,26 +70,16 @@ class Slide(Connector[SlideParams]):
                  roles: tuple[Role, ...]) -> None:
         super().__init__(name, context, params, roles)
         p = self.p
-        self.obj, self.fixture = p.object or "", p.fixture or ""
+        self.obj, self.fixture = p.object, p.fixture
         size = context.geometry.object_body(self.obj).box
         assert size is not None  # the params' SceneRef asks for a box, checked by validate
         self.half = np.array(size, dtype=float) / 2.0
         self.face = context.geometry.top_faces[self.fixture]
         jaw = context.robot.jaw
-        self.opening = p.jaw_opening_m or context.robot.hand.approach_opening_m
         self.finger_half = jaw.half_width_m  # the fingers' extent along the push
         # The tool frame's height that puts the fingertips `tip_height_m` above the table.
         self.push_z = self.face.z + p.tip_height_m + jaw.tip_m
         self.above_z = self.face.z + 2.0 * self.half[2] + p.clearance_m + jaw.tip_m
-
-    def sample_theta(self, rng: np.random.Generator) -> Theta:
-        """A target point of the region and which axis the first leg pushes along."""
-        return {"u": float(rng.uniform()), "v": float(rng.uniform()),
-                "x_first": float(rng.integers(2))}
-
-    def theta_space(self) -> ThetaSpace:
-        """The ranges :meth:`sample_theta` draws from."""
-        return slide_theta_space(self.p)
 
     # -- where to ------------------------------------------------------------------------
 
@@ -134,7 +87,7 @@ class Slide(Connector[SlideParams]):
         """The box centre's target in the plane, metres: a region point or a state's box."""
         if isinstance(target, WorldState):
             return np.asarray(target.position(self.obj)[:2], dtype=float)
-        box = self.context.geometry.regions[self.p.region or ""]
+        box = self.context.geometry.regions[self.p.region]
         margin = self.p.region_margin_m
         lo, hi = box.lo[:2] + margin, box.hi[:2] - margin
         uv = np.array([theta.get("u", 0.5), theta.get("v", 0.5)])
@@ -148,7 +101,7 @@ class Slide(Connector[SlideParams]):
         if isinstance(target, WorldState):
             if target.grasped is not None:
                 return Reason.NOT_APPLICABLE, f"the target holds '{target.grasped}'"
-        elif self.p.region is not None:
+        else:
             box = self.context.geometry.regions[self.p.region]
             z = self.face.z + self.half[2]
             if not box.lo[2] <= z <= box.hi[2]:
@@ -181,7 +134,7 @@ class Slide(Connector[SlideParams]):
         """The next leg: push direction (unit, world x-y), distance and the box's half
         extent along it. The first leg takes the axis theta names (unless there is
         nothing to do along it); later ones the axis with more to go."""
-        yaw = box_yaw(world.X_WO[self.obj])
+        yaw = yaw_of(world.X_WO[self.obj][3:])
         axes = [np.array([math.cos(yaw), math.sin(yaw)]),
                 np.array([-math.sin(yaw), math.cos(yaw)])]
         along = [float(to_go @ a) for a in axes]
@@ -210,7 +163,7 @@ class Slide(Connector[SlideParams]):
         def at(xy: np.ndarray, z: float) -> RigidTransform:
             return RigidTransform(R, np.array([xy[0], xy[1], z]))
 
-        return [Grip(self.opening, 0.3),
+        return [Grip(p.jaw_opening_m, 0.3),
                 Free(f"above the {np.round(centre, 3).tolist()} box's face", at(behind,
                                                                                  self.above_z)),
                 Straight("down beside the face", at(behind, self.push_z), speed_m_s=0.1),
@@ -219,19 +172,28 @@ class Slide(Connector[SlideParams]):
                 Straight("up", at(back, self.above_z), speed_m_s=0.1),
                 Hold(0.3)]
 
-    # -- the skill -------------------------------------------------------------------------
+    # -- the call --------------------------------------------------------------------------
 
-    def connect(self, start: WorldState, target: Target, theta: Theta,
-                rng: np.random.Generator) -> SkillResult:
-        """Slide the box to the target in straight legs, each planned from where it is."""
-        refused = self.precheck(start, target)
-        if refused is not None:
-            return SkillResult.failure(self.name, refused[0], refused[1], start, theta)
+    def run(self, start: WorldState | None, target: Target | None, theta: Theta,
+            rng: np.random.Generator) -> SkillResult:
+        """Slide the box to the target in straight legs, each planned from where it is:
+        ``connect`` has run the precheck; each leg is a motion table and a rollout, and the
+        judgement looks at the last one's end."""
+        assert start is not None and target is not None  # a connector's call
         goal_xy = self.target_xy(target, theta)
         off = self._off_fixture(goal_xy)
         if off is not None:
-            return SkillResult.failure(self.name, Reason.NOT_APPLICABLE, off, start, theta)
-        legs, world = _Legs(), start
+            return self.refuse(start, theta, (Reason.NOT_APPLICABLE, off))
+        commands: list[JointTrajectory] = []
+        rollouts: list[Rollout] = []
+        solve_time, world = 0.0, start
+
+        def result(reason: Reason | None = None, message: str = "") -> SkillResult:
+            return SkillResult.from_rollouts(skill=self.name, start=start, theta=theta,
+                                             commands=commands, rollouts=rollouts,
+                                             solve_time_s=solve_time, reason=reason,
+                                             message=message)
+
         for k in range(self.p.max_legs):
             here = np.asarray(world.position(self.obj)[:2], dtype=float)
             to_go = goal_xy - here
@@ -241,45 +203,41 @@ class Slide(Connector[SlideParams]):
                                                 first=k == 0)
             blocked = self._blocker(world, here, here + distance * u)
             if blocked is not None:
-                return legs.result(self.name, start, theta, Reason.NOT_APPLICABLE, blocked)
+                return result(Reason.NOT_APPLICABLE, blocked)
             t0 = time.perf_counter()
             plan = compose(self.context, world,
                            self.leg_steps(world, u, distance, half_extent), rng)
-            legs.solve_time_s += time.perf_counter() - t0
+            solve_time += time.perf_counter() - t0
             if isinstance(plan, Failure):
-                return legs.result(self.name, start, theta, plan.reason,
-                                   f"leg {k + 1}: {plan.message}")
+                return result(plan.reason, f"leg {k + 1}: {plan.message}")
             rollout = self.context.rollout(world, plan.command, touching=(self.obj,))
-            offset = legs.times[-1] if legs.times else 0.0
-            legs.commands.append(plan.command)
-            legs.states += rollout.states
-            legs.times += [offset + float(t) for t in rollout.times]
-            legs.sim_time_s += rollout.wall_time_s
-            legs.simulated_s += rollout.sim_time_s
+            commands.append(plan.command)
+            rollouts.append(rollout)
             if not rollout.ok:
-                return legs.result(self.name, start, theta, rollout.reason,
-                                   f"leg {k + 1}: {rollout.message}")
+                assert rollout.reason is not None
+                return result(rollout.reason, f"leg {k + 1}: {rollout.message}")
             world = rollout.end
-        if not legs.commands:
-            return SkillResult.failure(self.name, Reason.NOT_APPLICABLE,
-                                       f"'{self.obj}' is already within "
-                                       f"{self.p.tolerance_m * 100:.1f} cm of its target",
-                                       start, theta)
-        return self._judged(legs, start, target, theta, world, goal_xy)
+        if not commands:
+            return self.refuse(start, theta, (Reason.NOT_APPLICABLE,
+                                              f"'{self.obj}' is already within "
+                                              f"{self.p.tolerance_m * 100:.1f} cm of its target"))
+        verdict = self._missed(target, world, goal_xy, len(commands))
+        return result(*verdict) if verdict is not None else result()
 
-    def _judged(self, legs: _Legs, start: WorldState, target: Target, theta: Theta,
-                end: WorldState, goal_xy: np.ndarray) -> SkillResult:
-        """Success when the box ended where asked (the condition holds, or it is within
-        ``tolerance_m`` of the state's box); ``target_missed`` with the numbers otherwise."""
+    def _missed(self, target: Target, end: WorldState, goal_xy: np.ndarray, legs: int
+                ) -> tuple[Reason, str] | None:
+        """The judgement: None when the box ended where asked (the condition holds, or it is
+        within ``tolerance_m`` of the state's box); ``target_missed`` with the numbers
+        otherwise."""
         miss = float(np.linalg.norm(np.asarray(end.position(self.obj)[:2]) - goal_xy))
         if isinstance(target, CompiledCondition):
             if not target.holds(end):
-                return legs.result(self.name, start, theta, Reason.TARGET_MISSED,
-                                   f"after {len(legs.commands)} legs '{target.text}' does not "
-                                   f"hold: the box is {miss * 100:.1f} cm from its target "
-                                   f"(distance {target.distance(end):.3f})")
+                return (Reason.TARGET_MISSED,
+                        f"after {legs} legs '{target.text}' does not hold: the box is "
+                        f"{miss * 100:.1f} cm from its target (distance "
+                        f"{target.distance(end):.3f})")
         elif miss > 2.0 * self.p.tolerance_m:
-            return legs.result(self.name, start, theta, Reason.TARGET_MISSED,
-                               f"after {len(legs.commands)} legs '{self.obj}' is "
-                               f"{miss * 100:.1f} cm from the target state's")
-        return legs.result(self.name, start, theta, None)
+            return (Reason.TARGET_MISSED,
+                    f"after {legs} legs '{self.obj}' is {miss * 100:.1f} cm from the target "
+                    "state's")
+        return None

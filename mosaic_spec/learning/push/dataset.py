@@ -192,8 +192,8 @@ def generate(config: DatasetConfig, out_dir: Path, *, progress: Progress | None 
         kept = len(arrays["episode_ends"])
     context = SkillContext.for_task(load_task(config.task))
     executor = PushExecutor(context, config.object, config.fixture, config.settings)
-    expert = ScriptedExpert(config.expert, executor.contact_distance)
-    base = context.scene.start_state()
+    expert = ScriptedExpert(config.expert, contact_distance_m=executor.contact_distance)
+    base = context.start_state()
     z = base.X_WO[config.object][2]
     t_run = time.perf_counter()
     for index in range(done, config.episodes):

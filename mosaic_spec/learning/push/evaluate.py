@@ -93,7 +93,7 @@ class EvalRunner:
             ) -> dict[str, Any]:
         """Push every pair with ``controller``; the metrics (see :func:`summarise`)."""
         c, obj = self.config, self.config.data.object
-        base = self.context.scene.start_state()
+        base = self.context.start_state()
         z = base.X_WO[obj][2]
         pushes: list[dict[str, Any]] = []
         for i in range(c.pairs):
@@ -155,7 +155,8 @@ def evaluate_push(config: EvalConfig, policy: PolicyKind = "diffusion",
     if policy == "scripted":
         from mosaic_spec.learning.push.expert import ScriptedExpert
 
-        controller = ScriptedExpert(config.data.expert, runner.executor.contact_distance)
+        controller = ScriptedExpert(config.data.expert,
+                                    contact_distance_m=runner.executor.contact_distance)
     else:
         import torch
 

@@ -149,13 +149,15 @@ class ScriptedExpert:
     """Names the next pusher position from the latest observation (a ``PushController``).
 
     Args:
-        config: Gains and limits.
-        contact_distance_m: Plate radius plus the pusher's half width, from the scene
-            (0.12 + 0.015 for the plate and the closed ur10e_gripper jaws).
+        config: Gains and limits (the defaults when omitted).
+        contact_distance_m: Plate radius plus the pusher's half width, read from the scene
+            and the robot's jaws (``PushExecutor.contact_distance``); no default, since it
+            is a fact of the task, not of the expert.
     """
 
-    def __init__(self, config: ExpertConfig = ExpertConfig(),
-                 contact_distance_m: float = 0.135) -> None:
+    def __init__(self, config: ExpertConfig | None = None, *,
+                 contact_distance_m: float) -> None:
+        config = config if config is not None else ExpertConfig()
         self.config = config
         self.contact_distance_m = contact_distance_m
         self.mpc = ContactAngleMpc(config)

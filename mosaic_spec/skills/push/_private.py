@@ -16,10 +16,10 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
-from pydrake.math import RotationMatrix
 
 from mosaic_spec.geometry import FloatArray, yaw_of
 from mosaic_spec.reasons import Reason
+from mosaic_spec.sdk import tool_down
 from mosaic_spec.spec.free_space import Footprint, blocking, footprints_on, path_blocker
 from mosaic_spec.spec.task_geometry import TaskGeometry, TopFace
 from mosaic_spec.state import WorldState
@@ -28,7 +28,7 @@ if TYPE_CHECKING:
     from mosaic_spec.sim.rollout import Rollout
 
 __all__ = ["OBS_DIM", "PushController", "PushOutcome", "PushSettings", "PushSpace", "face_yaw",
-           "observation", "target_box", "tool_down", "unit"]
+           "jaw_faces", "observation", "target_box", "tool_down", "unit"]
 
 OBS_DIM = 10
 
@@ -142,23 +142,38 @@ def unit(v: FloatArray) -> FloatArray:
     return v / n if n > 1e-9 else np.array([1.0, 0.0])
 
 
-def tool_down(yaw: float) -> RotationMatrix:
-    """Tool z along world -z, tool x at ``yaw`` in the table plane."""
-    c, s = math.cos(yaw), math.sin(yaw)
-    return RotationMatrix(np.array([[c, s, 0.0], [s, -c, 0.0], [0.0, 0.0, -1.0]]))
+def face_yaw(pusher_xy: FloatArray, plate_xy: FloatArray, near: float, *,
+             period_rad: float = math.pi / 2, offset_rad: float = 0.0) -> float:
+    """Tool yaw that turns the pushing face of the closed jaws towards the plate centre.
 
+    The closed jaws are a prism whose cross-section repeats every ``period_rad`` of tool
+    yaw: a quarter turn for square jaws (the shipped ur10e gripper's are 3 x 3 cm), a half
+    turn otherwise (:func:`jaw_faces` reads both numbers from the jaws). Of the equivalent
+    yaws, the one nearest ``near`` is returned, so the wrist never turns more than half a
+    period per call.
 
-def face_yaw(pusher_xy: FloatArray, plate_xy: FloatArray, near: float) -> float:
-    """Tool yaw that turns a face of the square fingers towards the plate centre.
-
-    The closed jaws of the shipped gripper are a square prism, so yaws are equivalent
-    modulo 90 degrees; of those, the one nearest ``near`` is returned, so the wrist never turns
-    more than 45 degrees per call.
+    Args:
+        pusher_xy: The fingertips' centre, world x-y, metres.
+        plate_xy: The plate's centre, world x-y, metres.
+        near: The yaw to stay close to, radians.
+        period_rad: How often the jaws' cross-section repeats in yaw, radians.
+        offset_rad: The yaw, from the tool's x axis, of the direction the pushing face
+            looks along, radians.
     """
     d = plate_xy - pusher_xy
-    base = math.atan2(d[1], d[0])
-    quarter = math.pi / 2
-    return base + quarter * round((near - base) / quarter)
+    base = math.atan2(d[1], d[0]) + offset_rad
+    return base + period_rad * round((near - base) / period_rad)
+
+
+def jaw_faces(half_width_m: float, half_thickness_m: float) -> tuple[float, float]:
+    """The ``period_rad`` and ``offset_rad`` of :func:`face_yaw` for closed jaws of these
+    half extents (across the jaws along the tool's x, along the closing axis y): square
+    jaws repeat every quarter turn; otherwise every half turn, and the axis of the larger
+    extent points at the plate, so that the contact distance (the plate's radius plus the
+    larger half extent) is the pusher's along the push."""
+    if math.isclose(half_width_m, half_thickness_m, abs_tol=1e-6):
+        return math.pi / 2, 0.0
+    return math.pi, (math.pi / 2 if half_thickness_m > half_width_m else 0.0)
 
 
 @dataclass

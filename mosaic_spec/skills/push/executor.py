@@ -29,6 +29,7 @@ from mosaic_spec.skills.push._private import (
     PushOutcome,
     PushSettings,
     face_yaw,
+    jaw_faces,
     observation,
     tool_down,
     unit,
@@ -53,34 +54,33 @@ class PushExecutor:
                  settings: PushSettings | None = None) -> None:
         self.context, self.object = context, object_name
         self.settings = settings = settings or PushSettings()
-        scene = context.scene
-        body = scene.geometry.object_body(object_name)
+        body = context.geometry.object_body(object_name)
         if body.cylinder is None:
             raise ConfigError(f"push needs a cylinder object; '{object_name}' is not one",
                               code="needs_cylinder")
         self.radius = body.cylinder.radius
-        self.face = scene.geometry.top_faces[fixture]
-        jaw = scene.robot.jaw  # the closed jaws are the pusher
+        self.face = context.geometry.top_faces[fixture]
+        jaw = context.robot.jaw  # the closed jaws are the pusher
         self.tip_offset, self.half_width = jaw.tip_m, max(jaw.half_width_m,
                                                           jaw.half_thickness_m)
         self.contact_distance = self.radius + self.half_width
+        self._faces = jaw_faces(jaw.half_width_m, jaw.half_thickness_m)
         self.push_z = self.face.z + settings.tip_height_m + self.tip_offset
-        self._fk_context = scene.plant.CreateDefaultContext()
         self._nominal: FloatArray | None = None
 
     # -- geometry -------------------------------------------------------------------------
 
     def pusher_xy(self, q_arm: FloatArray) -> FloatArray:
         """World x-y of the fingertip centre at arm joints ``q_arm``."""
-        scene = self.context.scene
-        plant, ctx = scene.plant, self._fk_context
-        q = plant.GetPositions(ctx)
-        q[scene.robot_position_indices[: len(q_arm)]] = q_arm
-        plant.SetPositions(ctx, q)
-        X_WT = plant.GetFrameByName(scene.robot.tcp_frame,
-                                    scene.parts.robot_instance).CalcPoseInWorld(ctx)
+        X_WT = self.context.tool_pose_at(q_arm)
         p = X_WT.translation() + self.tip_offset * X_WT.rotation().matrix()[:, 2]
         return np.asarray(p[:2])
+
+    def face_yaw(self, pusher_xy: FloatArray, plate_xy: FloatArray, near: float) -> float:
+        """The tool yaw nearest ``near`` that turns the jaws' pushing face to the plate
+        (:func:`face_yaw`, with the symmetry of these jaws)."""
+        return face_yaw(pusher_xy, plate_xy, near, period_rad=self._faces[0],
+                        offset_rad=self._faces[1])
 
     def pre_contact(self, plate_xy: FloatArray, target_xy: FloatArray) -> FloatArray:
         """The first contact point: behind the plate, as seen from the target."""
@@ -94,10 +94,10 @@ class PushExecutor:
         p_WT: Any = np.array([xy[0], xy[1], z], dtype=float)  # pydrake's stubs want float64[]
         X = RigidTransform(tool_down(yaw), p_WT)
         if collision_free:
-            answer = self.context.motion.ik(world, X, rng, q_seed=q_seed)
+            answer = self.context.ik(world, X, rng, q_seed=q_seed)
         else:
-            answer = self.context.motion.ik(world, X, rng, q_seed=q_seed, min_distance_m=0.0,
-                                            restarts=0, position_tol_m=3e-4)
+            answer = self.context.ik(world, X, rng, q_seed=q_seed, min_distance_m=0.0,
+                                     restarts=0, position_tol_m=3e-4)
         return answer.q_arm
 
     def nominal(self, world: WorldState, rng: np.random.Generator) -> FloatArray:
@@ -110,7 +110,7 @@ class PushExecutor:
         """
         if self._nominal is None:
             centre = 0.5 * (self.face.lo + self.face.hi)
-            start = self.context.scene.start_state()
+            start = self.context.start_state()
             q = self._ik(start, centre, self.push_z + 0.1, 0.0, np.asarray(start.q_arm),
                          np.random.default_rng(0), collision_free=True)
             if q is None:
@@ -180,7 +180,7 @@ class PushExecutor:
         target = np.asarray(target, dtype=float)
         pre = (self.pre_contact(plate_xy, target[:2]) if pusher_start is None
                else np.asarray(pusher_start, dtype=float))
-        yaw = face_yaw(pre, plate_xy, 0.0)
+        yaw = self.face_yaw(pre, plate_xy, 0.0)
         nominal = self.nominal(world, rng)
         if approach:
             above = np.array([pre[0], pre[1], self.push_z + st.lift_m])
@@ -190,7 +190,7 @@ class PushExecutor:
                 return self._failed(start, target, Reason.IK_FAILED,
                                     f"no collision-free IK above the first contact point "
                                     f"{np.round(pre, 3).tolist()}", t_start)
-            reach = self.context.motion.plan(world, q_above)
+            reach = self.context.plan(world, q_above)
             if reach.trajectory is None:
                 return self._failed(start, target, Reason.TRAJOPT_FAILED,
                                     f"to the first contact point: {reach.message}", t_start)
@@ -297,7 +297,7 @@ class _Loop:
             point = plate_xy + (ex.contact_distance + st.approach_gap_m) * unit(point - plate_xy)
             self.queue.clear()
             self.reapproaches += 1
-            yaw = face_yaw(point, plate_xy, 0.0)
+            yaw = self.ex.face_yaw(point, plate_xy, 0.0)
             z_up = ex.push_z + st.lift_m
             # Back off before lifting: lifting off a pressed rim tipped an overhanging plate.
             back = self.xy_last + st.backoff_m * unit(self.xy_last - plate_xy)
@@ -312,7 +312,7 @@ class _Loop:
         else:
             length = float(np.linalg.norm(step))
             xy = self.xy_last + step * min(1.0, st.max_step_m / max(length, 1e-12))
-            yaw = face_yaw(xy, plate_xy, self.yaw_last)
+            yaw = self.ex.face_yaw(xy, plate_xy, self.yaw_last)
             segment = ex._path(self.world, self.q_last, [np.array([*xy, ex.push_z])], [yaw],
                                [st.control_period_s], self.rng)
         if not isinstance(segment, str):

@@ -61,10 +61,9 @@ from mosaic_spec.sdk import (
     SkillResult,
     Target,
     Theta,
-    ThetaSpace,
     WorldState,
 )
-from mosaic_spec.skills.declarations import PushParams, push_theta_space
+from mosaic_spec.skills.declarations import PushParams
 from mosaic_spec.skills.push._private import (
     PushController,
     PushSettings,
@@ -89,8 +88,7 @@ class Push(Generator[PushParams], Connector[PushParams]):
     def __init__(self, name: str, context: SkillContext, params: PushParams,
                  roles: tuple[Role, ...]) -> None:
         super().__init__(name, context, params, roles)
-        self.obj: str = self.p.object or ""
-        self.fixture: str = self.p.fixture or ""
+        self.obj, self.fixture = self.p.object, self.p.fixture  # resolved by the base class
         # Whether some table pose satisfies a condition, by condition and the other
         # objects' poses (1 cm): the planner asks about the goal for every node.
         self._reachable_conditions: dict[tuple[object, ...], bool] = {}
@@ -109,7 +107,7 @@ class Push(Generator[PushParams], Connector[PushParams]):
         """The free-space test of straight pushes (built on first use)."""
         if self._space is None:
             ex = self.executor
-            self._space = PushSpace(self.context.scene.geometry, self.obj, self.fixture,
+            self._space = PushSpace(self.context.geometry, self.obj, self.fixture,
                                     ex.radius, ex.contact_distance, ex.settings.approach_gap_m,
                                     self.p.clearance_m, self.context.robot.hand.hand_radius_m)
         return self._space
@@ -139,9 +137,10 @@ class Push(Generator[PushParams], Connector[PushParams]):
         return self._controller
 
     def sample_theta(self, rng: np.random.Generator) -> Theta:
-        """A target on the table as fractions of the target region, and a yaw: the first of
-        up to 32 draws whose straight push from the task's start is free."""
-        start = self.context.scene.start_state()
+        """A target on the table as fractions of the target region, and a yaw (the declared
+        space, ``push_theta_space``): the first of up to 32 draws whose straight push from
+        the task's start is free."""
+        start = self.context.start_state()
         theta: Theta = {}
         for _ in range(_TARGET_DRAWS):
             theta = {"u": float(rng.uniform()), "v": float(rng.uniform()),
@@ -156,16 +155,12 @@ class Push(Generator[PushParams], Connector[PushParams]):
         return np.array([lo[0] + theta["u"] * (hi[0] - lo[0]),
                          lo[1] + theta["v"] * (hi[1] - lo[1]), theta["yaw"]])
 
-    def theta_space(self) -> ThetaSpace:
-        """The ranges :meth:`sample_theta` draws from (declared without Drake)."""
-        return push_theta_space(self.p)
-
     # -- checks ---------------------------------------------------------------------------
 
     def _resting(self, X: np.ndarray, what: str) -> str | None:
         """Why pose ``X`` is not the plate lying flat on the fixture, or None."""
         ex = self.executor
-        cylinder = self.context.scene.geometry.object_body(self.obj).cylinder
+        cylinder = self.context.geometry.object_body(self.obj).cylinder
         half = 0.5 * cylinder.length if cylinder is not None else 0.0
         tilt = math.degrees(math.acos(float(np.clip(rotation_from_quat(X[3:])[2, 2], -1, 1))))
         if abs(X[2] - half - ex.face.z) > 0.01 or tilt > 10.0:
@@ -235,30 +230,32 @@ class Push(Generator[PushParams], Connector[PushParams]):
                     best, best_d = np.array([xy[0], xy[1], yaw_of(X[3:])]), d
         return best
 
-    # -- the skill ------------------------------------------------------------------------
+    # -- the stages -----------------------------------------------------------------------
 
-    def connect(self, start: WorldState, target: Target, theta: Theta,
-                rng: np.random.Generator) -> SkillResult:
-        """Push the plate from ``start`` towards the target's plate pose."""
-        refused = self.precheck(start, target)
-        if refused is not None:
-            return SkillResult.failure(self.name, refused[0], refused[1], start, theta)
+    def run(self, start: WorldState | None, target: Target | None, theta: Theta,
+            rng: np.random.Generator) -> SkillResult:
+        """Towards the target's plate pose (a connector's call, prechecked) or the target
+        ``theta`` names (a generator's; the island is where the plate ends), in one
+        closed-loop rollout: the controller names the motion tick by tick, so this stage
+        replaces the motion table, the rollout and the judgement."""
+        if target is None:
+            return self._generated(start or self.context.start_state(), theta, rng)
+        assert start is not None
         if isinstance(target, WorldState):
             X = target.X_WO[self.obj]
             goal = np.array([X[0], X[1], yaw_of(X[3:])])
         else:
             found = self._condition_target(start, target.about(self.obj), rng)
             if found is None:
-                return SkillResult.failure(self.name, Reason.NOT_APPLICABLE,
-                                           f"no pose of '{self.obj}' on the table "
-                                           f"satisfies '{target.text}'", start, theta)
+                return self.refuse(start, theta, (Reason.NOT_APPLICABLE,
+                                                  f"no pose of '{self.obj}' on the table "
+                                                  f"satisfies '{target.text}'"))
             goal = found
         return self._push(start, goal, theta, rng, connector=True)
 
-    def generate(self, state: WorldState | None, theta: Theta,
-                 rng: np.random.Generator) -> SkillResult:
+    def _generated(self, start: WorldState, theta: Theta,
+                   rng: np.random.Generator) -> SkillResult:
         """Push the plate towards the target ``theta`` names; the island is where it ends."""
-        start = state if state is not None else self.context.scene.start_state()
         goal = self._generator_goal(theta)
         refused = self.precheck(start, target=start)
         if refused is None and np.linalg.norm(goal[:2] - start.X_WO[self.obj][:2]) \
@@ -269,7 +266,7 @@ class Push(Generator[PushParams], Connector[PushParams]):
         if refused is None and (blocked := self.space.blocked(start, goal[:2])) is not None:
             refused = (Reason.NOT_APPLICABLE, blocked)
         if refused is not None:
-            return SkillResult.failure(self.name, refused[0], refused[1], start, theta)
+            return self.refuse(start, theta, refused)
         return self._push(start, goal, theta, rng, connector=False)
 
     def _push(self, start: WorldState, goal: np.ndarray, theta: Theta,
