@@ -34,7 +34,8 @@ def _traj() -> JointTrajectory:
 
 
 def ok(skill: str, start: WorldState, end: WorldState, theta: dict[str, float]) -> SkillResult:
-    return SkillResult(skill, True, None, "", start, end, _traj(), cost=1.0, theta=theta)
+    return SkillResult(skill=skill, ok=True, reason=None, start=start, end=end,
+                       trajectory=_traj(), cost=1.0, theta=theta)
 
 
 def fail(skill: str, start: WorldState, reason: Reason, theta: dict[str, float]) -> SkillResult:
