@@ -89,6 +89,7 @@ def test_an_interrupt_returns_a_partial_result(name):
     result, evaluator = solve(name, evaluator=FakeEvaluator(stop_after=2))
     assert result.interrupted and not result.solved and result.steps == []
     assert result.stats.evaluations == 2 and len(evaluator.calls) == 2
+    assert result.message == "interrupted"
 
 
 @dataclass

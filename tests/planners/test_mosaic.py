@@ -85,6 +85,7 @@ def test_interrupt_returns_the_partial_graph(workers):
     # The stop token, tripped after the third call (as Ctrl-C trips it): no fourth call.
     result, evaluator = solve(stop_after=3, workers=workers)
     assert not result.solved and result.interrupted and result.error is None
+    assert result.message == "interrupted"
     assert result.graph.node_count >= 2
     assert result.stats.evaluations == len(evaluator.calls) == 3
 

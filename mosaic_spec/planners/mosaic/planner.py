@@ -116,6 +116,7 @@ class Mosaic(Planner[MosaicOptions]):
                         break
                     continue
                 if not state.advance():
+                    message = clock.spent() or message  # interrupted, or out of budget
                     break
                 if progress is not None and not state.seeding:
                     progress(state.progress(clock.elapsed()))
