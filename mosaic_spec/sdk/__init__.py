@@ -56,6 +56,8 @@ What it holds:
 * the types the services answer with, for annotations: :class:`TaskGeometry` (with
   :class:`TopFace` and :class:`AxisAlignedBox`), and, imported on first use,
   :class:`Rollout`, :class:`IkResult` and :class:`MotionResult`;
+* :class:`CheckpointError`, what a declaration's ``check_checkpoint`` raises for a file
+  the skill cannot load;
 * for tests and demonstrations, :func:`load_task` (a task file, as ``mosaic`` reads it:
   ``SkillContext.for_task(load_task(path))``), and pydantic's ``Field`` for params.
 
@@ -69,6 +71,7 @@ from typing import TYPE_CHECKING
 from pydantic import Field
 
 from mosaic_spec._lazy import lazy_getattr
+from mosaic_spec.errors import CheckpointError
 from mosaic_spec.reasons import Reason
 from mosaic_spec.registry import SKILLS, Declaration
 from mosaic_spec.results import (
@@ -122,6 +125,7 @@ if TYPE_CHECKING:
 __all__ = [
     "Attach",
     "AxisAlignedBox",
+    "CheckpointError",
     "CommandBuilder",
     "CompiledCondition",
     "Composed",
