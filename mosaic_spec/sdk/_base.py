@@ -43,7 +43,7 @@ import abc
 import time
 from collections.abc import Mapping
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, ClassVar, Generic, TypeVar, get_args
+from typing import TYPE_CHECKING, Any, ClassVar, Generic, Self, TypeVar, get_args
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, ValidationInfo, field_validator
@@ -87,6 +87,17 @@ class SkillParams(BaseModel):
         if flags and name is not None and _numeric_only(cls.model_fields[name].annotation):
             raise ValueError(f"expected a number, not the truth value {str(flags[0]).lower()}")
         return value
+
+    def with_scene_defaults(self, geometry: TaskGeometry) -> Self:
+        """The params with what they leave out that depends on where things stand, beyond
+        the names a ``SceneRef`` rule fills in (the edges of a table beside the robot): the
+        base class calls it once those names are resolved, before the skill sees its
+        params. The default leaves the params as they are.
+
+        Args:
+            geometry: The task's geometry (no Drake).
+        """
+        return self
 
     def object_fits(self, geometry: TaskGeometry, obj: str) -> str | None:
         """The skill's fit test: why it cannot act on ``obj`` (too wide, not flat, not
@@ -133,8 +144,9 @@ class Skill(abc.ABC, Generic[ParamsT]):
         context: The scene services.
         params: The validated ``params:`` block. Every scene name it leaves out (a
             ``SceneRef`` with a ``resolve`` rule) is filled in from the task here, and
-            every value of the robot's hand it leaves out (a ``RobotDefault``) from the
-            robot model, so the subclass sees a complete model.
+            what depends on where things stand (:meth:`SkillParams.with_scene_defaults`)
+            from the geometry, and every value of the robot's hand it leaves out (a
+            ``RobotDefault``) from the robot model, so the subclass sees a complete model.
         roles: The roles the library offers it in (a subset of :func:`roles_of`).
     """
 
@@ -144,6 +156,7 @@ class Skill(abc.ABC, Generic[ParamsT]):
         self.name = str(self.skill_id)
         self.context = context
         resolved = resolve_params(params, context.geometry, self.name)[0]
+        resolved = resolved.with_scene_defaults(context.geometry)
         self.params: ParamsT = _with_robot_defaults(resolved, context)
         self.roles = roles
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from typing import Annotated, Any, ClassVar, Literal
+from typing import Annotated, Any, ClassVar, Literal, Self
 
 from pydantic import Field
 
@@ -28,7 +28,7 @@ from mosaic_spec.sdk import (
     ThetaSpace,
     from_task,
 )
-from mosaic_spec.spec.free_space import plan_radius
+from mosaic_spec.spec.free_space import plan_radius, side_edges
 from mosaic_spec.spec.task_geometry import TaskGeometry
 
 __all__ = [
@@ -78,10 +78,12 @@ class EdgePickParams(SkillParams):
     fixture: Annotated[str, SceneRef("fixture", resolve="support")] = from_task()
     """The box fixture whose edge the object overhangs; when omitted, the one the object
     rests on at the start."""
-    edges: list[Edge] = Field(default=["-y", "+y"], min_length=1)
-    """Edges an island may use, by outward normal. The defaults are the table's sides, which
-    a robot whose base stands beside the table's near edge reaches with a horizontal
-    gripper; cells the robot cannot reach get no islands."""
+    edges: list[Edge] = from_task(min_length=1)
+    """Edges an island may use, by outward normal. When omitted, the fixture's two sides
+    beside the robot (``free_space.side_edges``: the edges across the direction from the
+    robot's base to the table, ``["-y", "+y"]`` in the shipped scenarios), which a robot
+    whose base stands beside the table's near edge reaches with a horizontal gripper;
+    cells the robot cannot reach get no islands."""
     overhang_m: tuple[float, float] = (0.05, 0.08)
     """Range of overhang for proposed islands, metres. Measured: 7 cm held the plate."""
     min_overhang_m: float = Field(0.04, gt=0)
@@ -117,6 +119,12 @@ class EdgePickParams(SkillParams):
         """A rim pinch needs a flat, movable cylinder (the shape its ``SceneRef`` asks)."""
         return _not_flat(geometry, obj)
 
+    def with_scene_defaults(self, geometry: TaskGeometry) -> Self:
+        """The edges beside the robot, when the library names none."""
+        if self.edges is not None:
+            return self
+        return self.model_copy(update={"edges": side_edges(geometry, self.fixture)})
+
 
 class PushParams(SkillParams):
     """Parameters of ``push``."""
@@ -138,8 +146,9 @@ class PushParams(SkillParams):
     the plate coasts 1-2 mm and the back-off can nudge it."""
     max_ticks: int = Field(150, gt=0)
     """Step budget in 0.1 s ticks: 15 s, twice the longest demonstration."""
-    overhang_edges: list[Edge] = Field(default=["-y", "+y"])
-    """Edges that sampled (generator) targets may overhang: the sides Pick grasps from."""
+    overhang_edges: list[Edge] = from_task()
+    """Edges that sampled (generator) targets may overhang: the sides Pick grasps from;
+    when omitted, the fixture's two sides beside the robot, as Pick's ``edges``."""
     max_overhang_m: float = Field(0.08, ge=0)
     """Largest overhang of a sampled target, metres (Pick uses 5-8 cm)."""
     min_progress_m: float = Field(0.02, gt=0)
@@ -153,6 +162,12 @@ class PushParams(SkillParams):
         """The push policy slides flat, movable cylinders (it was trained on plates; the
         shape its ``SceneRef`` asks)."""
         return _not_flat(geometry, obj)
+
+    def with_scene_defaults(self, geometry: TaskGeometry) -> Self:
+        """The edges beside the robot, when the library names none."""
+        if self.overhang_edges is not None:
+            return self
+        return self.model_copy(update={"overhang_edges": side_edges(geometry, self.fixture)})
 
 
 class TransportParams(SkillParams):

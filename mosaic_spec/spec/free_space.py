@@ -15,10 +15,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from mosaic_spec.geometry import FloatArray, rotation_from_quat
-from mosaic_spec.spec.task_geometry import TaskGeometry, TopFace, body_points
+from mosaic_spec.spec.task_geometry import TaskGeometry, TopFace, body_points, pose_vector
 
 __all__ = ["Footprint", "blocking", "footprints_on", "free_spot", "path_blocker",
-           "plan_radius", "swept"]
+           "plan_radius", "side_edges", "swept"]
 
 
 def _hull(points: FloatArray) -> FloatArray:
@@ -203,3 +203,21 @@ def _snug(xy: FloatArray, footprints: Sequence[Footprint], radius: float, lo: Fl
                     break
                 xy = moved
     return xy
+
+
+def side_edges(geometry: TaskGeometry, fixture: str) -> list[str]:
+    """The two edges of a fixture's top face beside the robot, by outward normal, minus
+    first: those whose normals lie across the direction from the robot's base to the
+    face's centre, the sides a horizontal gripper reaches from a base beside the near
+    edge (``["-y", "+y"]`` in the shipped scenarios, where the base stands on the x axis
+    in front of the table; a tie goes to the y edges).
+
+    Args:
+        geometry: The task's geometry (the robot's base is read from its spec).
+        fixture: A fixture with a top face.
+    """
+    face = geometry.top_faces[fixture]
+    frames = {"world": np.array([0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0]), **geometry.X_WF}
+    base = pose_vector(geometry.task.scene.robot.base, frames)[:2]
+    towards = 0.5 * (np.asarray(face.lo) + np.asarray(face.hi)) - base
+    return ["-x", "+x"] if abs(towards[1]) > abs(towards[0]) else ["-y", "+y"]

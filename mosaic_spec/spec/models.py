@@ -214,10 +214,6 @@ class ObjectSpec(Body):
     `movable: false` must only move when a goal says so."""
 
 
-DEFAULT_ROBOT_HOME_DEG = (0.0, -90.0, 90.0, -90.0, -90.0, 0.0)
-"""Home of the default robot, `ur10e_gripper` (as its description file gives it)."""
-
-
 class RobotSpec(_Spec):
     """The manipulator: which robot, where its base is, and how it starts."""
 
@@ -235,7 +231,7 @@ class RobotSpec(_Spec):
     """Pose of the robot base in the world."""
     home_deg: tuple[float, ...] = ()
     """Arm joint positions at home, degrees, one per arm joint; the description's home when
-    empty."""
+    empty (the loader reads it from the robot's description file)."""
     gripper_open_m: Annotated[float, Field(ge=0)] | None = None
     """Opening of each jaw at the start, metres from the centre; 80 % of the gripper's stroke
     when omitted (0.04 m for the shipped gripper)."""
@@ -244,11 +240,6 @@ class RobotSpec(_Spec):
     def _one_source(self) -> RobotSpec:
         if self.model is not None and self.description is not None:
             raise ValueError("give either model (a registered robot) or description, not both")
-        if not self.home_deg and self.description is None and \
-                self.model in (None, "ur10e_gripper"):
-            # The default robot's home, so that a task validated without the loader (which
-            # reads the description file) has one too; a test checks the file agrees.
-            object.__setattr__(self, "home_deg", DEFAULT_ROBOT_HOME_DEG)
         return self
 
 

@@ -43,6 +43,8 @@ def param_rows(model: type[BaseModel]) -> list[dict[str, str]]:
             default = ("required" if info.is_required() else
                        f"the robot model's {from_robot[name].attribute}"
                        if name in from_robot and info.default is None
+                       else "read from the task" if info.default is None
+                       and "null" not in json.dumps(prop.get("anyOf", prop.get("type")))
                        else json.dumps(info.default))
         rows.append({"name": name, "type": kind, "unit": unit, "default": default,
                      "meaning": " ".join((info.description or "").split())})

@@ -270,9 +270,14 @@ def test_packages_register_robots_through_entry_points(tmp_path: Path, monkeypat
     assert scene.robot.name == "renamed_arm"
 
 
-def test_the_default_robots_home_is_the_one_its_description_gives() -> None:
-    from mosaic_spec.spec.models import DEFAULT_ROBOT_HOME_DEG
+def test_the_default_robots_home_is_the_one_its_description_gives(tmp_path: Path) -> None:
+    # The spec model fills in no robot's home (it knows no robot): the loader reads it
+    # from the description file of the robot the task names, the default one included.
+    from mosaic_spec.spec.models import RobotSpec
     from mosaic_spec.spec.robots import load_robot_file, robot_file
 
+    assert RobotSpec().home_deg == ()
     described = load_robot_file(robot_file("ur10e_gripper")).description
-    assert tuple(described.home_deg) == DEFAULT_ROBOT_HOME_DEG
+    block = "robot:\n  base: {xyz: [0.0, 0.0, 0.75], rpy_deg: [0, 0, 180]}\n"  # no model, no home
+    loaded = load_task(_task(tmp_path, block))
+    assert loaded.task.scene.robot.home_deg == tuple(described.home_deg)

@@ -16,6 +16,8 @@ from mosaic_spec.state import WorldState
 TASK = """\
 name: conditions
 scene:
+  robot:  # validated without the loader, which would read the home from the robot's file
+    home_deg: [0, -90, 90, -90, -90, 0]
   fixtures:
     table:
       box: [1.0, 1.0, 0.1]
