@@ -19,6 +19,7 @@ from mosaic_spec.learning.push.policy import (
     save_policy,
 )
 from mosaic_spec.learning.push.train import build_samples
+from mosaic_spec.skills.push._private import face_yaw, jaw_faces
 
 REPO = Path(__file__).resolve().parents[2]
 TINY = PolicyConfig(hidden=32, blocks=1, step_embedding=16)
@@ -26,6 +27,29 @@ TINY = PolicyConfig(hidden=32, blocks=1, step_embedding=16)
 
 def _obs(plate, target, pusher, yaw=0.0):
     return np.array([*plate, math.cos(yaw), math.sin(yaw), *target, 1.0, 0.0, *pusher])
+
+
+# -- the pusher's faces ---------------------------------------------------------------------
+
+
+def test_square_jaws_turn_a_quarter_at_most_and_oblong_jaws_point_their_long_axis():
+    plate, pusher = np.array([0.8, 0.1]), np.array([0.6, 0.1])  # the plate lies along +x
+    # Square closed jaws (the shipped ur10e gripper's, 3 x 3 cm, to rounding): every quarter
+    # turn is the same face, so the yaw nearest the wrist's is kept.
+    period, offset = jaw_faces(0.01500000000000002, 0.015000000000000055)
+    assert (period, offset) == (math.pi / 2, 0.0)
+    assert face_yaw(pusher, plate, 1.4, period_rad=period, offset_rad=offset) == \
+        pytest.approx(math.pi / 2)
+    # Oblong jaws (the Panda's: 2.2 cm across, 5.2 cm along the closing axis): a half turn
+    # repeats, and the closing axis (tool y, the larger extent the contact distance uses)
+    # points at the plate, whatever yaw the wrist is at.
+    period, offset = jaw_faces(0.011, 0.026)
+    assert (period, offset) == (math.pi, math.pi / 2)
+    for near in (0.0, 1.4, -2.0):
+        yaw = face_yaw(pusher, plate, near, period_rad=period, offset_rad=offset)
+        tool_y = np.array([-math.sin(yaw), math.cos(yaw)])
+        assert abs(tool_y @ np.array([1.0, 0.0])) == pytest.approx(1.0)
+        assert abs(math.remainder(yaw - near, 2 * math.pi)) <= math.pi / 2 + 1e-9
 
 
 # -- the expert -----------------------------------------------------------------------------
