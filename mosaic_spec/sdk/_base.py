@@ -231,7 +231,9 @@ class Skill(abc.ABC, Generic[ParamsT]):
     # -- the stages of a call (the template methods run them) -------------------------------
 
     def precheck(self, start: WorldState, target: Target) -> tuple[Reason, str] | None:
-        """A cheap test that a call cannot work, with the reason; None if it might.
+        """Stage 1: a cheap test that a call cannot work, with the reason; None if it might.
+        ``connect`` runs it before anything is planned, and planners ask it before they
+        spend a call.
 
         Generators are asked with ``target`` the state they would start from; connectors
         with their target state or condition.
