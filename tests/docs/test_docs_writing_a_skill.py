@@ -1,6 +1,7 @@
-"""docs/writing-a-skill.md shows the example distribution as it is: every code block
+"""docs/writing-a-skill.md shows the example distributions as they are: every code block
 marked ``file=PATH`` is a piece of that file, the pieces of a file are the whole file in
-order, and every file of ``examples/mosaic-slide`` is shown."""
+order, and every file of ``examples/mosaic-slide`` (part 1, a connector) and of
+``examples/mosaic-toppick`` (part 2, a generator with a checkpoint) is shown."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ from collections import defaultdict
 from ..conftest import REPO
 
 DOC = REPO / "docs" / "writing-a-skill.md"
-EXAMPLE = REPO / "examples" / "mosaic-slide"
+EXAMPLES = (REPO / "examples" / "mosaic-slide", REPO / "examples" / "mosaic-toppick")
 BLOCK = re.compile(r"^```(\w+) file=(\S+)\n(.*?)^```", re.S | re.M)
 
 
@@ -25,10 +26,11 @@ def test_the_tutorial_code_is_the_example_files():
     for _kind, path, body in BLOCK.findall(DOC.read_text(encoding="utf-8")):
         pieces[path].append(body)
     shown = set(pieces)
-    example_files = {str(p.relative_to(REPO)) for p in EXAMPLE.rglob("*")
-                     if p.suffix in {".py", ".toml", ".yaml"}
-                     and "build" not in p.relative_to(EXAMPLE).parts}
-    assert example_files and example_files <= shown, sorted(example_files - shown)
+    for example in EXAMPLES:
+        example_files = {str(p.relative_to(REPO)) for p in example.rglob("*")
+                         if p.suffix in {".py", ".toml", ".yaml", ".json"}
+                         and "build" not in p.relative_to(example).parts}
+        assert example_files and example_files <= shown, sorted(example_files - shown)
     for path, bodies in pieces.items():
         text = (REPO / path).read_text(encoding="utf-8")
         page = "\n\n".join(body.strip("\n") for body in bodies)

@@ -35,8 +35,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from mosaic_toppick.declarations import TopPickParams, grip_width
-from mosaic_toppick.grasps import read_grasp_table
 
 from mosaic_spec.sdk import (
     Failure,
@@ -59,6 +57,8 @@ from mosaic_spec.sdk import (
     tool_down,
     yaw_of,
 )
+from mosaic_toppick.declarations import TopPickParams, grip_width
+from mosaic_toppick.grasps import read_grasp_table
 
 __all__ = ["TopPick"]
 
