@@ -105,6 +105,6 @@ TOP_PICK = SkillDeclaration(
     theta_space=top_pick_theta_space,
     checkpoints=top_pick_checkpoints,
     check_checkpoint="mosaic_toppick.grasps:check_grasp_table",
-    checkpoint_help="see mosaic_toppick/skills/grasps.json for the format",
+    checkpoint_help="the table of the shipped gripper is pkg:mosaic-toppick/skills/grasps.json",
 )
 """What ``mosaic skills list`` and ``mosaic validate`` read; the entry point names it."""
