@@ -19,6 +19,7 @@ from mosaic_spec.bench.sweep import (
     SweepSettings,
     SweepSummary,
     TrialSpec,
+    log_run,
     make_sweep_executor,
     pending_trials,
     plan_trials,
@@ -84,7 +85,12 @@ def run_bench(settings: SweepSettings, *, executor: str = "local",
         refs = list(dict.fromkeys(t.task for t in todo))
         for ref in refs:  # what validate refuses would fail every trial of it
             check_task(ref)
-        pool = make_sweep_executor(executor, workers, address, refs) if todo else None
+        try:
+            pool = make_sweep_executor(executor, workers, address, refs) if todo else None
+        except KeyboardInterrupt:  # Ctrl-C while the workers started: nothing ran
+            pool = None
+            stopped = SweepSummary(len(planned), len(planned) - len(todo), interrupted=True)
+            outcome.summary = log_run(settings.out, stopped, t_start, executor, workers)
         if on_start is not None:
             on_start(len(todo), len(planned) - len(todo))
         if pool is not None:

@@ -25,8 +25,9 @@ import signal
 import socket
 import time
 import traceback
-from collections.abc import Callable, Iterable, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import BrokenExecutor
+from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from functools import partial
@@ -46,6 +47,7 @@ __all__ = [
     "SweepSummary",
     "TrialSpec",
     "load_records",
+    "log_run",
     "make_sweep_executor",
     "pending_trials",
     "plan_hash",
@@ -286,7 +288,30 @@ def make_sweep_executor(kind: str, workers: int | None, address: str | None,
         return RayExecutor(workers, address, warm)
     from mosaic_spec.runtime.executors import ProcessExecutor
 
-    return ProcessExecutor(workers or 1, warm=warm, initializer=_interrupt_only_trials)
+    pool = None
+    try:
+        with _interrupts_held() if hasattr(signal, "pthread_sigmask") else nullcontext():
+            pool = ProcessExecutor(workers or 1, warm=warm, initializer=_interrupt_only_trials)
+    except KeyboardInterrupt:  # held while the workers started, raised when let through
+        if pool is not None:
+            pool.close()
+        raise
+    return pool
+
+
+@contextmanager
+def _interrupts_held() -> Iterator[None]:
+    """Hold SIGINT in this thread and so in the workers it spawns: a worker that took it while
+    Python started, before its initializer (:func:`_interrupt_only_trials`) was in place, died
+    with a traceback and broke the pool. One held here arrives at the end, as KeyboardInterrupt."""
+    from multiprocessing import resource_tracker
+
+    resource_tracker.ensure_running()  # it lets SIGINT through again once it has started
+    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 _running_trial = False
@@ -307,6 +332,8 @@ def _interrupt_only_trials() -> None:
             _TRIAL_STOP.stop()
 
     signal.signal(signal.SIGINT, on_interrupt)
+    if hasattr(signal, "pthread_sigmask"):  # held while this worker started (see above)
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
 
 
 @dataclass(frozen=True)
@@ -367,8 +394,6 @@ def run_sweep(settings: SweepSettings, executor: Executor, *,
         trials that finished are saved.
     """
     t0 = time.perf_counter() if t_start is None else t_start
-    started = datetime.fromtimestamp(time.time() - (time.perf_counter() - t0),
-                                     UTC).isoformat(timespec="seconds")
     planned = list(trials) if trials is not None else plan_trials(settings)
     settings.out.mkdir(parents=True, exist_ok=True)
     raw = settings.out / RAW_FILE
@@ -396,12 +421,21 @@ def run_sweep(settings: SweepSettings, executor: Executor, *,
         # Only an executor that cannot replace its workers gets here.
         summary.interrupted = True
         summary.stopped = f"a worker process died ({exc})"
+    return log_run(settings.out, summary, t0, executor_name, executor.workers)
+
+
+def log_run(out: Path, summary: SweepSummary, t0: float, executor_name: str,
+            workers: int | None) -> SweepSummary:
+    """Append the invocation's line to ``runs.jsonl``, its wall time counted from ``t0``."""
     summary.wall_s = time.perf_counter() - t0
-    with (settings.out / RUNS_FILE).open("a", encoding="utf-8") as log:
-        log.write(json.dumps({"started_at": started, "wall_s": round(summary.wall_s, 1),
+    started = datetime.fromtimestamp(time.time() - summary.wall_s, UTC)
+    out.mkdir(parents=True, exist_ok=True)
+    with (out / RUNS_FILE).open("a", encoding="utf-8") as log:
+        log.write(json.dumps({"started_at": started.isoformat(timespec="seconds"),
+                              "wall_s": round(summary.wall_s, 1),
                               "trials_run": summary.run, "trials_skipped": summary.skipped,
                               "interrupted": summary.interrupted, "stopped": summary.stopped,
                               "executor": executor_name,
-                              "workers": executor.workers, "host": socket.gethostname()})
+                              "workers": workers, "host": socket.gethostname()})
                   + "\n")
     return summary

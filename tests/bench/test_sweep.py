@@ -29,7 +29,7 @@ from mosaic_spec.cli.bench import bench
 from mosaic_spec.runtime.executors import InlineExecutor, ProcessExecutor
 from mosaic_spec.runtime.task import TaskRef
 
-from ..conftest import TASKS
+from ..conftest import REPO, TASKS
 from .fakes import fake_name, fake_trial
 
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -227,24 +227,71 @@ def test_bench_runs_real_trials_in_a_process_pool_and_resumes(tmp_path: Path):
     assert load_records(tmp_path / RAW_FILE) == [record]
 
 
-@pytest.mark.slow
-def test_ctrl_c_stops_a_sweep_cleanly_and_saves_no_half_done_trial(tmp_path: Path):
-    # Scenario (a)'s trials take tens of seconds, so one is in progress at the interrupt.
-    cmd = [sys.executable, "-m", "mosaic_spec.cli", "bench", str(TASKS / "plate_transport.yaml"),
-           "--planners", "mosaic", "--trials", "2", "--time-limit", "60", "--out", str(tmp_path)]
-    # A session of its own, so that the interrupt reaches the sweep and its workers as a
-    # terminal's Ctrl-C does, and nothing else.
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+def _bench(out: Path, *tasks: Path) -> subprocess.Popen[str]:
+    """``mosaic bench`` of ``tasks`` (one seed, one worker) in a session of its own, so that
+    a Ctrl-C sent to its group reaches the sweep and its workers as a terminal's does."""
+    cmd = [sys.executable, "-m", "mosaic_spec.cli", "bench", *map(str, tasks), "--planners",
+           "mosaic", "--trials", "1", "--workers", "1", "--time-limit", "60", "--out", str(out)]
+    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             start_new_session=True)
-    time.sleep(7.0)
+
+
+def _wait_for(condition, proc: subprocess.Popen[str], what: str) -> None:
+    deadline = time.monotonic() + 120
+    while not condition():
+        assert proc.poll() is None, f"the bench ended before {what}: {proc.communicate()}"
+        assert time.monotonic() < deadline, f"no {what} after 120 s"
+        time.sleep(0.02)
+
+
+def _worker_pids(parent: int) -> list[int]:
+    """The sweep's spawned worker processes (not multiprocessing's resource tracker)."""
+    pids = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            ppid = int(stat.read_text().rsplit(")", 1)[1].split()[1])
+            cmdline = (stat.parent / "cmdline").read_bytes()
+        except (OSError, ValueError, IndexError):
+            continue  # gone meanwhile
+        if ppid == parent and b"spawn_main" in cmdline:
+            pids.append(int(stat.parent.name))
+    return pids
+
+
+def _interrupt(proc: subprocess.Popen[str]) -> str:
     os.killpg(proc.pid, signal.SIGINT)
-    out, err = proc.communicate(timeout=60)
+    out, err = proc.communicate(timeout=120)
     assert proc.returncode == 130, out + err
-    assert "Traceback" not in err and "run the same command again to resume" in err
-    saved = load_records(tmp_path / RAW_FILE)
-    assert len(saved) < 2 and not any(r["interrupted"] for r in saved)
+    assert "Traceback" not in err and "run the same command again to resume" in err, err
+    return err
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
+def test_ctrl_c_while_the_workers_start_stops_the_sweep_cleanly(tmp_path: Path):
+    # The moment a worker process exists, it is still starting Python and importing, before
+    # its own SIGINT handler is in place: it must neither die with a traceback nor break
+    # the sweep, which ends as interrupted with nothing run.
+    proc = _bench(tmp_path, REPO / "tests" / "data" / "plate_at_edge.yaml")
+    _wait_for(lambda: _worker_pids(proc.pid), proc, "worker process")
+    _interrupt(proc)
+    assert load_records(tmp_path / RAW_FILE) == []
     [run] = [json.loads(line) for line in (tmp_path / RUNS_FILE).read_text().splitlines()]
-    assert run["interrupted"] and run["trials_run"] == len(saved)
+    assert run["interrupted"] and run["trials_run"] == 0
+
+
+@pytest.mark.slow
+def test_ctrl_c_during_a_trial_stops_the_sweep_and_saves_no_half_done_trial(tmp_path: Path):
+    # The small task's trial is saved first; the unsolvable task's trial then runs until it
+    # is stopped, so that the interrupt always comes while it is in progress.
+    data = REPO / "tests" / "data"
+    proc = _bench(tmp_path, data / "plate_at_edge.yaml", data / "unsolvable.yaml")
+    _wait_for(lambda: load_records(tmp_path / RAW_FILE), proc, "first trial saved")
+    _interrupt(proc)
+    [saved] = load_records(tmp_path / RAW_FILE)
+    assert saved["task"] == "plate_at_edge" and not saved["interrupted"]
+    [run] = [json.loads(line) for line in (tmp_path / RUNS_FILE).read_text().splitlines()]
+    assert run["interrupted"] and run["trials_run"] == 1
 
 
 def test_the_tables_in_docs_results_come_from_the_committed_raw_results():
