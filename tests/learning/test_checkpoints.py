@@ -104,8 +104,7 @@ def test_validate_refuses_a_bad_checkpoint_at_its_key(library: Path, kind: str):
     marker = library / "PAYLOAD_RAN"
     if kind != "missing":
         _write(kind, library / "skills" / "policy.pt", marker)
-    # In this process (Drake is imported once for all kinds); solve and eval below run as
-    # subprocesses, as a user runs them.
+    # In this process (Drake is imported once for all kinds).
     result = runner.invoke(app, ["validate", "--allow-outside", str(library / "task.yaml")])
     done = subprocess.CompletedProcess([], result.exit_code, result.stdout, result.stderr)
     line = _one_line(done, EXPECTED[kind])
@@ -113,15 +112,29 @@ def test_validate_refuses_a_bad_checkpoint_at_its_key(library: Path, kind: str):
     assert not marker.exists()
 
 
+def in_process(root: Path, *args: str) -> subprocess.CompletedProcess[str]:
+    """The command in this process, from ``root`` (Drake and torch are imported once)."""
+    cwd = Path.cwd()
+    os.chdir(root)
+    try:
+        result = runner.invoke(app, list(args))
+    finally:
+        os.chdir(cwd)
+    assert result.exception is None or isinstance(result.exception, SystemExit), (
+        result.exception)
+    return subprocess.CompletedProcess(list(args), result.exit_code, result.stdout,
+                                       result.stderr)
+
+
 def test_solve_stops_at_once_and_eval_answers_in_one_line(library: Path):
     marker = library / "PAYLOAD_RAN"
     _write("poisoned", library / "skills" / "policy.pt", marker)
-    solved = run(library, "solve", "--allow-outside", "--quiet", "--out", "out/p.json",
-                 "task.yaml")
+    solved = in_process(library, "solve", "--allow-outside", "--quiet", "--out", "out/p.json",
+                        "task.yaml")
     assert _one_line(solved, EXPECTED["poisoned"]).startswith(str(library / "skills"))
     assert not (library / "out").exists() and not marker.exists()
-    evaluated = run(library, "eval", "push", "--checkpoint", "skills/policy.pt",
-                    "--pairs", "1", "--task", str(REPO / "tasks" / "plate_transport.yaml"))
+    evaluated = in_process(library, "eval", "push", "--checkpoint", "skills/policy.pt",
+                           "--pairs", "1", "--task", str(REPO / "tasks" / "plate_transport.yaml"))
     assert _one_line(evaluated, EXPECTED["poisoned"]).startswith("skills/policy.pt: ")
     assert not marker.exists()
 

@@ -4,10 +4,12 @@ plan, and the deadline holds with calls in flight."""
 from __future__ import annotations
 
 import time
+from collections.abc import Iterator
 
 import pytest
 
 from mosaic_spec.planners.base import PlanResult
+from mosaic_spec.runtime.executors import Executor
 from mosaic_spec.runtime.solve import SolveSettings, make_executor, solve
 from mosaic_spec.runtime.task import TaskRef
 
@@ -36,13 +38,23 @@ def solve_with(settings: SolveSettings, ref: TaskRef = SCENARIO_A) -> PlanResult
 
 
 @pytest.fixture(scope="module")
-def local_plan() -> PlanResult:
+def local_pool() -> Iterator[Executor]:
+    """Two local worker processes with scenario (a) compiled, shared by the solves here."""
+    with make_executor(SCENARIO_A, BUDGET.workers) as executor:
+        yield executor
+
+
+@pytest.fixture(scope="module")
+def local_plan(local_pool: Executor) -> PlanResult:
     """One two-worker solve on local processes, which the other runs are compared with."""
-    return solve_with(BUDGET)
+    result, _ = solve(SCENARIO_A, BUDGET, executor=local_pool)
+    return result
 
 
-def test_two_workers_give_the_same_plan_twice(local_plan: PlanResult):
-    again = solve_with(BUDGET)
+def test_two_workers_give_the_same_plan_twice(local_plan: PlanResult, local_pool: Executor):
+    # The same workers again, warm from the first solve, so their calls take other times:
+    # the plan must not depend on when each call comes back.
+    again, _ = solve(SCENARIO_A, BUDGET, executor=local_pool)
     assert local_plan.stats.evaluations == again.stats.evaluations <= 8
     assert fingerprint(local_plan) == fingerprint(again)
 

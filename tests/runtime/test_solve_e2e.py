@@ -61,7 +61,11 @@ def test_ctrl_c_leaves_a_readable_partial_result(tmp_path: Path):
     assert data["graph"]["nodes"][0]["key"] == "start"
 
 
-@pytest.mark.parametrize("name", ["drake_table_file.yaml", "drake_table.yaml"])
+# The inline directives are solved in the default run by tests/runtime/test_plan_reopen.py
+# (a task extending drake_table.yaml), and tests/scene/test_directives.py checks that both
+# spellings compile to the same scene but for the cube's turn; here the file's turned cube.
+@pytest.mark.parametrize("name", ["drake_table_file.yaml",
+                                  pytest.param("drake_table.yaml", marks=pytest.mark.long)])
 def test_a_drake_wheel_table_is_solved_and_verified_in_a_fresh_process(tmp_path: Path,
                                                                          name: str):
     """Drake's own table and cube, named package://drake/..., in a .dmd.yaml file and inline,
