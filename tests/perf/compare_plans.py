@@ -6,8 +6,10 @@ Usage::
 
 Every ``*.plan.json`` in BEFORE_DIR is compared with the file of the same name in
 AFTER_DIR. Wall times, the time split and the task path (relative to where each
-plan was written) are left out; everything else (steps, thetas, trajectories,
-states, the graph summary, evaluation counts and failure reasons) must be equal.
+plan was written) are left out, and the task files are compared by name and
+content hash (their absolute paths are where each run's checkout lay); everything
+else (steps, thetas, trajectories, states, the graph summary, evaluation counts and
+failure reasons) must be equal.
 Prints one line per plan and exits 1 if any differs.
 """
 
@@ -23,10 +25,19 @@ IGNORED = {"task", "wall_time_s", "time_split_s", "solve_time_s", "sim_time_s", 
 
 def _strip(value: Any) -> Any:
     if isinstance(value, dict):
-        return {k: _strip(v) for k, v in value.items() if k not in IGNORED}
+        return {k: _task_files(v) if k == "task_files" else _strip(v)
+                for k, v in value.items() if k not in IGNORED}
     if isinstance(value, list):
         return [_strip(v) for v in value]
     return value
+
+
+def _task_files(files: Any) -> Any:
+    """The task files by name: their keys are absolute paths, which differ between two
+    checkouts of the same commit."""
+    if not isinstance(files, dict):
+        return files
+    return {Path(k).name: v for k, v in sorted(files.items())}
 
 
 def differences(a: Any, b: Any, path: str = "") -> list[str]:
