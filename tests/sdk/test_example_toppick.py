@@ -123,10 +123,11 @@ def test_the_bin_is_packed_and_the_plan_verifies_in_fresh_processes(toppick_site
     solved = mosaic(toppick_site, "solve", "--quiet", "--time-limit", "120", "--out",
                     str(plan), str(TASK))
     assert solved.returncode == 0, solved.stdout + solved.stderr
-    steps = [step["skill"] for step in json.loads(plan.read_text())["steps"]]
-    # Each object is picked by its own instance and carried by transport's.
-    assert sorted(steps) == sorted(["top_pick[soap]", "transport[soap]", "top_pick[can]",
-                                    "transport[can]"]), steps
+    steps = [(step["skill"], step["object"]) for step in json.loads(plan.read_text())["steps"]]
+    # Each object is picked by its own instance and carried at once by transport's.
+    soap = [("top_pick", "soap"), ("transport", "soap")]
+    can = [("top_pick", "can"), ("transport", "can")]
+    assert steps in (soap + can, can + soap), steps
     verified = mosaic(toppick_site, "verify", str(plan))
     assert verified.returncode == 0, verified.stdout + verified.stderr
 
