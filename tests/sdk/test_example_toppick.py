@@ -117,6 +117,30 @@ def test_validate_refuses_a_bad_grasp_table_at_the_key_naming_it(toppick_site: P
 
 
 @pytest.mark.slow
+def test_the_soap_alone_is_packed_and_the_plan_verified(toppick_site: Path, tmp_path: Path):
+    # The task with the can left standing (its parts of the goal taken out): one pick and
+    # one carry, solved in a fresh process and verified by the solve's own replay.
+    (tmp_path / ".mosaic-root").touch()
+    shutil.copytree(PACKAGE / "skills", tmp_path / "skills")
+    (tmp_path / "tasks").mkdir()
+    text = TASK.read_text()
+    for part in ("    - object_in_region: {object: can, region: bin_interior}\n",
+                 "    - not: {grasped: {object: can}}\n"):
+        assert part in text
+        text = text.replace(part, "")
+    task = tmp_path / "tasks" / "soap_to_bin.yaml"
+    task.write_text(text)
+    plan = tmp_path / "plan.json"
+    solved = mosaic(toppick_site, "solve", "--quiet", "--time-limit", "60", "--out",
+                    str(plan), str(task))
+    assert solved.returncode == 0, solved.stdout + solved.stderr
+    record = json.loads(plan.read_text())
+    assert [(s["skill"], s["object"]) for s in record["steps"]] == [
+        ("top_pick", "soap"), ("transport", "soap")]
+    assert record["verification"]["ok"], record["verification"]
+
+
+@pytest.mark.long
 def test_the_bin_is_packed_and_the_plan_verifies_in_fresh_processes(toppick_site: Path,
                                                                     tmp_path: Path):
     plan = tmp_path / "plan.json"
