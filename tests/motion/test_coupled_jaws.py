@@ -18,10 +18,17 @@ pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 
 @pytest.fixture(scope="module")
 def panda():
-    from mosaic_spec.sdk import SkillContext
+    """The Panda task's scene and its motion planner (the engines themselves: this tests
+    the planning plant, not the skills' face)."""
+    from types import SimpleNamespace
+
+    from mosaic_spec.motion.planner import MotionPlanner
+    from mosaic_spec.scene.compiler import compile_scene
     from mosaic_spec.spec.loader import load_task
 
-    return SkillContext.for_task(load_task(TASKS / "panda_plate_transport.yaml"))
+    loaded = load_task(TASKS / "panda_plate_transport.yaml")
+    scene = compile_scene(loaded)
+    return SimpleNamespace(scene=scene, motion=MotionPlanner(loaded, scene.geometry))
 
 
 def test_a_mimic_jaw_follows_its_driver_even_when_the_command_lists_it(panda):

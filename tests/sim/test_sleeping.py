@@ -37,7 +37,11 @@ OBJECTS = """\
 
 @pytest.fixture(scope="module")
 def tiny(tmp_path_factory: pytest.TempPathFactory):
-    from mosaic_spec.sdk import SkillContext
+    """The scene of a small task, compiled (as ``tiny.scene``: the simulation's tests reach
+    the engine, not the skills' face)."""
+    from types import SimpleNamespace
+
+    from mosaic_spec.scene.compiler import compile_scene
     from mosaic_spec.spec.loader import load_task
 
     folder = tmp_path_factory.mktemp("sleeping")
@@ -45,7 +49,7 @@ def tiny(tmp_path_factory: pytest.TempPathFactory):
     text = (TASKS / "plate_transport.yaml").read_text()
     start, end = text.index("  objects:\n"), text.index("  regions:\n")
     (folder / "task.yaml").write_text(text[:start] + OBJECTS + text[end:])
-    return SkillContext.for_task(load_task(folder / "task.yaml"))
+    return SimpleNamespace(scene=compile_scene(load_task(folder / "task.yaml")))
 
 
 def _lower(start, dq: float, duration: float = 2.0) -> JointTrajectory:
