@@ -34,6 +34,7 @@ from functools import partial
 from pathlib import Path
 from typing import Any
 
+from mosaic_spec.bench.provenance import code_commit, task_location
 from mosaic_spec.errors import MosaicError
 from mosaic_spec.planners.base import PlanResult, StopToken
 from mosaic_spec.runtime.executors import Executor, InlineExecutor
@@ -119,7 +120,8 @@ def trial_record(spec: TrialSpec, result: PlanResult, trial_wall_s: float) -> di
     planning = float(stats.wall_time_s)
     return {
         "task": spec.task_name,
-        "task_path": spec.task.path,
+        "task_path": task_location(spec.task.path),
+        "commit": code_commit(),
         "planner": spec.planner,
         "seed": spec.seed,
         "time_limit_s": float(spec.time_limit_s),
@@ -168,7 +170,8 @@ def run_trial(spec: TrialSpec) -> dict[str, Any]:
 
 def error_record(spec: TrialSpec, message: str, trial_wall_s: float) -> dict[str, Any]:
     """The record of a trial that crashed: unsolved, with the traceback as ``error``."""
-    return {"task": spec.task_name, "task_path": spec.task.path, "planner": spec.planner,
+    return {"task": spec.task_name, "task_path": task_location(spec.task.path),
+            "commit": code_commit(), "planner": spec.planner,
             "seed": spec.seed, "time_limit_s": float(spec.time_limit_s),
             "max_evaluations": spec.max_evaluations, "solved": False, "success": False,
             "planning_time_s": None, "evaluations": None, "plan_length": None, "plan": None,
