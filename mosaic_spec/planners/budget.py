@@ -28,7 +28,11 @@ from mosaic_spec.results import SkillResult
 from mosaic_spec.state import WorldState
 from mosaic_spec.verification import Verification
 
-__all__ = ["Clock", "finish", "finish_stopped"]
+__all__ = ["OVERRUN_S", "Clock", "finish", "finish_stopped"]
+
+OVERRUN_S = 2.0
+"""How far past its time limit a solve's last call may end (its verification and the plan's
+shortcut come after it, and a trial must end within 5 s of its limit)."""
 
 
 class Clock:
@@ -63,21 +67,30 @@ class Clock:
         it is not."""
         if self.stopped:
             return "interrupted"
-        if time.perf_counter() > self.deadline:
+        if time.perf_counter() > self.last_start():
             return "time limit reached"
         limit = self.budget.max_evaluations
         if limit is not None and self.evaluator.stats.evaluations >= limit:
             return "evaluation budget spent"
         return None
 
+    def last_start(self) -> float:
+        """The latest time a call may start (``time.perf_counter`` seconds): the deadline,
+        or earlier when a call as long as the longest so far would end more than
+        :data:`OVERRUN_S` past it. A call in this process cannot be stopped once started,
+        so a 7 s optimisation started a second before the limit would end the solve 6 s
+        late; past this time the limit counts as reached."""
+        longest = self.evaluator.stats.longest_wait_s
+        return min(self.deadline, self.deadline + OVERRUN_S - longest)
+
     def can_submit(self) -> bool:
-        """Whether one more call may start: a worker is free, the deadline has not passed,
-        and the calls made and in flight leave room in the evaluation budget."""
+        """Whether one more call may start: a worker is free, the calls made and in flight
+        leave room in the evaluation budget, and it is not past :meth:`last_start`."""
         evaluator = self.evaluator
         limit = self.budget.max_evaluations
         room = limit is None or evaluator.stats.evaluations + evaluator.in_flight < limit
         return (evaluator.in_flight < max(1, evaluator.workers) and room
-                and time.perf_counter() <= self.deadline and not self.stopped)
+                and time.perf_counter() <= self.last_start() and not self.stopped)
 
     def submit(self, call: SkillCall, purpose: CallPurpose | None = None) -> None:
         """Start one call (see :meth:`can_submit`), noting what it is for in the trace."""

@@ -170,7 +170,9 @@ class TaskEvaluator:
         except TimeoutError:
             return None
         finally:
-            self.stats.evaluation_wall_s += time.perf_counter() - t0
+            waited = time.perf_counter() - t0
+            self.stats.evaluation_wall_s += waited
+            self.stats.longest_wait_s = max(self.stats.longest_wait_s, waited)
         self._window.popleft()
         self._count([call], [result])
         return call, result
