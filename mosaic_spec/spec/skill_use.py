@@ -18,7 +18,7 @@ A skill's objects, for one task:
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
@@ -157,25 +157,46 @@ def part_holds_at_start(geometry: TaskGeometry, part: GoalPart) -> bool:
     return X is not None and region is not None and region.contains(X[:3])
 
 
+def _unservable(cond: c.Condition, path: tuple[str | int, ...],
+                served: Callable[[GoalPart], bool]) -> list[GoalPart]:
+    """The parts that make ``cond`` impossible for the library: every unserved required
+    part, and under an ``any``, the parts of its branches when no branch can be served
+    (one that can is enough). Negated conditions place nothing and are not judged."""
+    if isinstance(cond, c.All):
+        return [part for i, sub in enumerate(cond.all)
+                for part in _unservable(sub, (*path, "all", i), served)]
+    if isinstance(cond, c.Any_):
+        branches = [_unservable(sub, (*path, "any", i), served)
+                    for i, sub in enumerate(cond.any)]
+        return [part for branch in branches for part in branch] if all(branches) else []
+    if isinstance(cond, c.ObjectInRegion):
+        part = GoalPart(cond.object_in_region.object, cond.object_in_region.region, path)
+        return [] if served(part) else [part]
+    return []
+
+
 def goal_service_issues(loaded: LoadedTask, geometry: TaskGeometry,
                         uses: dict[str, SkillUse]) -> list[Issue]:
     """A part of the goal that does not hold at the start and that no skill left in the
-    library may act on, each at its line in the task, with why each skill does not."""
-    issues = []
+    library may act on, each at its line in the task, with why each skill does not (under
+    an ``any``, only when none of its branches can be served)."""
     objects = geometry.task.scene.objects
-    for part in goal_parts(loaded.task):
+
+    def served(part: GoalPart) -> bool:
         if part.object not in objects or part.region not in geometry.regions:
-            continue  # the goal's own check names it
-        if part_holds_at_start(geometry, part):
-            continue
-        if any(use.takes(part.object) for use in uses.values()):
-            continue
+            return True  # the goal's own check names it
+        return part_holds_at_start(geometry, part) or any(
+            use.takes(part.object) for use in uses.values())
+
+    issues = []
+    for part in _unservable(loaded.task.goal, ("goal",), served):
         why = [str(use) for use in uses.values()]
         issues.append(Issue(
             "goal_part_unserved",
             f"the goal puts '{part.object}' in '{part.region}', but no skill of the library "
             f"can act on '{part.object}' ({'; '.join(why) or 'the library has no skill'}); "
-            "add a skill that fits it, or name it in a skill's params",
+            "add a skill that fits it, or name it in a skill's params"
+            + (" (no branch of its 'any' can be served)" if "any" in part.key_path else ""),
             loaded.locate(part.key_path), part.key_path))
     if not issues and uses and all(use.left_out is not None for use in uses.values()):
         unused = "; ".join(str(use) for use in uses.values())

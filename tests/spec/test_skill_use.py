@@ -177,3 +177,26 @@ def test_a_carry_alone_does_not_serve_an_object_nothing_can_grasp(tmp_path: Path
     [issue] = report.issues
     assert issue.code == "goal_part_unserved"
     assert "carry: acts on cube once another skill holds it" in issue.message
+
+
+def test_an_any_is_refused_only_when_none_of_its_branches_can_be_served(tmp_path: Path
+                                                                       ) -> None:
+    only_plates = """\
+        slide: {type: push, roles: [generator, connector], params: {policy: scripted}}
+        pinch: {type: edge_pick, roles: [generator]}
+    """
+    neither = ("goal:\n  any:\n    - object_in_region: {object: mug, region: crate}\n"
+               "    - object_in_region: {object: cube, region: crate}")
+    path = _task(tmp_path, neither, only_plates)
+    issues = [i for i in validate_file(path, scene_checks=False).issues
+              if i.code == "goal_part_unserved"]
+    assert [i.key_path for i in issues] == [("goal", "any", 0), ("goal", "any", 1)]
+    assert all("no branch of its 'any'" in i.message for i in issues)
+    assert issues[1].location is not None
+    assert issues[1].location.line == _line_of(path, "object: cube")
+
+    one = ("goal:\n  any:\n    - object_in_region: {object: mug, region: crate}\n"
+           "    - object_in_region: {object: coaster, region: crate}")
+    path = _task(tmp_path, one, only_plates)  # the coaster is flat: the slide serves it
+    assert not [i for i in validate_file(path, scene_checks=False).issues
+                if i.code == "goal_part_unserved"]
