@@ -32,12 +32,14 @@ solve: $(STAMP)
 validate: $(STAMP)
 	$(BIN)/mosaic validate tasks/ mosaic_spec/data/skills/
 
+# Two test processes (pytest-xdist), each test file in one of them: CI's machine has two
+# cores, and most tests use one.
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n 2 --dist loadfile
 
 # Everything, the long solves too (scenario (d) end to end, Ray inside one solve).
 test-all: $(STAMP)
-	$(BIN)/python -m pytest -q -m ''
+	$(BIN)/python -m pytest -q -m '' -n 2 --dist loadfile
 
 lint: $(STAMP)
 	$(BIN)/ruff check mosaic_spec tests

@@ -30,5 +30,7 @@ def test_profile_splits_each_call_into_phases_that_add_up_to_its_wall_time():
         # The phases cover the call; the bench's own wall clock also counts the bookkeeping
         # between calls, so it may be slightly longer.
         assert total == pytest.approx(row["wall_s"]["median"], rel=0.1, abs=0.05)
-        if row["calls"] and row["success_rate"]:
-            assert phases["simulation"] > 0
+    # A call that succeeded was rolled out in the physics engine.
+    succeeded = [row for row in rows if row["calls"] and row["success_rate"]]
+    assert succeeded, rows
+    assert all(row["phases_s_per_call"]["simulation"] > 0 for row in succeeded)

@@ -74,7 +74,12 @@ def test_the_tutorial_is_committed_with_its_outputs_and_plots():
     assert used <= set(ms.__all__), sorted(used - set(ms.__all__))
 
 
-@pytest.mark.slow
+# Executing the notebook is a whole kernel and five solves (about 45 s). The default run
+# checks it statically above (outputs committed, no error, only exported names), runs
+# the README's example, which goes through the same calls (load_task, solve, explain,
+# trajectory, save, show, bench, to_csv), and tests/api/test_api.py each call on tasks of
+# its own; this re-execution is for make test-all.
+@pytest.mark.long
 def test_the_tutorial_executes(tmp_path: Path):
     import nbformat
     from nbclient import NotebookClient

@@ -31,8 +31,13 @@ def test_a_plan_of_a_task_outside_its_root_reopens_and_knows_when_its_task_chang
     task.write_text("extends: ../base.yaml\nname: reopened\n")
     plan, graph = tmp_path / "plan.json", tmp_path / "graph.png"
     solved = runner.invoke(app, ["solve", str(task), "--allow-outside", "--out", str(plan),
-                                 "--graph", str(graph), "--quiet", "--time-limit", "60"])
+                                 "--graph", str(graph), "--time-limit", "60"])
     assert solved.exit_code == 0, solved.output
+    # Not --quiet, and the output is no terminal (as in a CI log): the last progress frame
+    # and the summary stay on lines of their own.
+    lines = solved.output.splitlines()
+    assert any(ln.startswith("best path") for ln in lines), solved.output
+    assert not [ln for ln in lines if "best path" in ln and " ok" in ln], solved.output
     assert graph.stat().st_size > 0
     recorded = json.loads(plan.read_text())["task_files"]
     assert {Path(f).name for f in recorded} >= {"task.yaml", "base.yaml"}

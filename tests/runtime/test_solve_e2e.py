@@ -61,11 +61,12 @@ def test_ctrl_c_leaves_a_readable_partial_result(tmp_path: Path):
     assert data["graph"]["nodes"][0]["key"] == "start"
 
 
-# The inline directives are solved in the default run by tests/runtime/test_plan_reopen.py
-# (a task extending drake_table.yaml), and tests/scene/test_directives.py checks that both
-# spellings compile to the same scene but for the cube's turn; here the file's turned cube.
-@pytest.mark.parametrize("name", ["drake_table_file.yaml",
-                                  pytest.param("drake_table.yaml", marks=pytest.mark.long)])
+# For make test-all: the default run solves Drake's table (drake_table.yaml, extended) in
+# tests/runtime/test_plan_reopen.py, with the same check of the progress lines, and
+# verifies plans in fresh processes in tests/sdk/; tests/scene/test_directives.py checks
+# that the two spellings compile to the same scene but for the cube's turn.
+@pytest.mark.long
+@pytest.mark.parametrize("name", ["drake_table_file.yaml", "drake_table.yaml"])
 def test_a_drake_wheel_table_is_solved_and_verified_in_a_fresh_process(tmp_path: Path,
                                                                          name: str):
     """Drake's own table and cube, named package://drake/..., in a .dmd.yaml file and inline,
