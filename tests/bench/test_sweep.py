@@ -232,8 +232,15 @@ def _bench(out: Path, *tasks: Path) -> subprocess.Popen[str]:
     a Ctrl-C sent to its group reaches the sweep and its workers as a terminal's does."""
     cmd = [sys.executable, "-m", "mosaic_spec.cli", "bench", *map(str, tasks), "--planners",
            "mosaic", "--trials", "1", "--workers", "1", "--time-limit", "60", "--out", str(out)]
-    return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)
+    # A test process may ignore SIGINT (pytest-xdist's workers do), and an ignored signal
+    # stays ignored across exec, so Python would not turn it into KeyboardInterrupt: while
+    # the bench starts, SIGINT is caught here, which exec resets to the default.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        return subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                text=True, start_new_session=True)
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def _wait_for(condition, proc: subprocess.Popen[str], what: str) -> None:
