@@ -11,9 +11,6 @@ made here, with the class imported from the source path.
 from __future__ import annotations
 
 import json
-import os
-import shutil
-import subprocess
 import sys
 from pathlib import Path
 
@@ -21,6 +18,7 @@ import numpy as np
 import pytest
 
 from ..conftest import REPO
+from ._examples import install_example, mosaic
 
 EXAMPLE = REPO / "examples" / "mosaic-slide"
 TASK = EXAMPLE / "mosaic_slide" / "tasks" / "tray_to_corner.yaml"
@@ -28,26 +26,9 @@ TASK = EXAMPLE / "mosaic_slide" / "tasks" / "tray_to_corner.yaml"
 
 @pytest.fixture(scope="module")
 def slide_site(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The example installed from a copy of its source (pip builds in the source folder,
-    and the checkout stays clean)."""
-    work = tmp_path_factory.mktemp("mosaic-slide")
-    source = work / "src"
-    shutil.copytree(EXAMPLE, source, ignore=shutil.ignore_patterns("build", "*.egg-info"))
-    done = subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps",
-                           "--no-build-isolation", "--no-index", "--target",
-                           str(work / "site"), str(source)], capture_output=True, text=True)
-    assert done.returncode == 0, done.stderr
-    return work / "site"
+    """The example installed as a user would, from a copy of its source."""
+    return install_example(EXAMPLE, tmp_path_factory.mktemp("mosaic-slide"))
 
-
-def mosaic(site: Path | None, *args: str, cwd: Path = REPO) -> subprocess.CompletedProcess[str]:
-    """The CLI in a fresh process, with the example installed in ``site`` if given (the
-    checkout under test first, so that an installed mosaic-spec is not the one run)."""
-    path = [str(REPO)] if site is None else [str(site), str(REPO)]
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join(path), "NO_COLOR": "1",
-           "COLUMNS": "200"}
-    return subprocess.run([sys.executable, "-m", "mosaic_spec.cli", *args], capture_output=True,
-                          text=True, env=env, cwd=cwd, timeout=600)
 
 
 def test_slide_is_registered_through_its_entry_point(slide_site: Path):

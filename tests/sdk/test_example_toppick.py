@@ -11,9 +11,7 @@ tested on scenes made here, with the class imported from the source path.
 from __future__ import annotations
 
 import json
-import os
 import shutil
-import subprocess
 import sys
 from pathlib import Path
 
@@ -21,6 +19,7 @@ import numpy as np
 import pytest
 
 from ..conftest import REPO
+from ._examples import install_example, mosaic
 
 EXAMPLE = REPO / "examples" / "mosaic-toppick"
 PACKAGE = EXAMPLE / "mosaic_toppick"
@@ -29,24 +28,9 @@ TASK = PACKAGE / "tasks" / "pack_the_bin.yaml"
 
 @pytest.fixture(scope="module")
 def toppick_site(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The example installed from a copy of its source (the checkout stays clean)."""
-    work = tmp_path_factory.mktemp("mosaic-toppick")
-    source = work / "src"
-    shutil.copytree(EXAMPLE, source, ignore=shutil.ignore_patterns("build", "*.egg-info"))
-    done = subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps",
-                           "--no-build-isolation", "--no-index", "--target",
-                           str(work / "site"), str(source)], capture_output=True, text=True)
-    assert done.returncode == 0, done.stderr
-    return work / "site"
+    """The example installed as a user would, from a copy of its source."""
+    return install_example(EXAMPLE, tmp_path_factory.mktemp("mosaic-toppick"))
 
-
-def mosaic(site: Path, *args: str) -> subprocess.CompletedProcess[str]:
-    """The CLI in a fresh process with the example installed in ``site`` (the checkout
-    under test first, so that an installed mosaic-spec is not the one run)."""
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(site), str(REPO)]),
-           "NO_COLOR": "1", "COLUMNS": "200"}
-    return subprocess.run([sys.executable, "-m", "mosaic_spec.cli", *args], capture_output=True,
-                          text=True, env=env, cwd=REPO, timeout=600)
 
 
 def test_top_pick_is_registered_and_its_task_validates(toppick_site: Path):
