@@ -106,10 +106,11 @@ def test_revalidated_nodes_do_not_count_as_islands():
 
 def test_the_default_oracle_is_not_the_papers_and_paper_is():
     switches = [n for n, f in OracleConfig.model_fields.items() if f.annotation is bool]
-    assert len(switches) == 6
+    assert len(switches) == 9
     on = {n for n in switches if getattr(OracleConfig(), n)}
     assert on == {"reachable_sources_first", "retire_reached_islands", "goal_parts_first",
-                  "islands_from_progress", "bystanders_stay"}
+                  "islands_from_progress", "bystanders_stay", "reachable_sources_only",
+                  "islands_need_a_way_in", "untried_pairs_first"}
     paper = OracleConfig.paper(alpha=0.3)
     assert not any(getattr(paper, n) for n in switches) and paper.alpha == 0.3
     assert paper.noise_std == OracleConfig().noise_std

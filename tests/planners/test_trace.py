@@ -21,8 +21,7 @@ from .fakes import FakeEvaluator, ok, state
 
 SEEDS = range(12)
 # Every pairing switch off: the paper's oracle, against which each switch is measured.
-PAPER = {"bridge_components": False, "reachable_sources_first": False,
-         "retire_reached_islands": False}
+PAPER = {name: False for name, f in OracleConfig.model_fields.items() if f.annotation is bool}
 
 
 def solve_mosaic(seed: int, workers: int = 1, **switches: bool) -> PlanResult:
@@ -111,7 +110,7 @@ def test_reachable_sources_first_spends_no_call_out_of_an_unreached_island():
 
 
 def test_reachable_sources_first_drops_pairs_only_while_a_reachable_one_exists():
-    oracle = Oracle(OracleConfig(reachable_sources_first=True), [], lambda s: 0.0)
+    oracle = Oracle(OracleConfig.paper(reachable_sources_first=True), [], lambda s: 0.0)
     graph = MosaicGraph(state(0.0))
     graph.add_node(SkillId("pick"), ok("pick", state(1.0), state(1.0, True), {}))
     to_goal = BoundaryPair("n0", GOAL)
@@ -120,6 +119,57 @@ def test_reachable_sources_first_drops_pairs_only_while_a_reachable_one_exists()
     assert focused == {"push": [BoundaryPair("start", "n0")], "transport": []}
     assert oracle.focus_pairs(graph, {"push": [], "transport": [to_goal]}) == {
         "push": [], "transport": [to_goal]}
+
+
+def test_reachable_sources_only_never_connects_out_of_an_unreached_node():
+    assert _spent("reachable_sources_only", False, Spend.UNREACHED_SOURCE) > 0
+    assert _spent("reachable_sources_only", True, Spend.UNREACHED_SOURCE) == 0
+    oracle = Oracle(OracleConfig.paper(), [], lambda s: 0.0)
+    strict = Oracle(OracleConfig(reachable_sources_only=True), [], lambda s: 0.0)
+    graph = MosaicGraph(state(0.0))
+    graph.add_node(SkillId("pick"), ok("pick", state(1.0), state(1.0, True), {}))
+    only_unreached = {"push": [], "transport": [BoundaryPair("n0", GOAL)]}
+    assert oracle.focus_pairs(graph, only_unreached) == only_unreached
+    assert strict.focus_pairs(graph, only_unreached) == {"push": [], "transport": []}
+
+
+def test_untried_pairs_first_keeps_a_failed_pair_until_nothing_new_is_left():
+    oracle = Oracle(OracleConfig.paper(untried_pairs_first=True), [], lambda s: 0.0)
+    graph = MosaicGraph(state(0.0))
+    graph.add_node(SkillId("pick"), ok("pick", state(1.0), state(1.0, True), {}))
+    graph.add_node(SkillId("pick"), ok("pick", state(1.1), state(1.1, True), {}))
+    failed, untried = BoundaryPair("start", "n0"), BoundaryPair("start", "n1")
+    graph.record_pair_failure("start", "n0")
+    assert oracle.focus_pairs(graph, {"push": [failed, untried]}) == {"push": [untried]}
+    assert oracle.focus_pairs(graph, {"push": [failed]}) == {"push": [failed]}
+    repeats = sum(len(spending(solve_mosaic(seed, untried_pairs_first=True).trace)[
+        Spend.REPEATED_PAIR]) for seed in SEEDS)
+    assert repeats <= _spent("untried_pairs_first", False, Spend.REPEATED_PAIR)
+
+
+def test_islands_need_a_way_in_counts_an_island_no_connector_can_enter_as_a_failure():
+    # On the line, a pick island starts with the plate free at x in [1.0, 1.2), which a
+    # push from the start can enter; one that starts with the plate held, none can.
+    from mosaic_spec.planners.mosaic.planner import _SolveState
+
+    evaluator = FakeEvaluator()
+    problem = evaluator.problem
+    config = OracleConfig.paper(islands_need_a_way_in=True)
+    arms = [Arm(name, kind) for name, skill in problem.skills.items() for kind in skill.roles]
+    oracle = Oracle(config, arms, problem.goal.distance, problem.goal.part_holds)
+    graph = MosaicGraph(problem.start)
+    solve = _SolveState(problem, evaluator, None, oracle, graph,  # type: ignore[arg-type]
+                        np.random.default_rng(0))
+    enterable = graph.add_node(SkillId("pick"), ok("pick", state(1.1), state(1.1, True), {}))
+    assert solve._has_way_in(enterable)
+    # An island that starts with the plate held: push refuses a held target, and
+    # transport a state target, so no reached node admits a way in.
+    sealed = graph.add_node(SkillId("pick"), ok("pick", state(1.1, True), state(1.1, True),
+                                                 {}))
+    assert not solve._has_way_in(sealed)
+    # The start reaches an island that starts where the start is (an identity join).
+    joined = graph.add_node(SkillId("pick"), ok("pick", problem.start, state(0.0, True), {}))
+    assert solve._has_way_in(joined)
 
 
 def _reconnections(result: PlanResult) -> int:
@@ -179,7 +229,8 @@ def test_bridge_components_prefers_the_island_that_reaches_the_goal():
 
 
 @pytest.mark.parametrize("switch", ["bridge_components", "reachable_sources_first",
-                                    "retire_reached_islands"])
+                                    "retire_reached_islands", "reachable_sources_only",
+                                    "islands_need_a_way_in", "untried_pairs_first"])
 def test_each_switch_still_solves_with_a_verified_plan(switch: str):
     for seed in SEEDS:
         for workers in (1, 2):

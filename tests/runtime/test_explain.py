@@ -14,7 +14,7 @@ from typer.testing import CliRunner
 
 from mosaic_spec.cli import app
 from mosaic_spec.planners.base import Budget
-from mosaic_spec.planners.mosaic import Mosaic, MosaicOptions
+from mosaic_spec.planners.mosaic import Mosaic, MosaicOptions, OracleConfig
 from mosaic_spec.planners.trace import Spend
 from mosaic_spec.runtime.plan_file import plan_file_from
 
@@ -62,8 +62,7 @@ def test_json_counts_every_call_once(tmp_path: Path):
 
 def test_the_calls_off_the_path_are_listed_under_their_kind(tmp_path: Path):
     # The paper's pairing, which spends calls out of islands the start does not reach.
-    paper = MosaicOptions.model_validate({"oracle": {"reachable_sources_first": False,
-                                                     "retire_reached_islands": False}})
+    paper = MosaicOptions(oracle=OracleConfig.paper())
     path, _ = write_fake_plan(tmp_path, options=paper)
     result = runner.invoke(app, ["explain", str(path)])
     assert result.exit_code == 0, result.output

@@ -36,7 +36,7 @@ class OracleConfig(BaseModel):
 
     The numbers (``alpha`` to ``max_pair_failures``) are the paper's oracle: its score
     U(sigma), its node-to-edge rule and its boundary pairing. The switches after them are
-    this implementation's changes to the pairing, five of the six on by default, so the
+    this implementation's changes to the pairing, eight of the nine on by default, so the
     defaults are *not* the paper's oracle: :meth:`paper` is, every switch off.
     """
 
@@ -56,11 +56,13 @@ class OracleConfig(BaseModel):
     max_pair_failures: Annotated[int, Field(ge=1)] = 3
     """A boundary pair that failed this often is not proposed again."""
     # The switches below are changes to the pairing inside the paper's oracle (its arms,
-    # scores and ratio rule are untouched). Each is tested by showing the call it saves and
-    # can be switched off. On by default: the two that only drop pairs which can never be
-    # on a path here (reachable_sources_first, retire_reached_islands) and the three for
-    # goals over several objects (goal_parts_first, islands_from_progress,
-    # bystanders_stay); off: bridge_components, which narrows the search further.
+    # and its ratio rule are untouched; islands_need_a_way_in changes what counts as a
+    # generator's success in its score). Each is tested by showing the call it saves and
+    # can be switched off. On by default: the ones that only drop calls which cannot join
+    # a path here (reachable_sources_first, reachable_sources_only, retire_reached_islands,
+    # islands_need_a_way_in, untried_pairs_first) and the three for goals over several
+    # objects (goal_parts_first, islands_from_progress, bystanders_stay); off:
+    # bridge_components, which narrows the search further.
     bridge_components: bool = False
     """Prefer pairs that join the start's component to the goal's: from a node the start
     reaches to the goal, or to an island that already reaches the goal. When any connector
@@ -104,6 +106,25 @@ class OracleConfig(BaseModel):
     re-validated copy is in the graph and the start reaches that copy). On by default;
     off, the island is offered again, so that a second connection into it from the start
     can repeat the first one."""
+    reachable_sources_only: bool = True
+    """Never connect out of a node the start does not reach: ``reachable_sources_first``
+    without its fallback. When no connector admits a pair out of a reached node, the
+    oracle grows a generator node instead. Such an edge can never be on a path (see
+    ``reachable_sources_first``), so the fallback only spent calls (seen: 46 of MOSAIC's
+    230 calls on scenario (d), transports to the goal out of pick islands nothing
+    reached). Off, the fallback pairs any node's end, as the paper's did."""
+    islands_need_a_way_in: bool = True
+    """An island counts as a success of its generator, in U(sigma)'s s_i, only when the
+    start reaches it, or some connector's precheck admits a pair into it from a node the
+    start reaches. An island that no connector can enter is, for now, no use to the
+    search, so the generator that keeps making such islands is chosen less. The island
+    stays in the graph, a target once a reached node admits a way in. Off, every island
+    the rollout validated is a success, as in the paper."""
+    untried_pairs_first: bool = True
+    """A pair that failed once is proposed again only when no connector admits an
+    untried pair, so that a repeat from the same two states waits until there is
+    nothing new to try (the paper retries a failed pair, pushed away by
+    ``pair_failure_penalty``, up to ``max_pair_failures`` times)."""
 
     @classmethod
     def paper(cls, **numbers: float) -> OracleConfig:
@@ -258,8 +279,10 @@ class Oracle:
     @property
     def focuses_pairs(self) -> bool:
         """Whether a switch narrows the pairs across connectors (:meth:`focus_pairs`)."""
-        return (self.config.bridge_components or self.config.reachable_sources_first
-                or self.config.goal_parts_first)
+        config = self.config
+        return (config.bridge_components or config.reachable_sources_first
+                or config.reachable_sources_only or config.goal_parts_first
+                or config.untried_pairs_first)
 
     def focus_pairs(self, graph: MosaicGraph, pairs_of: dict[SkillId, list[BoundaryPair]]
                     ) -> dict[SkillId, list[BoundaryPair]]:
@@ -273,7 +296,10 @@ class Oracle:
             pairs_of: Each connector's candidate pairs (:meth:`candidate_pairs`).
         """
         reached = graph.reachable_from_start()
-        if self.config.reachable_sources_first:
+        if self.config.reachable_sources_only:
+            pairs_of = {skill: [p for p in pairs if p.source in reached]
+                        for skill, pairs in pairs_of.items()}
+        elif self.config.reachable_sources_first:
             pairs_of = _keep_if_any(pairs_of, lambda p: p.source in reached)
         if self.config.bridge_components:
             joined = graph.reaching_goal()
@@ -282,6 +308,9 @@ class Oracle:
         furthest = self.furthest_nodes(graph)
         if furthest:
             pairs_of = _keep_if_any(pairs_of, lambda p: p.source in furthest)
+        if self.config.untried_pairs_first:
+            pairs_of = _keep_if_any(
+                pairs_of, lambda p: graph.pair_failures[(p.source, p.target)] == 0)
         return pairs_of
 
     def furthest_nodes(self, graph: MosaicGraph) -> set[str]:

@@ -320,16 +320,19 @@ class _SolveState:
             else:
                 graph.record_pair_failure(proposal.pair.source, proposal.pair.target)
             return
-        self.oracle.record(call.skill, proposal.kind, result.ok)  # type: ignore[arg-type]
         if proposal.kind == "generator":
-            if result.ok and call.start is None and same_state(result.start,
-                                                               self.problem.start):
+            if not result.ok:
+                self.oracle.record(call.skill, "generator", False)
+                return
+            if call.start is None and same_state(result.start, self.problem.start):
                 self.anchored.add(call.skill)
-            if result.ok:
-                key = graph.add_node(call.skill, result)
-                self.clock.trace.made_node(result, key)
-                self._join_goal(key)
+            key = graph.add_node(call.skill, result)
+            self.clock.trace.made_node(result, key)
+            self._join_goal(key)
+            useful = not self.oracle.config.islands_need_a_way_in or self._has_way_in(key)
+            self.oracle.record(call.skill, "generator", useful)
             return
+        self.oracle.record(call.skill, "connector", result.ok)
         assert proposal.pair is not None
         if not result.ok:
             graph.record_pair_failure(proposal.pair.source, proposal.pair.target)
@@ -352,6 +355,17 @@ class _SolveState:
                                               node.result.theta, self._seed()),
                                     "generator", proposal.pair, purpose, validates=node,
                                     edge_skill=call.skill, edge_result=result))
+
+    def _has_way_in(self, island: str) -> bool:
+        """Whether the start reaches ``island``, or some connector's precheck admits a pair
+        into it from a node the start reaches (:attr:`OracleConfig.islands_need_a_way_in`).
+        Prechecks are cheap tests with no physics, so asking them all costs no call."""
+        reached = self.graph.reachable_from_start()
+        if island in reached:
+            return True
+        connectors = [a.skill for a in self.oracle.arms if a.kind == "connector"]
+        return any(self._admissible(skill)(BoundaryPair(source, island))
+                   for skill in connectors for source in reached)
 
     def _join_goal(self, key: str) -> None:
         if self.problem.goal.holds(self.graph.nodes[key].end):
