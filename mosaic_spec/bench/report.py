@@ -7,7 +7,8 @@ planner):
 * success rate: trials with a verified plan within the time limit, over all trials;
 * mean and median planning time: over the successful trials (the paper's "average
   planning time"; "–" when there is none);
-* skill evaluations per solve and plan length: means over the successful trials.
+* skill evaluations per solve (their mean and median) and plan length (its mean): over
+  the successful trials.
 
 The CSV also holds the mean planning time over *all* trials with failures counted
 at the limit, which does not flatter a planner that solves only easy seeds.
@@ -67,6 +68,7 @@ class ReportRow:
         mean_time_all_s: Mean planning time of all trials, failures at the limit, seconds.
         plan_length_found: Mean number of steps of the successes' plans as the search found
             them, before the shortcut (None for trials recorded before the shortcut).
+        median_evaluations: Median skill evaluations of the successes.
     """
 
     task: str
@@ -81,6 +83,7 @@ class ReportRow:
     plan_length: float | None
     mean_time_all_s: float
     plan_length_found: float | None = None
+    median_evaluations: float | None = None
 
     @property
     def success_rate(self) -> float:
@@ -124,7 +127,9 @@ def summarise(records: Sequence[dict[str, Any]],
                     _mean([float(r["plan_length"]) for r in wins]),
                     statistics.fmean(all_times),
                     _mean([float(r["plan_length_found"]) for r in wins
-                           if r.get("plan_length_found") is not None]) or None))
+                           if r.get("plan_length_found") is not None]) or None,
+                    statistics.median([float(r["evaluations"]) for r in wins])
+                    if wins else None))
     return rows
 
 
@@ -151,6 +156,8 @@ def render_markdown(rows: Sequence[ReportRow]) -> str:
             ("Mean planning time [s]", [_fmt(r.mean_time_s) for r in block]),
             ("Median planning time [s]", [_fmt(r.median_time_s) for r in block]),
             ("Skill evaluations per solve", [_fmt(r.evaluations_per_solve) for r in block]),
+            ("Median skill evaluations per solve",
+             [_fmt(r.median_evaluations) for r in block]),
             ("Plan length [steps]", [_fmt(r.plan_length) for r in block]),
         ]
         if any(r.plan_length_found is not None for r in block):
@@ -170,7 +177,7 @@ def render_csv(rows: Sequence[ReportRow]) -> str:
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(["task", "time_limit_s", "planner", "trials", "successes", "success_rate",
                      "mean_time_s", "median_time_s", "evaluations_per_solve", "plan_length",
-                     "mean_time_all_s", "errors"])
+                     "mean_time_all_s", "errors", "median_evaluations"])
 
     def num(value: float | None) -> str:
         return "" if value is None else f"{value:.3f}"
@@ -179,7 +186,7 @@ def render_csv(rows: Sequence[ReportRow]) -> str:
         writer.writerow([r.task, f"{r.time_limit_s:g}", r.planner, r.trials, r.successes,
                          f"{r.success_rate:.3f}", num(r.mean_time_s), num(r.median_time_s),
                          num(r.evaluations_per_solve), num(r.plan_length),
-                         num(r.mean_time_all_s), r.errors])
+                         num(r.mean_time_all_s), r.errors, num(r.median_evaluations)])
     return buffer.getvalue()
 
 

@@ -1,14 +1,21 @@
 #!/bin/bash
-# Commit the sweep's raw results as they stand, with the page written from the same trials:
+# Commit a sweep's raw results as they stand, with the page written from the same trials:
 # a copy of raw.jsonl is taken first, so that a trial finishing meanwhile waits for the next.
+#
+#   docs/results/table1/commit_so_far.sh [FOLDER]     # FOLDER: table1 (default), table1-600s
 set -eu
 cd "$(dirname "$0")/../../.."
-here=docs/results/table1
-cp $here/raw.jsonl /tmp/table1_raw_commit.jsonl
-.venv/bin/python $here/update_doc.py /tmp/table1_raw_commit.jsonl
-git add docs/results.md $here/rounds.log $here/runs.jsonl $here/*.png $here/table.* $here/*.py $here/*.sh
-git add --chmod=+x $here/commit_so_far.sh
+name=${1:-table1}
+here=docs/results/$name
+copy=/tmp/${name}_raw_commit.jsonl
+cp $here/raw.jsonl $copy
+.venv/bin/python docs/results/table1/update_doc.py $copy --folder $name
+git add docs/results.md $here/rounds.log $here/runs.jsonl
+# table.md, table.csv and the plots are written by `mosaic bench --report-only` once the
+# sweep is done; mid-sweep, bench may have written them from more trials than the copy.
+git add docs/results/table1/*.py docs/results/table1/*.sh
+git add --chmod=+x docs/results/table1/*.sh
 # The raw file as copied, not as it may be by now.
-blob=$(git hash-object -w /tmp/table1_raw_commit.jsonl)
-git update-index --cacheinfo 100644,$blob,$here/raw.jsonl
-git commit -qm "Table-1 sweep: $(wc -l < /tmp/table1_raw_commit.jsonl) trials so far" && git log --oneline -1
+blob=$(git hash-object -w $copy)
+git update-index --add --cacheinfo 100644,$blob,$here/raw.jsonl
+git commit -qm "$name sweep: $(wc -l < $copy) trials so far" && git log --oneline -1

@@ -1,20 +1,24 @@
-"""Write the Table-1 sweep's aggregate into docs/results.md from raw.jsonl, as it stands.
+"""Write a sweep's aggregate into docs/results.md from its raw.jsonl, as it stands.
 
 Usage (from the repository root)::
 
-    python docs/results/table1/update_doc.py [RAW]
+    python docs/results/table1/update_doc.py [RAW] [--folder NAME]
 
 RAW is ``raw.jsonl`` beside this script by default; while a sweep is still writing it,
 name a copy, so that the page and the raw file committed with it hold the same trials.
+The block replaced is the one between ``<!-- NAME:begin -->`` and ``<!-- NAME:end -->``,
+NAME being the raw file's folder (``table1``, ``table1-600s``) unless ``--folder`` names
+it (for a copy elsewhere).
 
-Replaces what lies between the ``<!-- table1:begin -->`` and ``<!-- table1:end -->``
-markers with the rounds run so far, the success count of each planner and the table
-that ``mosaic bench --report-only`` writes, so that the committed page never lags the
-committed raw results (a test checks that it does not).
+The block gives the commits the trials ran on, the rounds (seeds) run so far, the success
+count of each planner, the longest time any trial took past its limit, and the table that
+``mosaic bench --report-only`` writes, so that the committed page never lags the committed
+raw results (a test checks that it does not).
 """
 
 from __future__ import annotations
 
+import argparse
 import re
 import sys
 from collections import Counter
@@ -25,34 +29,58 @@ from mosaic_spec.bench.sweep import load_records
 
 HERE = Path(__file__).resolve().parent
 DOC = HERE.parents[1] / "results.md"
-BEGIN, END = "<!-- table1:begin -->", "<!-- table1:end -->"
-TASKS = 4 * 5  # every scenario with every planner: the trials of one round
 
 
-def block(records: list[dict]) -> str:
-    """The generated part of the page."""
+def _rounds(records: list[dict]) -> str:
+    """Whole rounds (every task and planner of the sweep has the seed) and partial ones."""
+    per_round = len({(r["task"], r["planner"]) for r in records})
     per_seed = Counter(r["seed"] for r in records)
-    whole = sorted(s for s, n in per_seed.items() if n >= TASKS)
-    part = {s: n for s, n in sorted(per_seed.items()) if n < TASKS}
-    rounds = ", ".join(str(s) for s in whole) or "none"
-    partial = "; ".join(f"round {s}: {n} of {TASKS} trials" for s, n in part.items())
+    whole = sorted(s for s, n in per_seed.items() if n >= per_round)
+    part = {s: n for s, n in sorted(per_seed.items()) if n < per_round}
+    text = "Whole rounds: " + (", ".join(str(s) for s in whole) or "none")
+    if part:
+        text += "; " + "; ".join(f"round {s}: {n} of {per_round} trials"
+                                 for s, n in part.items())
+    return text
+
+
+def _overrun(records: list[dict]) -> str:
+    """The longest a trial's planning ran past its limit (issue 28 holds it within 5 s)."""
+    over = max(float(r["planning_time_s"]) - float(r["time_limit_s"]) for r in records)
+    return f"The longest planning time past its limit: {max(over, 0.0):.1f} s"
+
+
+def block(records: list[dict], name: str) -> str:
+    """The generated part of the page."""
+    begin, end = f"<!-- {name}:begin -->", f"<!-- {name}:end -->"
+    if not records:
+        return f"{begin}\nNo trial yet.\n{end}"
     solved = Counter(r["planner"] for r in records if r["success"])
     ran = Counter(r["planner"] for r in records)
     counts = ", ".join(f"{p} {solved[p]} of {ran[p]}" for p in ran)
-    return (f"{BEGIN}\nWhole rounds: {rounds}" + (f"; {partial}" if partial else "") +
-            f" ({len(records)} trials). Solved within the limit, per planner: {counts}.\n\n"
-            f"{render_markdown(summarise(records)).strip()}\n{END}")
+    commits = Counter(str(r.get("commit", "not recorded")) for r in records)
+    on = ", ".join(f"{c} ({n} trials)" for c, n in commits.items())
+    return (f"{begin}\nCommit: {on}. {_rounds(records)} ({len(records)} trials). "
+            f"Solved within the limit, per planner: {counts}. {_overrun(records)}.\n\n"
+            f"{render_markdown(summarise(records)).strip()}\n{end}")
 
 
 def main() -> int:
-    records = load_records(Path(sys.argv[1]) if len(sys.argv) > 1 else HERE / "raw.jsonl")
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("raw", nargs="?", type=Path, default=HERE / "raw.jsonl")
+    parser.add_argument("--folder", help="the block's name (default: RAW's folder)")
+    args = parser.parse_args()
+    name = args.folder or args.raw.resolve().parent.name
+    records = load_records(args.raw) if args.raw.exists() else []
     text = DOC.read_text()
-    pattern = re.compile(re.escape(BEGIN) + r".*?" + re.escape(END), re.S)
+    pattern = re.compile(re.escape(f"<!-- {name}:begin -->") + r".*?"
+                         + re.escape(f"<!-- {name}:end -->"), re.S)
     if not pattern.search(text):
-        print(f"{DOC}: no {BEGIN} ... {END} block", file=sys.stderr)
+        print(f"{DOC}: no <!-- {name}:begin --> ... <!-- {name}:end --> block",
+              file=sys.stderr)
         return 1
-    DOC.write_text(pattern.sub(lambda _: block(records), text, count=1))
-    print(f"{DOC}: {len(records)} trials")
+    DOC.write_text(pattern.sub(lambda _: block(records, name), text, count=1))
+    print(f"{DOC}: {name}, {len(records)} trials")
     return 0
 
 
