@@ -250,7 +250,7 @@ def _spec_only_issues(loaded: LoadedTask) -> list[Issue]:
         task = task.model_copy(update={"scene": task.scene.model_copy(
             update={"regions": regions})})
     try:
-        geometry = TaskGeometry.from_task(task)
+        geometry = TaskGeometry.from_task(task, loaded.robot)
     except SpecError as exc:
         return _located(loaded, exc.issues)
     unknowable = _SCENE_NAME_CODES if from_directives else frozenset()

@@ -203,7 +203,7 @@ def _geometry_before_directives(loaded: LoadedTask) -> TaskGeometry:
     if task.scene.directives:
         scene = task.scene.model_copy(update={"regions": {}})
         task = task.model_copy(update={"scene": scene})
-    return TaskGeometry.from_task(task)
+    return TaskGeometry.from_task(task, loaded.robot)
 
 
 def compile_scene(loaded: LoadedTask, geometry: TaskGeometry | None = None, *,
@@ -231,7 +231,7 @@ def compile_scene(loaded: LoadedTask, geometry: TaskGeometry | None = None, *,
         # the scene checks read them from the task and its geometry, so both are extended.
         loaded = lift_directive_bodies(parts.plant, parts.scene_graph, parts.directive_bodies,
                                        loaded)
-        geometry = TaskGeometry.from_task(loaded.task)
+        geometry = TaskGeometry.from_task(loaded.task, loaded.robot)
     plant, inst = parts.plant, parts.robot_instance
     n_cmd = len(parts.robot.arm_joints) + len(parts.robot.gripper_joints)
     q_home = np.zeros(n_cmd)

@@ -28,7 +28,8 @@ from mosaic_spec.sdk import (
     ThetaSpace,
     from_task,
 )
-from mosaic_spec.spec.free_space import plan_radius, side_edges
+from mosaic_spec.spec.free_space import side_edges
+from mosaic_spec.spec.models import Body
 from mosaic_spec.spec.task_geometry import TaskGeometry
 
 __all__ = [
@@ -44,6 +45,21 @@ __all__ = [
 
 Edge = Literal["+x", "-x", "+y", "-y"]
 """A table edge, by its outward normal."""
+
+
+# The jaws' span a top grasp assumes when neither the robot's description nor its model
+# file gives a stroke, metres: the shipped UR10e gripper's.
+_UNKNOWN_SPAN_M = 0.1
+
+
+def _narrowest_width(body: Body) -> float:
+    """How wide an upright cylinder or box is where a top grasp closes on it narrowest,
+    metres: the diameter, or the shorter side (the jaws may close across either side of a
+    box, and the grasp's yaw is sampled, so some grasps close on the shorter one)."""
+    if body.cylinder is not None:
+        return 2 * body.cylinder.radius
+    assert body.box is not None
+    return float(min(body.box[0], body.box[1]))
 
 
 def _not_movable(geometry: TaskGeometry, obj: str) -> str | None:
@@ -223,9 +239,11 @@ class RearrangeParams(SkillParams):
     """Height objects are lifted while carried, metres."""
     grip_height_m: float = Field(0.02, ge=0)
     """Height of the tool centre above the object's centre when grasping, metres."""
-    max_width_m: float = Field(0.1, gt=0)
-    """Widest object footprint (twice its radius about its origin) a top grasp takes,
-    metres: the open jaws span 10 cm on the shipped gripper."""
+    max_width_m: float | None = Field(None, gt=0)
+    """Widest object a top grasp takes, metres, measured where the jaws can close on it
+    narrowest: a cylinder's diameter, a box's shorter side. When omitted, the open jaws'
+    span: twice the robot's stroke (10 cm on the shipped UR10e gripper, 8 cm on the
+    Panda), or 10 cm when neither the description nor the model file gives a stroke."""
     drop_clearance_m: float = Field(0.03, ge=0)
     """Into a region inside a container (an open box), the object is released with its
     lowest point this far above the container's rim, metres: the jaws cannot reach past
@@ -245,11 +263,22 @@ class RearrangeParams(SkillParams):
         body = geometry.object_body(obj)
         if body.cylinder is None and body.box is None:
             return f"'{obj}' is a {body.shape_kind}; a top grasp takes cylinders and boxes"
-        width = 2 * plan_radius(geometry, obj)
-        if width > self.max_width_m:
-            return (f"'{obj}' is {width * 100:.0f} cm wide; the open jaws take "
-                    f"{self.max_width_m * 100:.0f} cm")
+        width = _narrowest_width(body)
+        widest = self.widest_m(geometry)
+        if width > widest:
+            source = ("max_width_m" if self.max_width_m is not None
+                      else "twice the robot's stroke" if geometry.jaw_stroke_m is not None
+                      else "the default without a known stroke")
+            return (f"'{obj}' is {width * 100:.1f} cm across at its narrowest; the open "
+                    f"jaws take {widest * 100:.1f} cm ({source})")
         return None
+
+    def widest_m(self, geometry: TaskGeometry) -> float:
+        """The widest footprint a top grasp takes: ``max_width_m``, else the jaws' span."""
+        if self.max_width_m is not None:
+            return self.max_width_m
+        stroke = geometry.jaw_stroke_m
+        return _UNKNOWN_SPAN_M if stroke is None else 2 * stroke
 
 
 def push_theta_space(p: PushParams) -> ThetaSpace:

@@ -11,13 +11,18 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from math import radians
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from mosaic_spec.errors import Issue, SpecError
 from mosaic_spec.geometry import FloatArray, compose, quat_from_rpy, rotation_from_quat
 from mosaic_spec.spec._names import listing
+from mosaic_spec.spec.jaw_stroke import jaw_stroke_m
 from mosaic_spec.spec.models import Body, BoxRegion, OnRegion, Pose, StartState, Task
+
+if TYPE_CHECKING:
+    from mosaic_spec.spec.robots import LoadedRobot
 
 __all__ = [
     "AxisAlignedBox",
@@ -128,6 +133,9 @@ class TaskGeometry:
         q_arm_start: Arm joint positions at the start, radians.
         regions: Every named region as a world-aligned box.
         top_faces: The top face of every box-like fixture.
+        jaw_stroke_m: Each jaw's travel from closed to open, metres, as the robot's
+            description or model file gives it (:func:`jaw_stroke_m`); None when the task
+            was resolved without its robot.
     """
 
     task: Task
@@ -136,10 +144,12 @@ class TaskGeometry:
     q_arm_start: FloatArray
     regions: Mapping[str, AxisAlignedBox]
     top_faces: Mapping[str, TopFace]
+    jaw_stroke_m: float | None = None
 
     @classmethod
-    def from_task(cls, task: Task) -> TaskGeometry:
-        """Resolve every pose and region of a task.
+    def from_task(cls, task: Task, robot: LoadedRobot | None = None) -> TaskGeometry:
+        """Resolve every pose and region of a task (and, given its loaded robot, the
+        stroke of its jaws).
 
         Raises:
             SpecError: If a pose is relative to an unknown frame, or a region is on an
@@ -196,8 +206,9 @@ class TaskGeometry:
             raise SpecError(issues=issues)
         q_start_deg = (start.robot_deg if start.robot_deg is not None
                        else scene.robot.home_deg)
+        stroke = None if robot is None else jaw_stroke_m(robot.description, robot.model_file)
         return cls(task, X_WF, X_WO, np.radians(np.asarray(q_start_deg, dtype=float)),
-                   regions, top_faces)
+                   regions, top_faces, stroke)
 
     def object_body(self, name: str) -> Body:
         """The spec of a free object."""

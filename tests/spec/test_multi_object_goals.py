@@ -103,7 +103,7 @@ def test_each_skill_fits_the_objects_its_test_admits(task) -> None:
     assert "movable: false" in str(fit_table(TransportParams(), geometry)["post"])
     rearrange = fit_table(RearrangeParams(), geometry)
     assert rearrange["jar_a"] is None and rearrange["jar_b"] is None
-    assert "20 cm wide" in str(rearrange["dish"])
+    assert "20.0 cm across" in str(rearrange["dish"])
     assert fit_table(RearrangeParams(max_width_m=0.3), geometry)["dish"] is None
 
 
