@@ -13,22 +13,31 @@ it (for a copy elsewhere).
 The block gives the commits the trials ran on, the rounds (seeds) run so far, the success
 count of each planner, the longest time any trial took past its limit, and the table that
 ``mosaic bench --report-only`` writes, so that the committed page never lags the committed
-raw results (a test checks that it does not).
+raw results (a test checks that it does not). The ``paper`` block (the paper's Table 1
+beside ours, ``paper.py``) is rewritten too, from RAW and the other sweep's raw.jsonl as
+committed (``git show HEAD:...``), so it holds the same trials as the files beside it.
 """
 
 from __future__ import annotations
 
 import argparse
 import re
+import subprocess
 import sys
+import tempfile
 from collections import Counter
 from pathlib import Path
 
 from mosaic_spec.bench.report import render_markdown, summarise
 from mosaic_spec.bench.sweep import load_records
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from paper import table as paper_table  # the script beside this one
+
 HERE = Path(__file__).resolve().parent
 DOC = HERE.parents[1] / "results.md"
+REPO = HERE.parents[2]
+SWEEPS = ("table1", "table1-600s")  # the two sweeps the paper block compares
 
 
 def _rounds(records: list[dict]) -> str:
@@ -65,6 +74,27 @@ def block(records: list[dict], name: str) -> str:
             f"{render_markdown(summarise(records)).strip()}\n{end}")
 
 
+def _committed(name: str) -> list[dict]:
+    """A sweep's raw.jsonl as the last commit has it (no trials when it has none)."""
+    done = subprocess.run(["git", "show", f"HEAD:docs/results/{name}/raw.jsonl"], cwd=REPO,
+                          capture_output=True, text=True, check=False)
+    if done.returncode != 0 or not done.stdout.strip():
+        return []
+    with tempfile.NamedTemporaryFile("w", suffix=".jsonl", delete=False) as copy:
+        copy.write(done.stdout)
+    return load_records(Path(copy.name))
+
+
+def _replace(text: str, name: str, body: str) -> str | None:
+    """``text`` with the block ``name`` replaced by ``body`` (markers included); None when
+    the text has no such block."""
+    pattern = re.compile(re.escape(f"<!-- {name}:begin -->") + r".*?"
+                         + re.escape(f"<!-- {name}:end -->"), re.S)
+    if not pattern.search(text):
+        return None
+    return pattern.sub(lambda _: body, text, count=1)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("raw", nargs="?", type=Path, default=HERE / "raw.jsonl")
@@ -72,14 +102,17 @@ def main() -> int:
     args = parser.parse_args()
     name = args.folder or args.raw.resolve().parent.name
     records = load_records(args.raw) if args.raw.exists() else []
-    text = DOC.read_text()
-    pattern = re.compile(re.escape(f"<!-- {name}:begin -->") + r".*?"
-                         + re.escape(f"<!-- {name}:end -->"), re.S)
-    if not pattern.search(text):
+    text = _replace(DOC.read_text(), name, block(records, name))
+    if text is None:
         print(f"{DOC}: no <!-- {name}:begin --> ... <!-- {name}:end --> block",
               file=sys.stderr)
         return 1
-    DOC.write_text(pattern.sub(lambda _: block(records, name), text, count=1))
+    if name in SWEEPS:
+        sweeps = {other: records if other == name else _committed(other) for other in SWEEPS}
+        body = paper_table(sweeps["table1"], sweeps["table1-600s"])
+        text = _replace(text, "paper", f"<!-- paper:begin -->\n{body}\n<!-- paper:end -->"
+                        ) or text
+    DOC.write_text(text)
     print(f"{DOC}: {name}, {len(records)} trials")
     return 0
 
