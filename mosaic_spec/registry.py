@@ -343,8 +343,10 @@ class Registry(Generic[T, D]):
         close = difflib.get_close_matches(name, list(self._entries), n=1)
         hint = f" (did you mean '{close[0]}'?)" if close else ""
         message = (f"unknown {self.kind} type '{name}'{hint}; registered {self.kind} types: "
-                   f"{', '.join(sorted(self._entries)) or '(none)'} (a type of a plug-in is "
-                   "there once its package is installed)")
+                   f"{', '.join(sorted(self._entries)) or '(none)'} (a plug-in's type is "
+                   f"there once its package is installed and names it under "
+                   f"[project.entry-points.\"{self.group}\"] in its pyproject.toml; an "
+                   "entry point added later needs the package installed again)")
         if self._errors:
             message += (f" ({len(self._errors)} plug-in(s) of {self.group} failed to load and "
                         f"may be the one: {'; '.join(e.message for e in self._errors.values())})")

@@ -9,9 +9,11 @@ planner reads one, and neither imports the other. ``Theta`` and its declared spa
 from __future__ import annotations
 
 import functools
+import sysconfig
 import traceback
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import TYPE_CHECKING, Literal
 
 import numpy as np
@@ -94,6 +96,23 @@ class SkillId:
         return cls(text)
 
 
+# Packages whose frames are never the line to fix in a skill: the libraries skills call.
+_LIBRARIES = frozenset({"pydantic", "pydantic_core", "numpy", "scipy", "pydrake", "torch",
+                        "cvxpy", "yaml", "jinja2", "ray"})
+
+
+@functools.lru_cache(maxsize=512)
+def _library_file(filename: str) -> bool:
+    """Whether a traceback's file belongs to Python itself or to one of ``_LIBRARIES``."""
+    path = Path(filename).resolve()
+    stdlib = Path(sysconfig.get_paths()["stdlib"]).resolve()
+    if path.is_relative_to(stdlib) and "site-packages" not in path.parts:
+        return True
+    parts = path.parts
+    return any(parts[i] in ("site-packages", "dist-packages") and parts[i + 1] in _LIBRARIES
+               for i in range(len(parts) - 1))
+
+
 @dataclass(frozen=True)
 class SkillCrash:
     """What a skill call raised instead of returning a result: a bug or a configuration
@@ -116,9 +135,20 @@ class SkillCrash:
 
     @classmethod
     def of(cls, exc: BaseException) -> SkillCrash:
-        """The crash an exception describes: where it was raised, and its traceback."""
+        """The crash an exception describes: where it was raised, and its traceback.
+
+        ``where`` is the innermost frame of code that calls libraries, not of a library: a
+        skill that passed pydantic or numpy a bad value is located at its own line (with
+        the library's frame after it), since that is the line to fix."""
         frames = traceback.extract_tb(exc.__traceback__)
-        where = f"{frames[-1].filename}:{frames[-1].lineno}" if frames else "?"
+        if not frames:
+            where = "?"
+        else:
+            last = frames[-1]
+            own = next((f for f in reversed(frames) if not _library_file(f.filename)), last)
+            where = f"{own.filename}:{own.lineno}"
+            if own is not last:
+                where += f" (raised in {last.filename}:{last.lineno})"
         return cls(type(exc).__name__, str(exc), where,
                    "".join(traceback.format_exception(exc)), isinstance(exc, MosaicError))
 

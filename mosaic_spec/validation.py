@@ -271,7 +271,10 @@ def _spec_issues(loaded: LoadedTask, geometry: TaskGeometry, *, load_checkpoints
         if any(i.code not in unknowable for i in exc.issues):
             return _located(loaded, exc.issues)
     issues = validate_skills(loaded) + validate_skill_params(loaded, geometry)
-    issues += validate_goal_service(loaded, geometry)
+    # Which skill serves which goal object is read from valid params: with a skill's params
+    # refused, "no skill can act on" an object would blame the goal for the library's typo.
+    if not issues:
+        issues += validate_goal_service(loaded, geometry)
     issues += validate_planner(loaded)
     issues += validate_plugins_and_checkpoints(loaded, load=load_checkpoints)
     if load_checkpoints:  # the full check imports what a solve imports

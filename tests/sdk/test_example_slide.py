@@ -56,7 +56,7 @@ def test_the_builtin_library_refuses_the_tray(tmp_path: Path):
     assert "no skill of the library can act on 'tray'" in problem
     for words in ("push: it fits none", "'tray' is a box; this skill needs a cylinder",
                   "transport: acts on tray once another skill holds it",
-                  "'tray' is 33 cm wide"):
+                  "'tray' is 20.0 cm across at its narrowest"):
         assert words in problem, problem
 
 
