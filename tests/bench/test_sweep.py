@@ -153,6 +153,12 @@ def test_the_table_has_table_1s_figures():
     assert "| | MOSAIC | CEM |" in table
     assert "| Success rate [%] | 100 | 33 |" in table
     assert "| Mean planning time [s] | 30.0 | 80.0 |" in table
+    # The median calls beside the mean: 8 of 4/8/12 for MOSAIC, cem's one success 40; a
+    # fourth MOSAIC trial of 40 calls moves the mean to 16 and the median only to 10.
+    extra = record("mosaic", 3, True, 60.0, 40)
+    skewed = {r.planner: r for r in summarise([*records, extra])}["mosaic"]
+    assert skewed.median_evaluations == 10 and skewed.evaluations_per_solve == 16
+    assert "| Median skill evaluations per solve | 8.0 | 40.0 |" in table
     csv = render_csv(list(rows.values())).splitlines()
     assert csv[0].startswith("task,time_limit_s,planner,trials,successes,success_rate")
     assert csv[2].startswith("t,100,cem,3,1,0.333,80.000,80.000,40.000,4.000")

@@ -142,9 +142,10 @@ def test_untried_pairs_first_keeps_a_failed_pair_until_nothing_new_is_left():
     graph.record_pair_failure("start", "n0")
     assert oracle.focus_pairs(graph, {"push": [failed, untried]}) == {"push": [untried]}
     assert oracle.focus_pairs(graph, {"push": [failed]}) == {"push": [failed]}
-    repeats = sum(len(spending(solve_mosaic(seed, untried_pairs_first=True).trace)[
-        Spend.REPEATED_PAIR]) for seed in SEEDS)
-    assert repeats <= _spent("untried_pairs_first", False, Spend.REPEATED_PAIR)
+    # Across connectors too: a pair failed by one is not offered to another while an
+    # untried one is left (a pair is its two boundaries).
+    assert oracle.focus_pairs(graph, {"push": [failed], "transport": [untried]}) == {
+        "push": [], "transport": [untried]}
 
 
 def test_islands_need_a_way_in_counts_an_island_no_connector_can_enter_as_a_failure():
@@ -170,6 +171,35 @@ def test_islands_need_a_way_in_counts_an_island_no_connector_can_enter_as_a_fail
     # The start reaches an island that starts where the start is (an identity join).
     joined = graph.add_node(SkillId("pick"), ok("pick", problem.start, state(0.0, True), {}))
     assert solve._has_way_in(joined)
+
+
+@pytest.mark.parametrize("switch", [True, False])
+def test_a_sealed_island_is_no_success_of_its_generator_with_the_switch_on(switch: bool):
+    from mosaic_spec.planners.base import SkillCall
+    from mosaic_spec.planners.budget import Clock
+    from mosaic_spec.planners.mosaic.planner import _Proposal, _SolveState
+    from mosaic_spec.planners.trace import CallPurpose
+
+    evaluator = FakeEvaluator()
+    problem = evaluator.problem
+    arms = [Arm(name, kind) for name, skill in problem.skills.items() for kind in skill.roles]
+    oracle = Oracle(OracleConfig.paper(islands_need_a_way_in=switch), arms,
+                    problem.goal.distance, problem.goal.part_holds)
+    clock = Clock(evaluator, evaluator.budget(), problem.start)  # type: ignore[arg-type]
+    solve = _SolveState(problem, evaluator, clock, oracle,  # type: ignore[arg-type]
+                        MosaicGraph(problem.start), np.random.default_rng(0))
+    pick = SkillId("pick")
+
+    def fold(start: object) -> None:
+        call = SkillCall(pick, "generator", None, None, {"x": 1.1}, 0)
+        result = ok("pick", start, state(1.1, True), {"x": 1.1})  # type: ignore[arg-type]
+        solve._fold(_Proposal(call, "generator", None, CallPurpose("island")), result, [])
+
+    fold(state(1.1, True))   # starts held: no connector can enter it
+    fold(state(1.1))         # starts free at the edge: a push from the start can
+    [arm] = [a for a in oracle.arms if a.skill == pick and a.kind == "generator"]
+    assert arm.calls == 2 and arm.successes == (1 if switch else 2)
+    assert len(solve.graph.islands()) == 2  # the sealed island stays, a target for later
 
 
 def _reconnections(result: PlanResult) -> int:

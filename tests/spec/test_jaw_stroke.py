@@ -22,6 +22,18 @@ MODELS = {
         </joint></model></sdf>""",
     "arm.xml": """<mujoco><worldbody><body name="hand">
         <joint name="jaw" type="slide" range="0 0.035"/></body></worldbody></mujoco>""",
+    # MJCF with the range in a default class, reached through a body's childclass.
+    "classed.xml": """<mujoco><default><default class="finger">
+        <joint type="slide" range="0 0.035"/></default></default>
+        <worldbody><body name="hand" childclass="finger"><body name="left">
+        <joint name="jaw"/></body></body></worldbody></mujoco>""",
+    # A namespaced SDFormat file, and a URDF with a prefix it never declares (Drake's own
+    # files write drake: tags so).
+    "ns.sdf": """<sdf xmlns="http://sdformat.org" version="1.7"><model name="arm">
+        <joint name="jaw" type="prismatic"><axis><limit><upper>0.035</upper></limit></axis>
+        </joint></model></sdf>""",
+    "prefixed.urdf": """<robot name="arm"><joint name="jaw" type="prismatic">
+        <drake:gear_ratio value="1"/><limit lower="0" upper="0.035"/></joint></robot>""",
 }
 
 
@@ -47,6 +59,10 @@ def test_the_description_wins_and_an_unreadable_model_gives_none(tmp_path: Path)
     broken.write_text("<robot")
     assert jaw_stroke_m(_description(), broken) is None
     assert jaw_stroke_m(_description(), tmp_path / "missing.urdf") is None
+    unlimited = tmp_path / "unlimited.xml"
+    unlimited.write_text(MODELS["arm.xml"].replace('range="0 0.035"',
+                                                   'range="0 0.035" limited="false"'))
+    assert jaw_stroke_m(_description(), unlimited) is None
     other = tmp_path / "other.urdf"
     other.write_text(MODELS["arm.urdf"].replace('name="jaw"', 'name="wrist"'))
     assert jaw_stroke_m(_description(), other) is None
@@ -84,3 +100,23 @@ def test_rearrange_takes_what_the_robots_own_jaws_span():
     # A value in the library wins over the robot's span.
     assert fit_table(RearrangeParams(max_width_m=0.12),
                      _with_can("panda_plate_transport.yaml", 0.045))["can"] is None
+
+
+def test_a_box_fits_across_its_shorter_side():
+    from mosaic_spec.skills.declarations import RearrangeParams
+    from mosaic_spec.spec.skill_refs import fit_table
+
+    geometry = _with_can("panda_plate_transport.yaml", 0.03)
+    objects = dict(geometry.task.scene.objects)
+    box = objects["can"].model_copy(update={"cylinder": None, "box": (0.06, 0.12, 0.08)})
+    scene = geometry.task.scene.model_copy(update={"objects": {**objects, "can": box}})
+    loaded = load_task(REPO / "tasks" / "panda_plate_transport.yaml")
+    boxed = TaskGeometry.from_task(geometry.task.model_copy(update={"scene": scene}),
+                                   loaded.robot)
+    # 6 cm across its short side (13.4 cm across the diagonal): the Panda's 8 cm jaws take it.
+    assert fit_table(RearrangeParams(), boxed)["can"] is None
+    wide = box.model_copy(update={"box": (0.09, 0.12, 0.08)})
+    scene = scene.model_copy(update={"objects": {**objects, "can": wide}})
+    refused = fit_table(RearrangeParams(), TaskGeometry.from_task(
+        geometry.task.model_copy(update={"scene": scene}), loaded.robot))["can"]
+    assert "9.0 cm across at its narrowest" in str(refused)

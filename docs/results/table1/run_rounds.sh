@@ -14,7 +14,7 @@ here="$(cd "$(dirname "$0")" && pwd)"
 : "${SNAP:?set SNAP to a worktree at the commit of the sweep}"
 PY=${PY:-$here/../../../.venv/bin/python}
 seeds=${*:-100 101 102 103 104 105 106 107 108 109}
-cd "$SNAP"
+cd "$SNAP" || exit 1
 export PYTHONPATH=$SNAP
 for seed in $seeds; do
   echo "round $seed $(date -Is) commit $(git rev-parse --short HEAD) load $(cut -d' ' -f1-3 /proc/loadavg)" >> "$here/rounds.log"

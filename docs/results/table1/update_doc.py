@@ -40,9 +40,13 @@ REPO = HERE.parents[2]
 SWEEPS = ("table1", "table1-600s")  # the two sweeps the paper block compares
 
 
-def _rounds(records: list[dict]) -> str:
+# The trials of one round (one seed): every task of the sweep with every planner.
+PER_ROUND = {"table1": 6 * 5, "table1-600s": 3 * 3}
+
+
+def _rounds(records: list[dict], name: str) -> str:
     """Whole rounds (every task and planner of the sweep has the seed) and partial ones."""
-    per_round = len({(r["task"], r["planner"]) for r in records})
+    per_round = PER_ROUND.get(name) or len({(r["task"], r["planner"]) for r in records})
     per_seed = Counter(r["seed"] for r in records)
     whole = sorted(s for s, n in per_seed.items() if n >= per_round)
     part = {s: n for s, n in sorted(per_seed.items()) if n < per_round}
@@ -69,7 +73,7 @@ def block(records: list[dict], name: str) -> str:
     counts = ", ".join(f"{p} {solved[p]} of {ran[p]}" for p in ran)
     commits = Counter(str(r.get("commit", "not recorded")) for r in records)
     on = ", ".join(f"{c} ({n} trials)" for c, n in commits.items())
-    return (f"{begin}\nCommit: {on}. {_rounds(records)} ({len(records)} trials). "
+    return (f"{begin}\nCommit: {on}. {_rounds(records, name)} ({len(records)} trials). "
             f"Solved within the limit, per planner: {counts}. {_overrun(records)}.\n\n"
             f"{render_markdown(summarise(records)).strip()}\n{end}")
 

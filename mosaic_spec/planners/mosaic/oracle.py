@@ -124,7 +124,10 @@ class OracleConfig(BaseModel):
     """A pair that failed once is proposed again only when no connector admits an
     untried pair, so that a repeat from the same two states waits until there is
     nothing new to try (the paper retries a failed pair, pushed away by
-    ``pair_failure_penalty``, up to ``max_pair_failures`` times)."""
+    ``pair_failure_penalty``, up to ``max_pair_failures`` times). A pair is the two
+    boundaries, whichever connector failed on it. It applies to the connections the
+    ratio rule proposes; the progress pairs of ``goal_parts_first`` (towards the goal
+    from the furthest nodes) keep the paper's retries."""
 
     @classmethod
     def paper(cls, **numbers: float) -> OracleConfig:
@@ -289,7 +292,10 @@ class Oracle:
         """The candidate pairs of every connector, narrowed by the switches that are on.
 
         Each switch keeps, for every connector, only the pairs it prefers, and only when
-        some connector has one; when none has, it leaves the pairs as they are.
+        some connector has one; when none has, it leaves the pairs as they are. The one
+        exception is ``reachable_sources_only``, which drops every pair out of a node the
+        start does not reach, whatever is left. ``untried_pairs_first`` comes last, so it
+        prefers untried pairs among those the others kept.
 
         Args:
             graph: The graph.

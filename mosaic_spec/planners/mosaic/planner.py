@@ -61,8 +61,8 @@ class MosaicOptions(PlannerOptions):
     max_verifications: int = Field(5, ge=1)
     """Give up re-simulating candidate paths after this many fail."""
     oracle: OracleConfig = OracleConfig()
-    """The oracle's settings, the same for every task: the paper's numbers, and five of six
-    pairing switches on (``OracleConfig.paper()`` is the paper's oracle)."""
+    """The oracle's settings, the same for every task: the paper's numbers, and eight of
+    its nine switches on (``OracleConfig.paper()`` is the paper's oracle)."""
 
 
 @dataclass
