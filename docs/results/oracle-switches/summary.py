@@ -2,7 +2,9 @@
 
 Usage (from the repository root)::
 
-    python docs/results/oracle-switches/summary.py
+    python docs/results/oracle-switches/summary.py [--write]
+
+``--write`` puts the table into docs/results.md between the ``switches`` markers.
 
 Reads each run's ``solves.jsonl`` (written by ``tests/perf/bench_solves.py``; every plan
 verified by ``mosaic verify`` in a fresh process). A solve's search calls are its calls
@@ -13,7 +15,9 @@ seeds every oracle ran; the default and the code before the switches also ran 3 
 from __future__ import annotations
 
 import json
+import re
 import statistics
+import sys
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -48,9 +52,9 @@ def cell(rows: list[dict], seeds: set[int]) -> str:
     return f"{len(ok)}/{len(mine)}, median {median} ({every})"
 
 
-def main() -> None:
-    print("| oracle | seeds | " + " | ".join(SCENARIOS.values()) + " |")
-    print("|---|---|" + "---|" * len(SCENARIOS))
+def table() -> str:
+    lines = ["| oracle | seeds | " + " | ".join(SCENARIOS.values()) + " |",
+             "|---|---|" + "---|" * len(SCENARIOS)]
     for name, folder in RUNS.items():
         if not folder.is_dir():
             continue
@@ -60,7 +64,23 @@ def main() -> None:
                 continue
             cells = [cell([r for r in rows if Path(r["task"]).stem == task], seeds)
                      for task in SCENARIOS]
-            print(f"| {name} | {label} | " + " | ".join(cells) + " |")
+            lines.append(f"| {name} | {label} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    text = table()
+    if "--write" not in sys.argv[1:]:
+        print(text)
+        return
+    doc = RESULTS.parent / "results.md"
+    begin, end = "<!-- switches:begin -->", "<!-- switches:end -->"
+    pattern = re.compile(re.escape(begin) + r".*?" + re.escape(end), re.S)
+    page = doc.read_text()
+    if not pattern.search(page):
+        raise SystemExit(f"{doc}: no {begin} ... {end} block")
+    doc.write_text(pattern.sub(lambda _: f"{begin}\n{text}\n{end}", page, count=1))
+    print(f"{doc}: switches table written")
 
 
 if __name__ == "__main__":
