@@ -8,7 +8,8 @@ planner):
 * mean and median planning time: over the successful trials (the paper's "average
   planning time"; "–" when there is none);
 * skill evaluations per solve (their mean and median) and plan length (its mean): over
-  the successful trials.
+  the successful trials; and the median of the search's own calls, the evaluations less
+  the shortcut's (the runtime's pass over every planner's plan after its search).
 
 The CSV also holds the mean planning time over *all* trials with failures counted
 at the limit, which does not flatter a planner that solves only easy seeds.
@@ -69,6 +70,8 @@ class ReportRow:
         plan_length_found: Mean number of steps of the successes' plans as the search found
             them, before the shortcut (None for trials recorded before the shortcut).
         median_evaluations: Median skill evaluations of the successes.
+        median_search_evaluations: Median evaluations of the successes before the
+            shortcut (None for trials recorded before the shortcut).
     """
 
     task: str
@@ -84,6 +87,7 @@ class ReportRow:
     mean_time_all_s: float
     plan_length_found: float | None = None
     median_evaluations: float | None = None
+    median_search_evaluations: float | None = None
 
     @property
     def success_rate(self) -> float:
@@ -129,8 +133,16 @@ def summarise(records: Sequence[dict[str, Any]],
                     _mean([float(r["plan_length_found"]) for r in wins
                            if r.get("plan_length_found") is not None]) or None,
                     statistics.median([float(r["evaluations"]) for r in wins])
-                    if wins else None))
+                    if wins else None,
+                    _median_search(wins)))
     return rows
+
+
+def _median_search(wins: Sequence[dict[str, Any]]) -> float | None:
+    """The median calls of the successes' searches, their shortcut's calls left out."""
+    searched = [float(r["evaluations"]) - float(r["shortcut_calls"]) for r in wins
+                if r.get("shortcut_calls") is not None]
+    return statistics.median(searched) if searched else None
 
 
 def _fmt(value: float | None, digits: int = 1) -> str:
@@ -163,6 +175,9 @@ def render_markdown(rows: Sequence[ReportRow]) -> str:
         if any(r.plan_length_found is not None for r in block):
             lines.append(("Plan length as found [steps]",
                           [_fmt(r.plan_length_found) for r in block]))
+        if any(r.median_search_evaluations is not None for r in block):
+            lines.append(("Median search calls (less the shortcut's)",
+                          [_fmt(r.median_search_evaluations) for r in block]))
         if any(r.errors for r in block):
             lines.append(("Crashed trials", [str(r.errors) for r in block]))
         for label, values in lines:
@@ -177,7 +192,8 @@ def render_csv(rows: Sequence[ReportRow]) -> str:
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(["task", "time_limit_s", "planner", "trials", "successes", "success_rate",
                      "mean_time_s", "median_time_s", "evaluations_per_solve", "plan_length",
-                     "mean_time_all_s", "errors", "median_evaluations"])
+                     "mean_time_all_s", "errors", "median_evaluations",
+                     "median_search_evaluations"])
 
     def num(value: float | None) -> str:
         return "" if value is None else f"{value:.3f}"
@@ -186,7 +202,8 @@ def render_csv(rows: Sequence[ReportRow]) -> str:
         writer.writerow([r.task, f"{r.time_limit_s:g}", r.planner, r.trials, r.successes,
                          f"{r.success_rate:.3f}", num(r.mean_time_s), num(r.median_time_s),
                          num(r.evaluations_per_solve), num(r.plan_length),
-                         num(r.mean_time_all_s), r.errors, num(r.median_evaluations)])
+                         num(r.mean_time_all_s), r.errors, num(r.median_evaluations),
+                         num(r.median_search_evaluations)])
     return buffer.getvalue()
 
 

@@ -159,6 +159,12 @@ def test_the_table_has_table_1s_figures():
     skewed = {r.planner: r for r in summarise([*records, extra])}["mosaic"]
     assert skewed.median_evaluations == 10 and skewed.evaluations_per_solve == 16
     assert "| Median skill evaluations per solve | 8.0 | 40.0 |" in table
+    assert "Median search calls" not in table  # no shortcut recorded
+    searched = [{**r, "shortcut_calls": 2} for r in records]
+    rows = {r.planner: r for r in summarise(searched)}
+    assert rows["mosaic"].median_search_evaluations == 6
+    assert "| Median search calls (less the shortcut's) | 6.0 | 38.0 |" in render_markdown(
+        list(rows.values()))
     csv = render_csv(list(rows.values())).splitlines()
     assert csv[0].startswith("task,time_limit_s,planner,trials,successes,success_rate")
     assert csv[2].startswith("t,100,cem,3,1,0.333,80.000,80.000,40.000,4.000")
