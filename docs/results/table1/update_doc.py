@@ -15,7 +15,8 @@ count of each planner, the longest time any trial took past its limit, and the t
 ``mosaic bench --report-only`` writes, so that the committed page never lags the committed
 raw results (a test checks that it does not). The ``paper`` block (the paper's Table 1
 beside ours, ``paper.py``) is rewritten too, from RAW and the other sweep's raw.jsonl as
-committed (``git show HEAD:...``), so it holds the same trials as the files beside it.
+committed (``git show HEAD:...``), so it holds the same trials as the files beside it;
+and the ``acceptance`` block, issue 28's points checked on RAW (``acceptance.py``).
 """
 
 from __future__ import annotations
@@ -32,7 +33,8 @@ from mosaic_spec.bench.report import render_markdown, summarise
 from mosaic_spec.bench.sweep import load_records
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from paper import table as paper_table  # the script beside this one
+from acceptance import report as acceptance_report  # the scripts beside this one
+from paper import table as paper_table
 
 HERE = Path(__file__).resolve().parent
 DOC = HERE.parents[1] / "results.md"
@@ -116,6 +118,10 @@ def main() -> int:
         body = paper_table(sweeps["table1"], sweeps["table1-600s"])
         text = _replace(text, "paper", f"<!-- paper:begin -->\n{body}\n<!-- paper:end -->"
                         ) or text
+    if name == "table1":
+        points = "\n".join(f"- {line}" for line in acceptance_report(records))
+        text = _replace(text, "acceptance",
+                        f"<!-- acceptance:begin -->\n{points}\n<!-- acceptance:end -->") or text
     DOC.write_text(text)
     print(f"{DOC}: {name}, {len(records)} trials")
     return 0
