@@ -80,14 +80,17 @@ def test_a_task_a_library_serves_in_part_validates_without_scene(tmp_path: Path)
     assert report.ok, [str(i) for i in report.issues]
 
 
+# A library whose skills take round plates only (a push and a rim pinch).
+ONLY_PLATES = """\
+    slide: {type: push, roles: [generator, connector], params: {policy: scripted}}
+    pinch: {type: edge_pick, roles: [generator]}
+"""
+
+
 def test_a_goal_part_no_skill_can_serve_is_refused_at_its_line(tmp_path: Path) -> None:
-    only_plates = """\
-        slide: {type: push, roles: [generator, connector], params: {policy: scripted}}
-        pinch: {type: edge_pick, roles: [generator]}
-    """
     goal = ("goal:\n  all:\n    - object_in_region: {object: mug, region: crate}\n"
             "    - object_in_region: {object: coaster, region: crate}")
-    path = _task(tmp_path, goal, only_plates)
+    path = _task(tmp_path, goal, ONLY_PLATES)
     report = validate_file(path, scene_checks=False)
     issues = [i for i in report.issues if i.code == "goal_part_unserved"]
     assert len(issues) == 1, [str(i) for i in report.issues]
@@ -159,11 +162,11 @@ def test_a_goal_naming_a_body_of_the_directives_checks_without_drake(tmp_path: P
 
 
 def test_a_library_with_nothing_to_do_is_refused_in_one_line(tmp_path: Path) -> None:
-    only_plates = """\
+    ONLY_PLATES = """\
         slide: {type: push, roles: [generator, connector], params: {policy: scripted}}
     """
     goal = "goal: {object_near_pose: {object: cube, pose: {xyz: [0.7, 0.1, 0.62]}}}"
-    report = validate_file(_task(tmp_path, goal, only_plates), scene_checks=False)
+    report = validate_file(_task(tmp_path, goal, ONLY_PLATES), scene_checks=False)
     assert [i.code for i in report.issues] == ["library_unused"]
     assert "slide: the goal puts no object in a region" in report.issues[0].message
 
@@ -181,13 +184,9 @@ def test_a_carry_alone_does_not_serve_an_object_nothing_can_grasp(tmp_path: Path
 
 def test_an_any_is_refused_only_when_none_of_its_branches_can_be_served(tmp_path: Path
                                                                        ) -> None:
-    only_plates = """\
-        slide: {type: push, roles: [generator, connector], params: {policy: scripted}}
-        pinch: {type: edge_pick, roles: [generator]}
-    """
     neither = ("goal:\n  any:\n    - object_in_region: {object: mug, region: crate}\n"
                "    - object_in_region: {object: cube, region: crate}")
-    path = _task(tmp_path, neither, only_plates)
+    path = _task(tmp_path, neither, ONLY_PLATES)
     issues = [i for i in validate_file(path, scene_checks=False).issues
               if i.code == "goal_part_unserved"]
     assert [i.key_path for i in issues] == [("goal", "any", 0), ("goal", "any", 1)]
@@ -197,6 +196,6 @@ def test_an_any_is_refused_only_when_none_of_its_branches_can_be_served(tmp_path
 
     one = ("goal:\n  any:\n    - object_in_region: {object: mug, region: crate}\n"
            "    - object_in_region: {object: coaster, region: crate}")
-    path = _task(tmp_path, one, only_plates)  # the coaster is flat: the slide serves it
+    path = _task(tmp_path, one, ONLY_PLATES)  # the coaster is flat: the slide serves it
     assert not [i for i in validate_file(path, scene_checks=False).issues
                 if i.code == "goal_part_unserved"]
