@@ -27,6 +27,8 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 
+from mosaic_spec import deadline
+
 __all__ = ["PHASES", "PhaseProfile", "phase"]
 
 PHASES = ("plants", "ik", "kto", "collision", "simulation", "monitors", "policy", "glue")
@@ -79,7 +81,12 @@ _active: PhaseProfile | None = None
 
 @contextmanager
 def phase(name: str) -> Iterator[None]:
-    """Count the time inside to phase ``name`` of the active profile, if any."""
+    """Count the time inside to phase ``name`` of the active profile, if any.
+
+    A mark is also where a call past its deadline stops (:func:`mosaic_spec.deadline.check`):
+    the marks are where a call's time goes, so a stop there comes within one step of it.
+    """
+    deadline.check(name)
     profile = _active
     if profile is None:
         yield

@@ -28,7 +28,7 @@ PACKAGE = REPO / "mosaic_spec"
 # the runtime, the bench and the viewers, and the command line is a shell over it.
 LAYERS = [
     {"_lazy", "errors", "reasons", "geometry", "state", "trajectory", "verification",
-     "registry", "profiling", "cache"},
+     "registry", "profiling", "deadline", "cache"},
     {"spec"},
     {"results"},
     {"scene"},

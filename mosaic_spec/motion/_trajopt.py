@@ -9,6 +9,7 @@ from pydrake.planning import KinematicTrajectoryOptimization
 from pydrake.solvers import SnoptSolver, SolverOptions
 from pydrake.trajectories import BsplineTrajectory
 
+from mosaic_spec import deadline
 from mosaic_spec.geometry import FloatArray
 from mosaic_spec.motion._planning_plant import PlanningPlant
 from mosaic_spec.motion.settings import MotionSettings
@@ -63,9 +64,10 @@ def solve_kto(planning: PlanningPlant, settings: MotionSettings, q_gripper: Floa
     options = SolverOptions()
     solver = SnoptSolver()
     # This SNOPT ignores "Time limit" (measured: 7 s against a 2 s limit), so the wall
-    # time is bounded through the iteration count, at ~35 ms per major iteration.
+    # time is bounded through the iteration count, at ~35 ms per major iteration; and it
+    # cannot be stopped midway, so close to the call's deadline it gets what fits.
     options.SetOption(solver.solver_id(), "Major iterations limit",
-                      settings.major_iterations)
+                      _iterations_that_fit(settings.major_iterations))
     result = solver.Solve(prog, None, options)
     if not result.is_success():
         return None, (f"KinematicTrajectoryOptimization failed "
@@ -75,6 +77,19 @@ def solve_kto(planning: PlanningPlant, settings: MotionSettings, q_gripper: Floa
     times = np.linspace(0.0, T, max(8, int(T / 0.05)))
     q_arm = np.array([spline.value(t).ravel()[arm_idx] for t in times])
     return JointTrajectory(times, q_arm, len(arm_idx)), ""
+
+
+_MAJOR_ITERATION_S = 0.035
+"""Wall time of one SNOPT major iteration of these programs, measured on an idle machine
+(a loaded one is slower, and a cut run then ends somewhat past the deadline)."""
+
+
+def _iterations_that_fit(limit: int) -> int:
+    """``limit``, or fewer when the running call's deadline comes sooner (at least one)."""
+    left = deadline.remaining_s()
+    if left is None:
+        return limit
+    return max(1, min(limit, int(left / _MAJOR_ITERATION_S)))
 
 
 def _guess_spline(kto: KinematicTrajectoryOptimization, knots: FloatArray,

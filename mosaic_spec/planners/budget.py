@@ -1,11 +1,10 @@
 """The one budget clock every planner runs under, and the result it stamps at the end.
 
 :class:`Clock` holds a solve's deadline and evaluation budget. It says why the
-budget is spent, and it runs skill calls in chunks of ``evaluator.workers``,
-stopping between chunks, so that no planner overshoots its limit by more than one
-chunk of calls. Every result it hands over is recorded in its
-:class:`~mosaic_spec.planners.trace.CallTrace`. :func:`finish` stamps the wall time,
-marks the plan's calls in the trace and builds the
+budget is spent, and it runs skill calls in chunks of ``evaluator.workers``, stopping
+at the deadline: the calls running then are stopped or abandoned. Every result it
+hands over is recorded in its :class:`~mosaic_spec.planners.trace.CallTrace`.
+:func:`finish` stamps the wall time, marks the plan's calls in the trace and builds the
 :class:`~mosaic_spec.planners.base.PlanResult`.
 """
 
@@ -28,11 +27,7 @@ from mosaic_spec.results import SkillResult
 from mosaic_spec.state import WorldState
 from mosaic_spec.verification import Verification
 
-__all__ = ["OVERRUN_S", "Clock", "finish", "finish_stopped"]
-
-OVERRUN_S = 2.0
-"""How far past its time limit a solve's last call may end (its verification and the plan's
-shortcut come after it, and a trial must end within 5 s of its limit)."""
+__all__ = ["Clock", "finish", "finish_stopped"]
 
 
 class Clock:
@@ -67,30 +62,25 @@ class Clock:
         it is not."""
         if self.stopped:
             return "interrupted"
-        if time.perf_counter() > self.last_start():
+        if time.perf_counter() > self.deadline:
             return "time limit reached"
         limit = self.budget.max_evaluations
         if limit is not None and self.evaluator.stats.evaluations >= limit:
             return "evaluation budget spent"
         return None
 
-    def last_start(self) -> float:
-        """The latest time a call may start (``time.perf_counter`` seconds): the deadline,
-        or earlier when a call as long as the longest so far would end more than
-        :data:`OVERRUN_S` past it. A call in this process cannot be stopped once started,
-        so a 7 s optimisation started a second before the limit would end the solve 6 s
-        late; past this time the limit counts as reached."""
-        longest = self.evaluator.stats.longest_wait_s
-        return min(self.deadline, self.deadline + OVERRUN_S - longest)
-
     def can_submit(self) -> bool:
         """Whether one more call may start: a worker is free, the calls made and in flight
-        leave room in the evaluation budget, and it is not past :meth:`last_start`."""
+        leave room in the evaluation budget, and the deadline has not passed.
+
+        A call started close to the deadline may still finish; one that does not is stopped
+        there (in this process, by :mod:`mosaic_spec.deadline`) or abandoned (in a worker),
+        so no call carries the solve past its limit."""
         evaluator = self.evaluator
         limit = self.budget.max_evaluations
         room = limit is None or evaluator.stats.evaluations + evaluator.in_flight < limit
         return (evaluator.in_flight < max(1, evaluator.workers) and room
-                and time.perf_counter() <= self.last_start() and not self.stopped)
+                and time.perf_counter() <= self.deadline and not self.stopped)
 
     def submit(self, call: SkillCall, purpose: CallPurpose | None = None) -> None:
         """Start one call (see :meth:`can_submit`), noting what it is for in the trace."""
@@ -99,7 +89,8 @@ class Clock:
 
     def next_result(self) -> tuple[SkillCall, SkillResult] | None:
         """The oldest call in flight and its result, traced; None when the deadline passes
-        first, and then every call in flight is abandoned, so that the solve ends on time."""
+        first, and then every call in flight is abandoned (a call running in this process
+        stops at its next check), so that the solve ends on time."""
         got = self.evaluator.next_result(self.deadline)
         if got is None:
             self.evaluator.abandon()

@@ -43,9 +43,6 @@ class Stats:
     per_skill: dict[str, SkillStats] = field(default_factory=dict)
     wall_time_s: float = 0.0
     evaluation_wall_s: float = 0.0
-    longest_wait_s: float = 0.0
-    """The longest a planner waited for one call's result: with one worker, the longest
-    call. The clock starts no call that this long would carry past the time limit."""
     verifications: int = 0
     verification_failures: list[str] = field(default_factory=list)
 

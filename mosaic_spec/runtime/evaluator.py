@@ -170,9 +170,7 @@ class TaskEvaluator:
         except TimeoutError:
             return None
         finally:
-            waited = time.perf_counter() - t0
-            self.stats.evaluation_wall_s += waited
-            self.stats.longest_wait_s = max(self.stats.longest_wait_s, waited)
+            self.stats.evaluation_wall_s += time.perf_counter() - t0
         self._window.popleft()
         self._count([call], [result])
         return call, result

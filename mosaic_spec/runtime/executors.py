@@ -24,6 +24,7 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass, field
 from typing import Any, Generic, Protocol, TypeVar
 
+from mosaic_spec import deadline
 from mosaic_spec.runtime.task import TaskRef, open_task
 
 __all__ = ["Executor", "InlineExecutor", "Pending", "ProcessExecutor", "retry_or_give_up"]
@@ -57,15 +58,29 @@ class Pending(Protocol[R_co]):
 
 @dataclass
 class _Deferred(Generic[R]):
-    """An item of the in-process executor: it runs when its result is first asked for."""
+    """An item of the in-process executor: it runs when its result is first asked for.
+
+    Asked with a timeout, it runs until then at most: past it, the item stops at its next
+    check (:mod:`mosaic_spec.deadline`) and the wait raises ``TimeoutError``, as a pool's
+    would. A stopped item is not resumed; asked again, it times out again.
+    """
 
     fn: Callable[[Any], R]
     item: Any
     _value: list[R] = field(default_factory=list)
+    _stopped: bool = False
 
     def result(self, timeout: float | None = None) -> R:
+        if self._stopped:
+            raise TimeoutError("the item was stopped at its deadline")
         if not self._value:
-            self._value.append(self.fn(self.item))
+            until = None if timeout is None else time.perf_counter() + timeout
+            try:
+                with deadline.running_until(until):
+                    self._value.append(self.fn(self.item))
+            except deadline.CallStopped as stop:
+                self._stopped = True
+                raise TimeoutError(str(stop)) from None
         return self._value[0]
 
     def done(self) -> bool:

@@ -244,15 +244,17 @@ class Simulation:
         asleep = self._asleep_for(start, rules, sleeping, [self._samples(traj)])
         woken: list[str] = []
         resimulated = 0.0
-        while True:
-            rollout = self._run_once(self._use(asleep), start, traj, rules, settle_s,
-                                     wall_time_limit_s)
-            if not self._woken:
-                break
-            woken += self._woken
-            resimulated += rollout.sim_time_s
-            asleep = asleep - set(self._woken)
-        self._engine = self._free
+        try:  # the free engine again after it, also when the call's deadline stops it
+            while True:
+                rollout = self._run_once(self._use(asleep), start, traj, rules, settle_s,
+                                         wall_time_limit_s)
+                if not self._woken:
+                    break
+                woken += self._woken
+                resimulated += rollout.sim_time_s
+                asleep = asleep - set(self._woken)
+        finally:
+            self._engine = self._free
         rollout.wall_time_s = time.perf_counter() - wall_start
         rollout.asleep, rollout.woken = tuple(sorted(asleep)), tuple(woken)
         rollout.resimulated_s = resimulated
@@ -325,16 +327,19 @@ class Simulation:
                   self._asleep_for(start, rules, None, [self._samples(first_command)]))
         woken: list[str] = []
         resimulated = 0.0
-        while True:
-            rollout = self._closed_loop_once(self._use(asleep), start, first_command, step_fn,
-                                             rules, max_time_s, settle_s, wall_time_limit_s)
-            if not self._woken or restart is None:
-                break
-            woken += self._woken
-            resimulated += rollout.sim_time_s
-            asleep = asleep - set(self._woken)
-            step_fn = restart()
-        self._engine = self._free
+        try:  # the free engine again after it, also when the call's deadline stops it
+            while True:
+                rollout = self._closed_loop_once(self._use(asleep), start, first_command,
+                                                 step_fn, rules, max_time_s, settle_s,
+                                                 wall_time_limit_s)
+                if not self._woken or restart is None:
+                    break
+                woken += self._woken
+                resimulated += rollout.sim_time_s
+                asleep = asleep - set(self._woken)
+                step_fn = restart()
+        finally:
+            self._engine = self._free
         rollout.wall_time_s = time.perf_counter() - wall_start
         rollout.asleep, rollout.woken = tuple(sorted(asleep)), tuple(woken)
         rollout.resimulated_s = resimulated
