@@ -10,6 +10,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any, Literal
 
+from mosaic_spec import deadline
 from mosaic_spec._api._live import LiveRollouts, WatchedExecutor
 from mosaic_spec._api._plan import Plan
 from mosaic_spec._api._task import Task, as_task
@@ -101,11 +102,12 @@ def solve(task: Task | str | Path, *, seed: int | None = None,
 
 @contextmanager
 def _interrupts_stop(stop: StopToken) -> Iterator[None]:
-    """While inside, the first interrupt sets ``stop`` and the second raises
+    """While inside, the first interrupt sets ``stop`` and stops the call running in this
+    process at its next check (:func:`mosaic_spec.deadline.stop_calls`), so that the solve
+    ends within a simulation step and writes what it found; the second raises
     ``KeyboardInterrupt``. Raised inside a Drake simulation, an interrupt came back as a
-    RuntimeError, which the rollout reports as a diverged simulation, and the solve went on;
-    the token is seen by the planner's clock between skill calls. Signals can be caught on
-    the main thread only; elsewhere nothing changes."""
+    RuntimeError, which the rollout reports as a diverged simulation, and the solve went on.
+    Signals can be caught on the main thread only; elsewhere nothing changes."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
@@ -114,9 +116,11 @@ def _interrupts_stop(stop: StopToken) -> Iterator[None]:
         if stop.stopped:
             raise KeyboardInterrupt
         stop.stop()
+        deadline.stop_calls()
 
     previous = signal.signal(signal.SIGINT, on_interrupt)
     try:
         yield
     finally:
         signal.signal(signal.SIGINT, previous)
+        deadline.allow_calls()

@@ -103,8 +103,9 @@ def solve(
 
         viewer = StartMeshcat()
         say(f"Meshcat: {viewer.web_url()}", error=True)
-    # Ctrl-C sets the solve's stop token (the API's solve handles it): the planner returns
-    # what it has, marked interrupted, and a second Ctrl-C stops at once.
+    # Ctrl-C sets the solve's stop token and stops the call running in this process (the
+    # API's solve handles it): the planner returns what it has, marked interrupted, and a
+    # second Ctrl-C stops at once.
     try:
         if live is not None:
             live.start()

@@ -8,10 +8,12 @@ within seconds of it, with the call given up, instead of waiting for the rollout
 from __future__ import annotations
 
 import json
+import os
+import signal
+import threading
 import time
 from pathlib import Path
 
-import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -89,8 +91,21 @@ class _LongHold(Generator[_HoldParams]):
                               island=None if start is not None else begin)
 
 
-@pytest.mark.slow
-def test_a_solve_ends_on_time_though_its_call_would_run_a_minute(tmp_path: Path) -> None:
+def test_an_interrupt_stops_a_running_call_and_then_lets_calls_run() -> None:
+    pending = InlineExecutor().start(_marked_work, 1000)
+    threading.Timer(0.2, deadline.stop_calls).start()
+    try:
+        with pytest.raises(TimeoutError, match="was interrupted"):
+            pending.result(timeout=60.0)
+        with pytest.raises(TimeoutError):  # interrupted, later ones stop too
+            InlineExecutor().start(_marked_work, 3).result()
+    finally:
+        deadline.allow_calls()
+    assert InlineExecutor().start(_marked_work, 3).result() == 3
+    deadline.check("outside a call")  # never stops what is not a call
+
+
+def _long_hold_task(tmp_path: Path) -> Path:
     task = tmp_path / "long_hold.yaml"
     task.write_text(f"""
 extends: {REPO / "tests" / "data" / "plate_at_edge.yaml"}
@@ -102,17 +117,42 @@ skills:
     pick: {{type: edge_pick, roles: [generator], enabled: false}}
     transport: {{type: transport, roles: [connector], enabled: false}}
 """)
+    return task
+
+
+def _solve_long_hold(tmp_path: Path, time_limit_s: float) -> tuple[int, dict]:
     plan = tmp_path / "plan.json"
     declaration = SkillDeclaration(f"{__name__}:_LongHold", _HoldParams, ("generator",))
     with SKILLS.registered("test_long_hold", declaration, "tests (built-in)"):
-        result = runner.invoke(app, ["solve", str(task), "--quiet", "--allow-outside",
-                                     "--planner", "mosaic", "--out", str(plan),
-                                     "--time-limit", "3"])
-    assert result.exit_code == 1, result.output
-    data = json.loads(plan.read_text())
+        result = runner.invoke(app, ["solve", str(_long_hold_task(tmp_path)), "--quiet",
+                                     "--allow-outside", "--planner", "mosaic", "--out",
+                                     str(plan), "--time-limit", str(time_limit_s)])
+    return result.exit_code, json.loads(plan.read_text())
+
+
+@pytest.mark.slow
+def test_a_solve_ends_on_time_though_its_call_would_run_a_minute(tmp_path: Path) -> None:
+    exit_code, data = _solve_long_hold(tmp_path, 3)
+    assert exit_code == 1
     assert not data["solved"] and "time limit" in data["message"]
     # The rollout alone would take over a minute (five simulated minutes at 4-6 times
     # real time); stopped at its deadline, the solve ends within one simulation step.
     assert data["stats"]["wall_time_s"] < 20.0, data["stats"]
     assert data["stats"]["evaluations"] == 0  # the stopped call has no result to count
-    assert np.isfinite(data["stats"]["wall_time_s"])
+
+
+@pytest.mark.slow
+def test_ctrl_c_during_a_long_call_ends_the_solve_at_once_and_writes_the_plan(
+        tmp_path: Path) -> None:
+    """SIGINT, as Ctrl-C, 4 s into a solve whose one call would simulate for a minute (the
+    task compiles in about 2 s first): the call stops at its next simulation step, and the
+    interrupted solve's plan file is written."""
+    timer = threading.Timer(4.0, os.kill, (os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        exit_code, data = _solve_long_hold(tmp_path, 120)
+    finally:
+        timer.cancel()
+    assert exit_code == 1, data["message"]
+    assert data["interrupted"] and not data["solved"]
+    assert data["stats"]["wall_time_s"] < 30.0, data["stats"]  # not the minute of the call
