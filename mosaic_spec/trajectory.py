@@ -2,7 +2,9 @@
 
 The command vector is ``[arm joints..., gripper joints...]`` (radians, metres).
 Skills return one; rollouts interpolate it (shape-preserving cubic, which does
-not overshoot during holds) and track it with the plant's joint PD control.
+not overshoot during holds) and track it with the plant's joint PD control. A
+closed-loop rollout commands its segments as straight lines between knots instead, and
+the trajectory it records says so (``linear``), so that a replay commands what it did.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ import numpy as np
 
 from mosaic_spec.geometry import FloatArray
 
-__all__ = ["JointTrajectory", "concatenate"]
+__all__ = ["JointTrajectory", "concatenate", "linear_runs"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -26,11 +28,18 @@ class JointTrajectory:
         t: Knot times in seconds from the trajectory's start, strictly increasing, shape (N,).
         q: Command vectors at the knots, shape (N, n_cmd).
         n_arm: How many leading entries of a command vector are arm joints.
+        linear: Which of the N-1 intervals between knots are commanded as straight lines
+            (first-order hold) rather than by the shape-preserving cubic: True for all,
+            False for none, or one flag per interval (:attr:`linear_mask`). A closed-loop
+            rollout's record is linear: the two interpolations track differently (measured:
+            a push to the table's edge replayed as a cubic left the plate 3 mm off, and
+            one from there pushed it off the table).
     """
 
     t: FloatArray
     q: FloatArray
     n_arm: int
+    linear: bool | Sequence[bool] | np.ndarray = False
 
     def __post_init__(self) -> None:
         t = np.array(self.t, dtype=float)
@@ -39,10 +48,22 @@ class JointTrajectory:
             raise ValueError(f"need N>=2 knots with t (N,) and q (N, n); got {t.shape}, {q.shape}")
         if np.any(np.diff(t) <= 0):
             raise ValueError("knot times must increase strictly")
-        t.setflags(write=False)
-        q.setflags(write=False)
+        flags = np.asarray(self.linear, dtype=bool)
+        if flags.ndim == 0:
+            flags = np.full(len(t) - 1, bool(flags))
+        if flags.shape != (len(t) - 1,):
+            raise ValueError(f"need one linear flag per interval ({len(t) - 1}); "
+                             f"got {flags.shape}")
+        for array in (t, q, flags):
+            array.setflags(write=False)
         object.__setattr__(self, "t", t)
         object.__setattr__(self, "q", q)
+        object.__setattr__(self, "linear", flags)
+
+    @property
+    def linear_mask(self) -> np.ndarray:
+        """One flag per interval between knots: commanded as a straight line."""
+        return np.asarray(self.linear, dtype=bool)
 
     @property
     def duration(self) -> float:
@@ -65,7 +86,7 @@ class JointTrajectory:
 
     def shifted(self, dt: float) -> JointTrajectory:
         """The same knots, ``dt`` seconds later."""
-        return JointTrajectory(self.t + dt, self.q, self.n_arm)
+        return JointTrajectory(self.t + dt, self.q, self.n_arm, self.linear_mask)
 
     @classmethod
     def through(cls, waypoints: Sequence[FloatArray], durations: Sequence[float],
@@ -79,12 +100,28 @@ class JointTrajectory:
     def to_json(self) -> dict[str, Any]:
         """JSON-ready dict, at full precision: a plan replayed from knots rounded to 1e-6
         diverged from its in-process verification (a held plate slipped out)."""
-        return {"t": self.t.tolist(), "q": self.q.tolist(), "n_arm": self.n_arm}
+        data: dict[str, Any] = {"t": self.t.tolist(), "q": self.q.tolist(),
+                                "n_arm": self.n_arm}
+        runs = linear_runs(self.linear_mask)
+        if runs:
+            data["linear"] = runs
+        return data
 
     @classmethod
     def from_json(cls, data: Mapping[str, Any]) -> JointTrajectory:
-        """Inverse of :meth:`to_json`."""
-        return cls(np.asarray(data["t"]), np.asarray(data["q"]), int(data["n_arm"]))
+        """Inverse of :meth:`to_json` (without ``linear``, every interval is a cubic's)."""
+        t = np.asarray(data["t"])
+        flags = np.zeros(max(len(t) - 1, 0), dtype=bool)
+        for first, end in data.get("linear") or []:
+            flags[int(first):int(end)] = True
+        return cls(t, np.asarray(data["q"]), int(data["n_arm"]), flags)
+
+
+def linear_runs(mask: np.ndarray) -> list[list[int]]:
+    """The runs of True in an interval mask, as ``[first, end)`` index pairs."""
+    edges = np.diff(np.concatenate([[0], mask.astype(int), [0]]))
+    return [[int(a), int(b)] for a, b in zip(np.flatnonzero(edges == 1),
+                                             np.flatnonzero(edges == -1), strict=True)]
 
 
 def concatenate(parts: Iterable[JointTrajectory], pause_s: float = 0.0) -> JointTrajectory:
@@ -96,6 +133,7 @@ def concatenate(parts: Iterable[JointTrajectory], pause_s: float = 0.0) -> Joint
     """
     times: list[FloatArray] = []
     knots: list[FloatArray] = []
+    flags: list[np.ndarray] = []
     offset = 0.0
     n_arm = None
     for part in parts:
@@ -105,10 +143,15 @@ def concatenate(parts: Iterable[JointTrajectory], pause_s: float = 0.0) -> Joint
         if times:
             t = t + pause_s
             if pause_s == 0.0:
+                # The previous end stands for this first knot: the intervals stay as many.
                 t, q = t[1:], q[1:]
+            else:
+                flags.append(np.zeros(1, dtype=bool))  # the pause, a hold
         times.append(t)
         knots.append(q)
+        flags.append(part.linear_mask)
         offset = float(t[-1]) if len(t) else offset
     if n_arm is None:
         raise ValueError("nothing to concatenate")
-    return JointTrajectory(np.concatenate(times), np.vstack(knots), n_arm)
+    return JointTrajectory(np.concatenate(times), np.vstack(knots), n_arm,
+                           np.concatenate(flags))

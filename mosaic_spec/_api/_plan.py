@@ -45,6 +45,9 @@ class PlanTrajectory:
             for a jaw.
         n_arm: How many leading columns are arm joints.
         step_starts: When each step begins, seconds from the plan's start, shape (steps,).
+        linear: One flag per interval between knots, shape (N-1,): True where the step
+            commanded straight lines between its knots (a closed-loop skill's record)
+            rather than the shape-preserving cubic; all False when empty.
     """
 
     joint_names: tuple[str, ...]
@@ -52,6 +55,7 @@ class PlanTrajectory:
     positions: np.ndarray
     n_arm: int
     step_starts: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    linear: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))
 
     @property
     def duration(self) -> float:
@@ -70,11 +74,13 @@ class PlanTrajectory:
 
     def to_piecewise_polynomial(self) -> PiecewisePolynomial:
         """The trajectory as the simulation tracks it: a shape-preserving cubic through the
-        knots with zero end velocities (pydrake's ``PiecewisePolynomial``; a row per joint),
-        ready for a ``TrajectorySource``."""
+        knots with zero end velocities, straight lines over the ``linear`` intervals
+        (pydrake's ``PiecewisePolynomial``; a row per joint), ready for a
+        ``TrajectorySource``."""
         from mosaic_spec.sim.rollout import command_polynomial
 
-        return command_polynomial(JointTrajectory(self.times, self.positions, self.n_arm))
+        return command_polynomial(JointTrajectory(self.times, self.positions, self.n_arm,
+                                                  self.linear if len(self.linear) else False))
 
 
 def stats_from_json(data: dict[str, Any]) -> Stats:
@@ -253,7 +259,7 @@ class Plan:
             [f"arm_{i}" for i in range(joined.n_arm)]
             + [f"jaw_{i}" for i in range(joined.q.shape[1] - joined.n_arm)])
         return PlanTrajectory(names, np.array(joined.t), np.array(joined.q), joined.n_arm,
-                              starts)
+                              starts, np.array(joined.linear_mask))
 
     def _replayed(self) -> Verification:
         if self._verification is None or not self._verification.states:

@@ -45,6 +45,10 @@ class TrajectoryRecord(_Record):
     """Command vector at each knot (radians for arm joints, metres for jaws)."""
     n_arm: int
     """How many leading entries of a command vector are arm joints."""
+    linear: list[tuple[int, int]] | None = None
+    """Runs ``[first, end)`` of the intervals between knots that are commanded as straight
+    lines (a closed-loop skill's record); the others, or all when absent, by a
+    shape-preserving cubic with zero end velocities."""
 
 
 class StateRecord(_Record):

@@ -84,11 +84,16 @@ class Engine:
             self.sphere_centres = np.vstack(centres)
         return self._moving
 
-    def _feedforward(self, poly: PiecewisePolynomial, duration: float,
+    def _feedforward(self, poly: PiecewisePolynomial, knot_times: np.ndarray,
                      gravity: Engine) -> PiecewisePolynomial:
-        """Gravity compensation -B^T g(q_d) along the command, in actuator order."""
+        """Gravity compensation -B^T g(q_d) along the command, in actuator order: at its
+        knots and every 20 ms between, in straight lines between. An open-loop command and
+        a closed-loop one's segments get the same rule, so that a closed-loop rollout's
+        record replays with the torques it ran with."""
         scene, plant, ctx = self.scene, gravity.scene.plant, gravity.scratch
-        times = np.linspace(0.0, duration, max(2, int(duration / 0.02) + 1))
+        t0, t1 = float(knot_times[0]), float(knot_times[-1])
+        grid = np.linspace(t0, t1, max(2, int((t1 - t0) / 0.02) + 1))
+        times = np.union1d(grid, knot_times)
         q_full = plant.GetPositions(ctx)
         B = plant.MakeActuationMatrix()
         values = []
@@ -104,12 +109,13 @@ class Engine:
         """Command ``traj`` (open loop); ``gravity``'s plant computes the feed-forward."""
         scene = self.scene
         t0 = float(traj.t[0])
-        knots = JointTrajectory(traj.t - t0, traj.q, traj.n_arm)
+        knots = traj.shifted(-t0)
         poly = command_polynomial(knots)
         order = scene.actuator_order
-        reordered = command_polynomial(JointTrajectory(knots.t, knots.q[:, order], traj.n_arm))
+        reordered = command_polynomial(JointTrajectory(knots.t, knots.q[:, order], traj.n_arm,
+                                                       knots.linear_mask))
         scene.desired_state_source.UpdateTrajectory(reordered)
-        scene.feedforward_source.UpdateTrajectory(self._feedforward(poly, knots.duration, gravity))
+        scene.feedforward_source.UpdateTrajectory(self._feedforward(poly, knots.t, gravity))
         return poly
 
     def set_segment(self, traj: JointTrajectory, t0: float, gravity: Engine) -> None:
@@ -126,16 +132,8 @@ class Engine:
         scene.desired_state_source.UpdateTrajectory(
             PiecewisePolynomial.FirstOrderHold(times, knots[:, order].T))
         # Gravity torques of the robot's joints: the same in every plant of the scene.
-        plant, ctx = gravity.scene.plant, gravity.scratch
-        q_full = plant.GetPositions(ctx)
-        B_T = np.asarray(plant.MakeActuationMatrix()).T
-        torques = []
-        for q in knots:
-            q_full[scene.robot_position_indices] = q
-            plant.SetPositions(ctx, q_full)
-            torques.append(-(B_T @ np.asarray(plant.CalcGravityGeneralizedForces(ctx))))
-        scene.feedforward_source.UpdateTrajectory(
-            PiecewisePolynomial.FirstOrderHold(times, np.array(torques).T))
+        scene.feedforward_source.UpdateTrajectory(self._feedforward(
+            PiecewisePolynomial.FirstOrderHold(times, knots.T), times, gravity))
         # The sources' outputs are cached against time: mark them stale at t0.
         self.simulator.get_mutable_context().SetTime(t0)
 

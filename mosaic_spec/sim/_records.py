@@ -4,6 +4,7 @@ which re-exports the public names)."""
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable, Collection
 from dataclasses import dataclass, field
 
@@ -89,15 +90,33 @@ class Rollout:
 
 
 def command_polynomial(traj: JointTrajectory) -> PiecewisePolynomial:
-    """Shape-preserving cubic through the knots, with zero end velocities.
+    """Shape-preserving cubic through the knots, with zero end velocities; straight lines
+    over the trajectory's ``linear`` intervals (a run of them between two cubic runs joins
+    them at its ends).
 
     Shape-preserving interpolation does not overshoot during holds (a plain cubic
     spline through repeated knots does), which matters while jaws squeeze a plate.
     """
-    if len(traj.t) == 2:
+    mask = traj.linear_mask
+    if len(traj.t) == 2 or mask.all():
         return PiecewisePolynomial.FirstOrderHold(traj.t, traj.q.T)
-    return PiecewisePolynomial.CubicShapePreserving(traj.t, traj.q.T,
-                                                    zero_end_point_derivatives=True)
+    if not mask.any():
+        return PiecewisePolynomial.CubicShapePreserving(traj.t, traj.q.T,
+                                                        zero_end_point_derivatives=True)
+    # Runs of each kind, one after the other, each through its own knots.
+    cuts = [0, *(np.flatnonzero(np.diff(mask.astype(int))) + 1), len(mask)]
+    joined: PiecewisePolynomial | None = None
+    for first, end in itertools.pairwise(cuts):
+        t, q = traj.t[first:end + 1], traj.q[first:end + 1].T
+        piece = (PiecewisePolynomial.FirstOrderHold(t, q) if mask[first] or len(t) == 2
+                 else PiecewisePolynomial.CubicShapePreserving(
+                     t, q, zero_end_point_derivatives=True))
+        if joined is None:
+            joined = piece
+        else:
+            joined.ConcatenateInTime(piece)
+    assert joined is not None
+    return joined
 
 
 StepFn = Callable[[float, WorldState], JointTrajectory | None]

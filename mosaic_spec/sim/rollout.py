@@ -215,7 +215,7 @@ class Simulation:
 
     def _samples(self, traj: JointTrajectory) -> FloatArray:
         """The command's joints every 0.1 s and at its knots."""
-        poly = command_polynomial(JointTrajectory(traj.t - traj.t[0], traj.q, traj.n_arm))
+        poly = command_polynomial(traj.shifted(-float(traj.t[0])))
         times = np.union1d(np.arange(0.0, traj.duration, 0.1), traj.t - traj.t[0])
         return np.array([poly.value(t).ravel() for t in times])
 
@@ -389,8 +389,9 @@ class Simulation:
             self._set_segment(segment, t)
         rollout = log.rollout(failure, time.perf_counter() - wall_start)
         if len(knots_t) >= 2:
+            # Every segment was commanded as straight lines between its knots.
             rollout.command = JointTrajectory(np.array(knots_t), np.array(knots_q),
-                                              first_command.n_arm)
+                                              first_command.n_arm, linear=True)
         return rollout
 
     def _step_to(self, t: float, rules: ContactRules, log: RolloutLog, wall_start: float,

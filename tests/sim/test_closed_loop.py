@@ -53,3 +53,45 @@ def test_a_controller_that_never_stops_times_out(plate_scene):
                                   lambda t, s: _hold(q0, 0.2, len(start.q_arm)), max_time_s=1.0)
     assert rollout.reason is Reason.TIMEOUT
     assert rollout.sim_time_s <= 1.0 + 1e-9
+
+
+def test_the_record_of_a_closed_loop_rollout_replays_as_it_ran(plate_scene):
+    """A closed-loop rollout commands straight lines between knots, and its record says so:
+    replayed open loop it tracks what the rollout tracked. Read as a cubic's knots, the same
+    record tracks a different path (the end-to-end check replayed pushes so, and a push to
+    the table's edge went over it)."""
+    sim = Simulation(plate_scene)
+    start = plate_scene.start_state()
+    q0 = np.concatenate([start.q_arm, start.q_gripper])
+    n_arm = len(start.q_arm)
+    sent = [q0]
+
+    def step(t, state):  # three quick sweeps of the first two joints, knots far apart
+        if len(sent) > 3:
+            return None
+        q_from = sent[-1]  # a segment starts at the last command sent
+        q_to = q_from.copy()
+        q_to[:2] += 0.25 * (-1) ** len(sent)
+        sent.append(q_to)
+        return JointTrajectory(np.array([0.0, 0.4, 0.8]),
+                               np.vstack([q_from, 0.5 * (q_from + q_to), q_to]), n_arm)
+
+    ran = sim.run_closed_loop(start, _hold(q0, 0.2, n_arm), step, settle_s=0.3)
+    assert ran.ok, ran.message
+    assert ran.command is not None and ran.command.linear_mask.all()
+
+    def gap(command: JointTrajectory) -> float:
+        """The median over the rollout's samples of the largest joint difference (a sample
+        at a segment's switch can read the state a step apart)."""
+        replay = sim.run(start, command, settle_s=0.3, sleeping=False)
+        assert replay.ok, replay.message
+        n = min(len(replay.states), len(ran.states))
+        np.testing.assert_allclose(replay.times[:n], ran.times[:n], atol=1e-9)
+        return float(np.median([np.max(np.abs(a.q_arm - b.q_arm))
+                                for a, b in zip(replay.states[:n], ran.states[:n],
+                                                strict=True)]))
+
+    as_recorded = gap(ran.command)
+    as_cubic = gap(JointTrajectory(ran.command.t, ran.command.q, n_arm))
+    assert as_recorded < 1e-6, as_recorded  # the same physics
+    assert as_cubic > 1e-3, as_cubic  # a millimetre at the tool, growing with the reach
