@@ -34,6 +34,7 @@ from functools import partial
 from pathlib import Path
 from typing import Any
 
+from mosaic_spec import deadline
 from mosaic_spec.bench.provenance import code_commit, task_location
 from mosaic_spec.errors import MosaicError
 from mosaic_spec.planners.base import PlanResult, StopToken
@@ -162,6 +163,7 @@ def run_trial(spec: TrialSpec) -> dict[str, Any]:
                              max_evaluations=spec.max_evaluations)
     try:
         _TRIAL_STOP.clear()
+        deadline.allow_calls()
         result, _ = solve(spec.task, settings, executor=InlineExecutor(), stop=_TRIAL_STOP)
     except Exception:  # one broken trial must not end a sweep of hundreds
         return error_record(spec, traceback.format_exc(), time.perf_counter() - t0)
@@ -326,13 +328,14 @@ _TRIAL_STOP = StopToken()
 
 def _interrupt_only_trials() -> None:
     """Worker initializer: Ctrl-C reaches every process of the terminal's group. A worker
-    inside a trial sets the trial's stop token (its planner returns early, marked
-    interrupted, and the trial is not saved); an idle one ignores it, since dying there
-    would break the pool."""
+    inside a trial sets the trial's stop token and stops its running call at the call's
+    next check (its planner returns early, marked interrupted, and the trial is not saved);
+    an idle one ignores it, since dying there would break the pool."""
 
     def on_interrupt(signum: int, frame: Any) -> None:
         if _running_trial:
             _TRIAL_STOP.stop()
+            deadline.stop_calls()
 
     signal.signal(signal.SIGINT, on_interrupt)
     if hasattr(signal, "pthread_sigmask"):  # held while this worker started (see above)
