@@ -156,3 +156,17 @@ def test_ctrl_c_during_a_long_call_ends_the_solve_at_once_and_writes_the_plan(
     assert exit_code == 1, data["message"]
     assert data["interrupted"] and not data["solved"]
     assert data["stats"]["wall_time_s"] < 30.0, data["stats"]  # not the minute of the call
+
+
+def test_the_optimiser_gets_only_the_iterations_that_fit_before_the_deadline() -> None:
+    from mosaic_spec.motion._trajopt import _MAJOR_ITERATION_S, _iterations_that_fit
+
+    assert _iterations_that_fit(60) == 60  # no call running: the settings' limit
+    with deadline.running_until(time.perf_counter() + 600.0):
+        assert _iterations_that_fit(60) == 60  # far from the deadline
+    with deadline.running_until(time.perf_counter() + 10.5 * _MAJOR_ITERATION_S):
+        assert _iterations_that_fit(60) == 10
+    with deadline.running_until(time.perf_counter() - 1.0):
+        assert _iterations_that_fit(60) == 1  # past it the next mark stops the call
+    with deadline.running_until(None):
+        assert _iterations_that_fit(60) == 60  # interruptible only: no time to fit
