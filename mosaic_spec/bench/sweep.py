@@ -11,8 +11,7 @@ wall time to ``runs.jsonl``, so the sweep's total wall time survives running it
 in parts.
 
 A trial is a *success* when the planner returned a verified plan within the time
-limit: planners check their deadline between skill calls, so a solve may end up
-to one call past it, and such a solve does not count.
+limit (a call still running at the deadline is stopped or abandoned there).
 """
 
 from __future__ import annotations
@@ -27,10 +26,11 @@ import time
 import traceback
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import BrokenExecutor
-from contextlib import contextmanager, nullcontext
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from functools import partial
+from multiprocessing import resource_tracker
 from pathlib import Path
 from typing import Any
 
@@ -295,7 +295,8 @@ def make_sweep_executor(kind: str, workers: int | None, address: str | None,
 
     pool = None
     try:
-        with _interrupts_held() if hasattr(signal, "pthread_sigmask") else nullcontext():
+        resource_tracker.ensure_running()  # it lets SIGINT through again once it has started
+        with _interrupts_held():
             pool = ProcessExecutor(workers or 1, warm=warm, initializer=_interrupt_only_trials)
     except KeyboardInterrupt:  # held while the workers started, raised when let through
         if pool is not None:
@@ -306,12 +307,13 @@ def make_sweep_executor(kind: str, workers: int | None, address: str | None,
 
 @contextmanager
 def _interrupts_held() -> Iterator[None]:
-    """Hold SIGINT in this thread and so in the workers it spawns: a worker that took it while
-    Python started, before its initializer (:func:`_interrupt_only_trials`) was in place, died
-    with a traceback and broke the pool. One held here arrives at the end, as KeyboardInterrupt."""
-    from multiprocessing import resource_tracker
-
-    resource_tracker.ensure_running()  # it lets SIGINT through again once it has started
+    """Hold SIGINT in this thread; one held arrives at the end, as KeyboardInterrupt. Around
+    starting the workers (they inherit the mask), a worker that took it before its
+    initializer (:func:`_interrupt_only_trials`) was in place died and broke the pool; around
+    saving a trial, one between its line and its count left a saved trial uncounted."""
+    if not hasattr(signal, "pthread_sigmask"):
+        yield
+        return
     previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
     try:
         yield
@@ -413,10 +415,11 @@ def run_sweep(settings: SweepSettings, executor: Executor, *,
                     # Ctrl-C reached the worker too; the trial is redone on resume.
                     summary.interrupted = True
                     break
-                sink.write(json.dumps(record, sort_keys=True) + "\n")
-                sink.flush()
-                os.fsync(sink.fileno())
-                summary.run += 1
+                with _interrupts_held():
+                    sink.write(json.dumps(record, sort_keys=True) + "\n")
+                    sink.flush()
+                    os.fsync(sink.fileno())
+                    summary.run += 1
                 summary.errors += int(record.get("error") is not None)
                 summary.records.append(record)
                 if on_record is not None:
