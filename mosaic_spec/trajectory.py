@@ -33,7 +33,7 @@ class JointTrajectory:
             False for none, or one flag per interval (:attr:`linear_mask`). A closed-loop
             rollout's record is linear: the two interpolations track differently (measured
             on a record of three quick arm sweeps: replayed as lines, the arm follows the
-            rollout to 1e-9 rad; as a cubic, 0.01 rad off at the median sample).
+            rollout to 1e-5 rad; as a cubic, 0.01 rad off at the median sample).
     """
 
     t: FloatArray

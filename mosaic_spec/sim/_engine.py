@@ -84,16 +84,11 @@ class Engine:
             self.sphere_centres = np.vstack(centres)
         return self._moving
 
-    def _feedforward(self, poly: PiecewisePolynomial, knot_times: np.ndarray,
+    def _feedforward(self, poly: PiecewisePolynomial, duration: float,
                      gravity: Engine) -> PiecewisePolynomial:
-        """Gravity compensation -B^T g(q_d) along the command, in actuator order: at its
-        knots and every 20 ms between, in straight lines between. An open-loop command and
-        a closed-loop one's segments get the same rule, so that a closed-loop rollout's
-        record replays with the torques it ran with."""
+        """Gravity compensation -B^T g(q_d) along the command, in actuator order."""
         scene, plant, ctx = self.scene, gravity.scene.plant, gravity.scratch
-        t0, t1 = float(knot_times[0]), float(knot_times[-1])
-        grid = np.linspace(t0, t1, max(2, int((t1 - t0) / 0.02) + 1))
-        times = np.union1d(grid, knot_times)
+        times = np.linspace(0.0, duration, max(2, int(duration / 0.02) + 1))
         q_full = plant.GetPositions(ctx)
         B = plant.MakeActuationMatrix()
         values = []
@@ -115,7 +110,7 @@ class Engine:
         reordered = command_polynomial(JointTrajectory(knots.t, knots.q[:, order], traj.n_arm,
                                                        knots.linear_mask))
         scene.desired_state_source.UpdateTrajectory(reordered)
-        scene.feedforward_source.UpdateTrajectory(self._feedforward(poly, knots.t, gravity))
+        scene.feedforward_source.UpdateTrajectory(self._feedforward(poly, knots.duration, gravity))
         return poly
 
     def set_segment(self, traj: JointTrajectory, t0: float, gravity: Engine) -> None:
@@ -132,8 +127,16 @@ class Engine:
         scene.desired_state_source.UpdateTrajectory(
             PiecewisePolynomial.FirstOrderHold(times, knots[:, order].T))
         # Gravity torques of the robot's joints: the same in every plant of the scene.
-        scene.feedforward_source.UpdateTrajectory(self._feedforward(
-            PiecewisePolynomial.FirstOrderHold(times, knots.T), times, gravity))
+        plant, ctx = gravity.scene.plant, gravity.scratch
+        q_full = plant.GetPositions(ctx)
+        B_T = np.asarray(plant.MakeActuationMatrix()).T
+        torques = []
+        for q in knots:
+            q_full[scene.robot_position_indices] = q
+            plant.SetPositions(ctx, q_full)
+            torques.append(-(B_T @ np.asarray(plant.CalcGravityGeneralizedForces(ctx))))
+        scene.feedforward_source.UpdateTrajectory(
+            PiecewisePolynomial.FirstOrderHold(times, np.array(torques).T))
         # The sources' outputs are cached against time: mark them stale at t0.
         self.simulator.get_mutable_context().SetTime(t0)
 

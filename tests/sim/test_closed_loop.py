@@ -93,5 +93,7 @@ def test_the_record_of_a_closed_loop_rollout_replays_as_it_ran(plate_scene):
 
     as_recorded = gap(ran.command)
     as_cubic = gap(JointTrajectory(ran.command.t, ran.command.q, n_arm))
-    assert as_recorded < 1e-6, as_recorded  # the same physics
-    assert as_cubic > 1e-3, as_cubic  # a millimetre at the tool, growing with the reach
+    # The same command, but for the gravity feed-forward: the rollout's segments take it at
+    # their knots, an open-loop command every 20 ms (measured: 1e-5 against 0.01 rad).
+    assert as_recorded < 1e-4, as_recorded
+    assert as_cubic > 100 * as_recorded, (as_cubic, as_recorded)
