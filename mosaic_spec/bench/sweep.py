@@ -24,9 +24,8 @@ import signal
 import socket
 import time
 import traceback
-from collections.abc import Callable, Iterable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import BrokenExecutor
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from functools import partial
@@ -35,6 +34,7 @@ from pathlib import Path
 from typing import Any
 
 from mosaic_spec import deadline
+from mosaic_spec.bench._interrupts import interrupt_after, interrupts_held
 from mosaic_spec.bench.provenance import code_commit, task_location
 from mosaic_spec.errors import MosaicError
 from mosaic_spec.planners.base import PlanResult, StopToken
@@ -296,29 +296,13 @@ def make_sweep_executor(kind: str, workers: int | None, address: str | None,
     pool = None
     try:
         resource_tracker.ensure_running()  # it lets SIGINT through again once it has started
-        with _interrupts_held():
+        with interrupts_held():
             pool = ProcessExecutor(workers or 1, warm=warm, initializer=_interrupt_only_trials)
     except KeyboardInterrupt:  # held while the workers started, raised when let through
         if pool is not None:
             pool.close()
         raise
     return pool
-
-
-@contextmanager
-def _interrupts_held() -> Iterator[None]:
-    """Hold SIGINT in this thread; one held arrives at the end, as KeyboardInterrupt. Around
-    starting the workers (they inherit the mask), a worker that took it before its
-    initializer (:func:`_interrupt_only_trials`) was in place died and broke the pool; around
-    saving a trial, one between its line and its count left a saved trial uncounted."""
-    if not hasattr(signal, "pthread_sigmask"):
-        yield
-        return
-    previous = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
-    try:
-        yield
-    finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, previous)
 
 
 _running_trial = False
@@ -415,7 +399,7 @@ def run_sweep(settings: SweepSettings, executor: Executor, *,
                     # Ctrl-C reached the worker too; the trial is redone on resume.
                     summary.interrupted = True
                     break
-                with _interrupts_held():
+                with interrupt_after():
                     sink.write(json.dumps(record, sort_keys=True) + "\n")
                     sink.flush()
                     os.fsync(sink.fileno())
