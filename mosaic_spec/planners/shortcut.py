@@ -17,26 +17,29 @@ in turn:
 Each change is kept only if its chain re-simulates end to end to the goal (the
 evaluator's ``verify``, the same replay every solved plan passes) and costs less. No
 call is started that the mean call so far would take past the solve's time limit. The
-calls are counted in the solve's statistics like any other; the plan's validity never
-goes down, only its cost and length. Nothing here knows a skill or Drake.
+calls are counted in the solve's statistics like any other, and a connector's re-run
+that its own precheck refuses fails without one (dropping the pick before a transport
+asks the transport from where nothing is held). The plan's
+validity never goes down, only its cost and length. Nothing here knows a skill or Drake.
 """
 
 from __future__ import annotations
 
 import time
 import zlib
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
 
-from mosaic_spec.planners.base import Evaluator, PlanStep, SkillCall
+from mosaic_spec.planners.base import Evaluator, PlanStep, Problem, SkillCall
 from mosaic_spec.planners.graph import MOVED_TOLERANCE_M, moved_objects, with_bystanders_of
+from mosaic_spec.results import SkillResult
 from mosaic_spec.spec.compile_conditions import CompiledCondition
 from mosaic_spec.state import WorldState
 from mosaic_spec.verification import Verification
 
-__all__ = ["Shortening", "moved_objects", "shortcut"]
+__all__ = ["Shortening", "moved_objects", "prechecked", "shortcut"]
 
 @dataclass(frozen=True)
 class Shortening:
@@ -119,11 +122,25 @@ def _rerun_call(step: PlanStep, state: WorldState, position: int) -> SkillCall:
                      seed)
 
 
+def _admit_all(call: SkillCall) -> bool:
+    return True
+
+
 @dataclass
 class _Shortcutter:
     evaluator: Evaluator
     deadline: float
     calls_left: int
+    admits: Callable[[SkillCall], bool] = _admit_all
+
+    def _result(self, call: SkillCall) -> SkillResult | None:
+        """The call's successful result; None if it failed or its precheck refused it
+        (then without a call)."""
+        if not self.admits(call):
+            return None
+        self.calls_left -= 1
+        result = self.evaluator.evaluate([call])[0]
+        return result if result.ok else None
 
     def _call_s(self) -> float:
         """The mean wall time of one call so far: what the next will likely take."""
@@ -151,10 +168,9 @@ class _Shortcutter:
             if same is not None:  # no call: the step does not depend on what changed
                 steps.append(same)
                 continue
-            self.calls_left -= 1
             call = _rerun_call(step, state, len(steps))
-            result = self.evaluator.evaluate([call])[0]
-            if not result.ok:
+            result = self._result(call)
+            if result is None:
                 return None
             steps.append(PlanStep(step.skill, step.role, result, call.target))
         return steps
@@ -163,12 +179,24 @@ class _Shortcutter:
         """One call of the connector from ``first``'s start to ``second``'s end."""
         if self.out_of_budget() or second.result.end is None:
             return None
-        self.calls_left -= 1
         target = second.result.end
         call = SkillCall(first.skill, "connector", first.result.start, target,
                          first.result.theta, 0)
-        result = self.evaluator.evaluate([call])[0]
-        return PlanStep(first.skill, "connector", result, target) if result.ok else None
+        result = self._result(call)
+        return None if result is None else PlanStep(first.skill, "connector", result, target)
+
+
+def prechecked(problem: Problem) -> Callable[[SkillCall], bool]:
+    """Whether a connector's precheck admits a call towards its target (the goal when the
+    call names none). A generator's call is always admitted: a skill that plays both roles
+    may write its precheck for targets alone (a rearrangement asked to reach the state it
+    starts from has nothing to do), so a generator is not asked."""
+    def admits(call: SkillCall) -> bool:
+        if call.role != "connector" or call.start is None:
+            return True
+        target = problem.goal if call.target is None else call.target
+        return problem.skills[call.skill].precheck(call.start, target) is None
+    return admits
 
 
 def _verified(evaluator: Evaluator, steps: list[PlanStep]) -> Verification | None:
@@ -189,7 +217,8 @@ def _progressed(goal: CompiledCondition, step: PlanStep) -> bool:
 
 
 def shortcut(evaluator: Evaluator, steps: list[PlanStep], verification: Verification,
-             goal: CompiledCondition, *, deadline: float, max_calls: int
+             goal: CompiledCondition, *, deadline: float, max_calls: int,
+             admits: Callable[[SkillCall], bool] = _admit_all
              ) -> tuple[list[PlanStep], Verification, list[Shortening]]:
     """Shorten a verified plan (see the module docstring).
 
@@ -200,12 +229,14 @@ def shortcut(evaluator: Evaluator, steps: list[PlanStep], verification: Verifica
         goal: The goal (``holds`` and ``part_holds``).
         deadline: Stop trying at this ``time.perf_counter`` time.
         max_calls: Stop after this many skill calls.
+        admits: Whether a re-run call might work (the skill's precheck); one it refuses
+            fails without a call.
 
     Returns:
         The plan kept, its replay, and the changes made, in order.
     """
     holds = goal.holds
-    worker = _Shortcutter(evaluator, deadline, max_calls)
+    worker = _Shortcutter(evaluator, deadline, max_calls, admits)
     changes: list[Shortening] = []
 
     def keep(kind: str, removed: Sequence[int], candidate: list[PlanStep] | None) -> bool:

@@ -21,6 +21,7 @@ from mosaic_spec.planners.base import (
     Budget,
     Planner,
     PlanResult,
+    Problem,
     ProgressCallback,
     SolveStopped,
     StopToken,
@@ -135,11 +136,12 @@ def solve(ref: TaskRef, settings: SolveSettings = SolveSettings(),
     try:
         evaluator = TaskEvaluator(ref, executor)
         t_start = time.perf_counter()
+        problem = GuardedProblem.of(task)
         try:
-            result = planner.solve(GuardedProblem.of(task), evaluator, budget,
-                                   np.random.default_rng(seed), progress)
+            result = planner.solve(problem, evaluator, budget, np.random.default_rng(seed),
+                                   progress)
             if settings.shortcut and result.solved and not stopped(stop):
-                shorten(result, evaluator, task, deadline=t_start + budget.time_limit_s,
+                shorten(result, evaluator, problem, deadline=t_start + budget.time_limit_s,
                         t_start=t_start)
         except SolveStopped as stop_:  # raised before the planner's search loop took over
             result = finish_stopped(evaluator, Clock(evaluator, budget), stop_)
@@ -154,20 +156,20 @@ def stopped(stop: StopToken | None) -> bool:
     return stop is not None and stop.stopped
 
 
-def shorten(result: PlanResult, evaluator: TaskEvaluator, task: CompiledTask, *,
+def shorten(result: PlanResult, evaluator: TaskEvaluator, problem: Problem, *,
             deadline: float, t_start: float) -> None:
     """Shorten a solved result's plan in place (:func:`~mosaic_spec.planners.shortcut.shortcut`)
     with what is left of the time limit, at most three calls per step; the solve's wall time
     then includes the shortcut's."""
-    from mosaic_spec.planners.shortcut import shortcut
+    from mosaic_spec.planners.shortcut import prechecked, shortcut
 
     if result.verification is None:
         return
     result.steps_found = len(result.steps)
     calls_before = evaluator.stats.evaluations
     steps, verification, changes = shortcut(
-        evaluator, result.steps, result.verification, task.goal, deadline=deadline,
-        max_calls=3 * len(result.steps))
+        evaluator, result.steps, result.verification, problem.goal, deadline=deadline,
+        max_calls=3 * len(result.steps), admits=prechecked(problem))
     result.steps, result.verification = steps, verification
     result.shortened = [change.to_json() for change in changes]
     result.shortcut_calls = evaluator.stats.evaluations - calls_before

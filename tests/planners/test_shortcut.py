@@ -8,7 +8,7 @@ import time
 from dataclasses import dataclass
 
 from mosaic_spec.planners.base import PlanStep, Verification
-from mosaic_spec.planners.shortcut import moved_objects, shortcut
+from mosaic_spec.planners.shortcut import moved_objects, prechecked, shortcut
 from mosaic_spec.results import SkillId
 
 from .fakes import FakeEvaluator, ok, state
@@ -24,11 +24,12 @@ def _plan() -> list[PlanStep]:
             PlanStep(SkillId("transport"), "connector", ok("transport", held, goal, {"x": 1.0}))]
 
 
-def _shortcut(evaluator: FakeEvaluator, steps: list[PlanStep]):
+def _shortcut(evaluator: FakeEvaluator, steps: list[PlanStep], prechecks: bool = False):
     first = evaluator.verify(steps)
     assert first.ok
+    admits = prechecked(evaluator.problem) if prechecks else (lambda call: True)
     return shortcut(evaluator, steps, first, evaluator.problem.goal,
-                    deadline=time.perf_counter() + 10, max_calls=3 * len(steps))
+                    deadline=time.perf_counter() + 10, max_calls=3 * len(steps), admits=admits)
 
 
 def test_a_needless_step_is_dropped_and_the_rest_re_run_from_where_the_chain_is() -> None:
@@ -41,6 +42,19 @@ def test_a_needless_step_is_dropped_and_the_rest_re_run_from_where_the_chain_is(
     assert changes[0].cost_after < changes[0].cost_before
     # Every call it made went through the evaluator, so the solve counts it.
     assert evaluator.stats.evaluations == len(evaluator.calls) > 0
+
+
+def test_a_re_run_that_its_skill_s_precheck_refuses_costs_no_call() -> None:
+    # After the needless push is gone, dropping the other push asks a pick of the plate
+    # where it starts (a generator: called, and it fails) and dropping the pick a
+    # transport of nothing held, which the transport's precheck refuses without a call.
+    unchecked, checked = FakeEvaluator(), FakeEvaluator()
+    plain, _, plain_changes = _shortcut(unchecked, _plan())
+    steps, verification, changes = _shortcut(checked, _plan(), prechecks=True)
+    assert [str(c.skill) for c in unchecked.calls] == ["push", "pick", "transport"]
+    assert [str(c.skill) for c in checked.calls] == ["push", "pick"]
+    assert [str(s.skill) for s in steps] == [str(s.skill) for s in plain]
+    assert verification.ok and changes == plain_changes
 
 
 def test_a_plan_is_cut_where_the_goal_already_holds() -> None:
