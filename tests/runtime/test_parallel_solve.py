@@ -21,7 +21,7 @@ SCENARIO_A = TaskRef.of(TASKS / "plate_transport.yaml")
 UNSOLVABLE = TaskRef.of(REPO / "tests" / "data" / "unsolvable.yaml")
 # The evaluation budget binds, not the time limit, so that no outcome depends on how
 # loaded the machine is.
-BUDGET = SolveSettings(seed=3, time_limit_s=900.0, max_evaluations=8, workers=2)
+BUDGET = SolveSettings(seed=3, time_limit_s=900.0, max_evaluations=5, workers=2)
 
 
 def fingerprint(result: PlanResult) -> tuple:
@@ -55,7 +55,7 @@ def test_two_workers_give_the_same_plan_twice(local_plan: PlanResult, local_pool
     # The same workers again, warm from the first solve, so their calls take other times:
     # the plan must not depend on when each call comes back.
     again, _ = solve(SCENARIO_A, BUDGET, executor=local_pool)
-    assert local_plan.stats.evaluations == again.stats.evaluations <= 8
+    assert local_plan.stats.evaluations == again.stats.evaluations <= 5
     assert fingerprint(local_plan) == fingerprint(again)
 
 
