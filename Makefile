@@ -35,11 +35,11 @@ validate: $(STAMP)
 # Two test processes (pytest-xdist), each test file in one of them: CI's machine has two
 # cores, and most tests use one.
 test: $(STAMP)
-	$(BIN)/python -m pytest -q -n 2 --dist loadfile
+	$(BIN)/python -m pytest -q -n 2 --dist loadfile --no-loadscope-reorder
 
 # Everything, the long solves too (scenario (d) end to end, Ray inside one solve).
 test-all: $(STAMP)
-	$(BIN)/python -m pytest -q -m '' -n 2 --dist loadfile
+	$(BIN)/python -m pytest -q -m '' -n 2 --dist loadfile --no-loadscope-reorder
 
 lint: $(STAMP)
 	$(BIN)/ruff check mosaic_spec tests

@@ -1,13 +1,35 @@
-"""Shared fixtures: the shipped scenario (a), compiled once per test session."""
+"""Shared fixtures: the shipped scenario (a), compiled once per test session; and the order
+in which the default run hands its files to its workers."""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 TASKS = REPO / "tasks"
+FILE_SECONDS = Path(__file__).with_name("file_seconds.json")
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """The longest files first (seconds from tests/file_seconds.json; an unlisted file
+    counts as 1 s), each file's tests in their own order. With `-n 2 --dist loadfile
+    --no-loadscope-reorder` the two workers take files in this order, so the short files
+    even out the end: in file order, or xdist's own (most tests first), one of the
+    longest files could start last while the other worker sat idle."""
+    if not FILE_SECONDS.exists():
+        return
+    seconds = json.loads(FILE_SECONDS.read_text())
+    rank = {path: i for i, path in enumerate(dict.fromkeys(item.path for item in items))}
+
+    def weight(item: pytest.Item) -> tuple[float, int]:
+        name = item.path.relative_to(REPO).as_posix() if item.path.is_relative_to(REPO) \
+            else str(item.path)
+        return -float(seconds.get(name, 1.0)), rank[item.path]
+
+    items.sort(key=weight)  # stable: a file's tests keep their order
 
 
 @pytest.fixture(scope="session")
