@@ -75,7 +75,9 @@ def block(records: list[dict], name: str) -> str:
     counts = ", ".join(f"{p} {solved[p]} of {ran[p]}" for p in ran)
     commits = Counter(str(r.get("commit", "not recorded")) for r in records)
     on = ", ".join(f"{c} ({n} trials)" for c, n in commits.items())
-    return (f"{begin}\nCommit: {on}. {_rounds(records, name)} ({len(records)} trials). "
+    # A folder that is no sweep of rounds (overrun-check: chosen trials) says no rounds.
+    rounds = f"{_rounds(records, name)} " if name in PER_ROUND else ""
+    return (f"{begin}\nCommit: {on}. {rounds}({len(records)} trials). "
             f"Solved within the limit, per planner: {counts}. {_overrun(records)}.\n\n"
             f"{render_markdown(summarise(records)).strip()}\n{end}")
 
