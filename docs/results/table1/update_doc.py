@@ -76,8 +76,9 @@ def block(records: list[dict], name: str) -> str:
     commits = Counter(str(r.get("commit", "not recorded")) for r in records)
     on = ", ".join(f"{c} ({n} trials)" for c, n in commits.items())
     # A folder that is no sweep of rounds (overrun-check: chosen trials) says no rounds.
-    rounds = f"{_rounds(records, name)} " if name in PER_ROUND else ""
-    return (f"{begin}\nCommit: {on}. {rounds}({len(records)} trials). "
+    rounds = f"{_rounds(records, name)} ({len(records)} trials). " if name in PER_ROUND \
+        else ""
+    return (f"{begin}\nCommit: {on}. {rounds}"
             f"Solved within the limit, per planner: {counts}. {_overrun(records)}.\n\n"
             f"{render_markdown(summarise(records)).strip()}\n{end}")
 
