@@ -84,21 +84,26 @@ class Engine:
             self.sphere_centres = np.vstack(centres)
         return self._moving
 
+    def _gravity_torques(self, arm_qs: np.ndarray, gravity: Engine) -> np.ndarray:
+        """Gravity compensation -B^T g(q) in actuator order, one row per arm configuration
+        (``gravity``'s plant: the same robot torques in every plant of the scene)."""
+        plant, ctx = gravity.scene.plant, gravity.scratch
+        q_full = plant.GetPositions(ctx)
+        B_T = np.asarray(plant.MakeActuationMatrix()).T
+        torques = []
+        for q in arm_qs:
+            q_full[self.scene.robot_position_indices] = q
+            plant.SetPositions(ctx, q_full)
+            torques.append(-(B_T @ np.asarray(plant.CalcGravityGeneralizedForces(ctx))))
+        return np.array(torques)
+
     def _feedforward(self, poly: PiecewisePolynomial, duration: float,
                      gravity: Engine) -> PiecewisePolynomial:
-        """Gravity compensation -B^T g(q_d) along the command, in actuator order."""
-        scene, plant, ctx = self.scene, gravity.scene.plant, gravity.scratch
+        """Gravity compensation along the command, every 20 ms, in straight lines between."""
         times = np.linspace(0.0, duration, max(2, int(duration / 0.02) + 1))
-        q_full = plant.GetPositions(ctx)
-        B = plant.MakeActuationMatrix()
-        values = []
-        for t in times:
-            q_full[scene.robot_position_indices] = poly.value(t).ravel()
-            plant.SetPositions(ctx, q_full)
-            tau_g = plant.CalcGravityGeneralizedForces(ctx)
-            u = -B.T @ tau_g
-            values.append(u)
-        return PiecewisePolynomial.FirstOrderHold(times, np.array(values).T)
+        arm_qs = np.array([poly.value(t).ravel() for t in times])
+        return PiecewisePolynomial.FirstOrderHold(times, self._gravity_torques(arm_qs,
+                                                                               gravity).T)
 
     def set_command(self, traj: JointTrajectory, gravity: Engine) -> PiecewisePolynomial:
         """Command ``traj`` (open loop); ``gravity``'s plant computes the feed-forward."""
@@ -126,17 +131,9 @@ class Engine:
         order = scene.actuator_order
         scene.desired_state_source.UpdateTrajectory(
             PiecewisePolynomial.FirstOrderHold(times, knots[:, order].T))
-        # Gravity torques of the robot's joints: the same in every plant of the scene.
-        plant, ctx = gravity.scene.plant, gravity.scratch
-        q_full = plant.GetPositions(ctx)
-        B_T = np.asarray(plant.MakeActuationMatrix()).T
-        torques = []
-        for q in knots:
-            q_full[scene.robot_position_indices] = q
-            plant.SetPositions(ctx, q_full)
-            torques.append(-(B_T @ np.asarray(plant.CalcGravityGeneralizedForces(ctx))))
+        # Gravity torques at the knots, in straight lines between, as the command moves.
         scene.feedforward_source.UpdateTrajectory(
-            PiecewisePolynomial.FirstOrderHold(times, np.array(torques).T))
+            PiecewisePolynomial.FirstOrderHold(times, self._gravity_torques(knots, gravity).T))
         # The sources' outputs are cached against time: mark them stale at t0.
         self.simulator.get_mutable_context().SetTime(t0)
 
