@@ -22,14 +22,14 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
     if not FILE_SECONDS.exists():
         return
     seconds = json.loads(FILE_SECONDS.read_text())
-    rank = {path: i for i, path in enumerate(dict.fromkeys(item.path for item in items))}
 
-    def weight(item: pytest.Item) -> tuple[float, int]:
+    def weight(item: pytest.Item) -> float:
         name = item.path.relative_to(REPO).as_posix() if item.path.is_relative_to(REPO) \
             else str(item.path)
-        return -float(seconds.get(name, 1.0)), rank[item.path]
+        return -float(seconds.get(name, 1.0))
 
-    items.sort(key=weight)  # stable: a file's tests keep their order
+    # Stable: files of equal weight keep their order, and each file's tests stay together.
+    items.sort(key=weight)
 
 
 @pytest.fixture(scope="session")
